@@ -1,0 +1,54 @@
+// The evaluator: spec section 3 exactly. Cost f (paper eq. 4) and every constraint with its
+// margin (positive = satisfied by that much). Every planner's result is re-checked here, and
+// `uavplan eval` runs the same code on a user's trajectory.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "uavplan/core/vec3.hpp"
+
+namespace uavplan {
+
+class Problem;
+
+using Trajectory = std::vector<Vec3>;
+
+enum class ConstraintKind { endpoint, min_segment, max_turn, max_climb, clearance, altitude };
+
+const char* to_string(ConstraintKind kind);
+
+struct Violation {
+  ConstraintKind kind;
+  int index = -1;      // node index (turn, altitude, endpoint) or segment index, -1 if global
+  int sample = -1;     // clearance: sample index within the segment
+  double value = 0.0;  // measured value (km or degrees)
+  double limit = 0.0;  // the bound it breaks
+  std::string message;
+};
+
+struct Evaluation {
+  bool feasible = false;
+  double cost = std::numeric_limits<double>::quiet_NaN();  // NaN when infeasible
+  double raw_cost = 0.0;                                   // eq. 4 sum, even when infeasible
+  double length_km = 0.0;
+  double min_segment_km = std::numeric_limits<double>::infinity();
+  double max_turn_deg = 0.0;
+  double max_climb_deg = 0.0;
+  double min_clearance_km = std::numeric_limits<double>::infinity();  // min z - terrain
+  double min_altitude_km = std::numeric_limits<double>::infinity();
+  double max_altitude_km = -std::numeric_limits<double>::infinity();
+  long samples_checked = 0;
+  std::vector<Violation> violations;
+};
+
+struct EvaluateOptions {
+  double endpoint_tolerance_km = 1e-6;
+  std::size_t max_violations = 1000;  // stop listing (not checking) past this many
+};
+
+Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
+                    const EvaluateOptions& options = {});
+
+}  // namespace uavplan

@@ -1,0 +1,91 @@
+// The lattice of spec section 4 (paper eq. 5-6) and the tables every lattice planner shares:
+// nodes per plane, the feasible edges between consecutive planes with their eq. 4 costs, and the
+// turning-angle table per interior plane. Edge feasibility (segment length, climb angle,
+// clearance at every sample) is decided by the same primitives as the evaluator
+// (model/segment.hpp), so an edge accepted here is accepted there.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "uavplan/core/vec3.hpp"
+
+namespace uavplan {
+
+class Problem;
+
+// Why an edge is absent; kept per edge so that "no feasible trajectory" can say why.
+enum class EdgeStatus : std::uint8_t { ok, no_node, min_segment, max_climb, clearance };
+
+struct LatticeStats {
+  long nodes = 0;           // all nodes, S and T included
+  long edges = 0;           // node pairs within the perturbation limits
+  long feasible_edges = 0;
+  long terrain_samples = 0;  // terrain evaluations made to build the clearance tables
+  std::size_t memory_bytes = 0;
+  double build_seconds = 0.0;
+};
+
+class Lattice {
+ public:
+  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+  // threads: worker threads for building the edge tables; the tables do not depend on it.
+  static std::shared_ptr<const Lattice> build(const Problem& problem, int threads = 1);
+
+  int planes() const { return static_cast<int>(planes_.size()); }
+  int plane_size(int k) const { return static_cast<int>(planes_[k].nodes.size()); }
+  const Vec3& node(int k, int u) const { return planes_[k].nodes[u]; }
+  int row(int k, int u) const { return planes_[k].rows[u]; }      // absolute row i: y = i * h_y
+  int level(int k, int u) const { return planes_[k].levels[u]; }  // absolute level j: z = j * h_z
+  int node_at(int k, int row, int level) const;                   // -1 when absent
+
+  int l_y() const { return l_y_; }
+  int l_z() const { return l_z_; }
+  int decisions() const { return (2 * l_y_ + 1) * (2 * l_z_ + 1); }
+  int decision(int di, int dj) const { return (di + l_y_) * (2 * l_z_ + 1) + (dj + l_z_); }
+  int decision_di(int d) const { return d / (2 * l_z_ + 1) - l_y_; }
+  int decision_dj(int d) const { return d % (2 * l_z_ + 1) - l_z_; }
+
+  // Edge from node u of plane k (0 <= k < planes() - 1) by decision d.
+  int edge_target(int k, int u, int d) const { return planes_[k].edge_target[u * decisions() + d]; }
+  double edge_cost(int k, int u, int d) const { return planes_[k].edge_cost[u * decisions() + d]; }
+  EdgeStatus edge_status(int k, int u, int d) const {
+    return planes_[k].edge_status[u * decisions() + d];
+  }
+  // Turning angle at node u of interior plane k, arriving from row prev_row of plane k - 1 and
+  // leaving to row next_row of plane k + 1, within theta_1. Rows must be within l_y of row(k, u).
+  bool turn_ok(int k, int u, int prev_row, int next_row) const;
+  // Node clearance: z >= terrain + clearance (interior planes; endpoints are placed clear).
+  bool node_clear(int k, int u) const { return planes_[k].clear[u] != 0; }
+
+  const LatticeStats& stats() const { return stats_; }
+  int row_min() const { return row_min_; }
+  int row_max() const { return row_max_; }
+  int level_max() const { return level_max_; }
+
+ private:
+  struct Plane {
+    std::vector<Vec3> nodes;
+    std::vector<int> rows;
+    std::vector<int> levels;
+    std::vector<std::uint8_t> clear;
+    std::vector<int> edge_target;        // size nodes * decisions
+    std::vector<double> edge_cost;       // +inf when not feasible
+    std::vector<EdgeStatus> edge_status;
+    std::vector<std::uint8_t> turn;      // [row - row_base][di_in][di_out], interior planes
+    int turn_row_base = 0;
+  };
+  friend struct LatticeBuilder;
+  std::vector<Plane> planes_;
+  int l_y_ = 1;
+  int l_z_ = 1;
+  int row_min_ = 0;
+  int row_max_ = 0;
+  int level_max_ = 0;
+  LatticeStats stats_;
+};
+
+}  // namespace uavplan

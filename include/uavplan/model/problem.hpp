@@ -1,0 +1,59 @@
+// A Problem is a validated scenario made concrete: the terrain loaded, S and T placed by the
+// spec's rule, the lattice geometry derived (planes, rows, levels, perturbation limits) and the
+// lattice's shared edge tables built once for every planner.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "uavplan/core/vec3.hpp"
+#include "uavplan/model/scenario.hpp"
+#include "uavplan/terrain/terrain.hpp"
+
+namespace uavplan {
+
+class Lattice;
+
+struct ProblemOptions {
+  int threads = 1;  // threads used to build the lattice tables (results do not depend on it)
+};
+
+class Problem {
+ public:
+  // Validates the scenario, loads the terrain, places S and T, builds the lattice.
+  // Throws InputError on bad input.
+  static Problem build(const Scenario& scenario, const ProblemOptions& options = {});
+
+  const Scenario& scenario() const { return scenario_; }
+  const Terrain& terrain() const { return *terrain_; }
+  std::shared_ptr<const Terrain> terrain_ptr() const { return terrain_; }
+  const Lattice& lattice() const { return *lattice_; }
+  const Vec3& start() const { return start_; }
+  const Vec3& target() const { return target_; }
+  int n() const { return n_; }            // planes, S and T included
+  double plane_x(int k) const;            // spec section 4
+  int l_y() const { return l_y_; }        // perturbation limits in rows / levels per plane
+  int l_z() const { return l_z_; }
+  double lattice_build_seconds() const { return lattice_build_seconds_; }
+
+ private:
+  Problem() = default;
+  Scenario scenario_;
+  std::shared_ptr<const Terrain> terrain_;
+  std::shared_ptr<const Lattice> lattice_;
+  Vec3 start_;
+  Vec3 target_;
+  int n_ = 0;
+  int l_y_ = 1;
+  int l_z_ = 1;
+  double lattice_build_seconds_ = 0.0;
+};
+
+// Altitude of an endpoint: terrain + max(agl, clearance), raised to the next multiple of h_z.
+double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constraints& c,
+                        double h_z_km);
+
+// Loads the terrain of a scenario (sine or raster) with its threats folded in (eq. 3).
+std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario);
+
+}  // namespace uavplan

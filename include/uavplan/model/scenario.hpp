@@ -1,0 +1,70 @@
+// A scenario: every quantity of spec section 2, as a plain value type. validate() checks each
+// field's own rule and names the field as the JSON file spells it; cross-field rules that need
+// the terrain (S or T above z_max, off the map) are checked when a Problem is built.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "uavplan/terrain/raster_terrain.hpp"
+#include "uavplan/terrain/sine_terrain.hpp"
+#include "uavplan/terrain/threats.hpp"
+
+namespace uavplan {
+
+enum class TerrainKind { sine, raster };
+
+struct TerrainSpec {
+  TerrainKind kind = TerrainKind::sine;
+  SineTerrainParams sine;                 // kind == sine
+  Extent extent{0.0, 100.0, 0.0, 100.0};  // kind == sine; a raster's extent is its own
+  std::string raster_path;                // kind == raster
+  RasterOptions raster;
+};
+
+struct Endpoint {
+  double x_km = 0.0;
+  double y_km = 0.0;
+  double agl_km = 0.0;  // requested altitude above ground (spec section 2 placement rule)
+};
+
+struct LatticeSpec {
+  std::optional<int> n;  // planes including S and T; unset: round((T.x - S.x) / h_x) + 1
+  double h_x_km = 5.0;
+  double h_y_km = 5.0;
+  double h_z_km = 0.5;
+  double lambda_y = 2.0;  // maximum perturbation, grid steps per h_x of forward travel
+  double lambda_z = 2.0;
+};
+
+struct Constraints {
+  double min_segment_km = 5.0;
+  double max_turn_deg = 50.0;
+  double max_climb_deg = 50.0;
+  double clearance_km = 0.2;
+  double z_max_km = 6.0;
+  double sampling_step_km = 0.05;  // horizontal step between clearance samples
+};
+
+struct CostWeights {
+  double w1 = 0.2;  // weight of squared segment length
+  double w2 = 0.8;  // weight of mean segment altitude
+};
+
+struct Scenario {
+  std::string name = "paper";
+  TerrainSpec terrain;
+  Threats threats;
+  Endpoint start{2.4, 5.4, 0.0};
+  Endpoint target{99.4, 99.4, 0.0};
+  LatticeSpec lattice;
+  Constraints constraints;
+  CostWeights cost;
+
+  // The paper's Table 1 and Table 3 with the spec's values for what the paper omits.
+  static Scenario paper();
+  // Throws InputError naming the first bad field.
+  void validate() const;
+};
+
+}  // namespace uavplan

@@ -1,0 +1,36 @@
+// The one place each per-segment quantity of spec section 3 is computed. The evaluator and the
+// lattice both call these, so a planner's edge test and the evaluator's re-check agree bit for
+// bit.
+#pragma once
+
+#include <vector>
+
+#include "uavplan/core/vec3.hpp"
+#include "uavplan/model/scenario.hpp"
+#include "uavplan/terrain/terrain.hpp"
+
+namespace uavplan {
+
+// w1 * L^2 + w2 * (z_a + z_b) / 2 (paper eq. 4, one term).
+double segment_cost(const Vec3& a, const Vec3& b, const CostWeights& w);
+
+// atan(|dz| / horizontal length), radians.
+double climb_angle_rad(const Vec3& a, const Vec3& b);
+
+// Angle between the horizontal projections of a->b and b->c, radians in [0, pi].
+double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Number of sampling intervals m = ceil(horizontal length / step), at least 1.
+int sample_intervals(double horizontal_km, double step_km);
+
+// Terrain height at the m + 1 sample points of the horizontal line a->b (s = 0..m, point
+// a + (b - a) * s / m). Written into out (resized).
+void terrain_profile(const Terrain& terrain, double ax, double ay, double bx, double by, int m,
+                     std::vector<double>& out);
+
+// Altitude of the segment at sample s of m: za + (zb - za) * s / m.
+inline double sample_altitude(double za, double zb, int s, int m) {
+  return za + (zb - za) * (static_cast<double>(s) / m);
+}
+
+}  // namespace uavplan

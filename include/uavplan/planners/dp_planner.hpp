@@ -1,0 +1,26 @@
+// The exact planner: dynamic programming over the lattice (paper eq. 7-8), with the state
+// extended by the incoming row so that the turning angle, which couples three nodes, is enforced
+// exactly (spec section 4). Its optimum is the reference for every other planner.
+#pragma once
+
+#include "uavplan/planners/planner.hpp"
+
+namespace uavplan {
+
+struct DpOptions {
+  void validate() const {}
+  nlohmann::json to_json() const { return nlohmann::json::object(); }
+};
+
+class DpPlanner final : public Planner {
+ public:
+  explicit DpPlanner(DpOptions options = {}) : options_(options) { options_.validate(); }
+  std::string name() const override { return "dp"; }
+  nlohmann::json options_json() const override { return options_.to_json(); }
+  PlanResult plan(const Problem& problem, const PlanRequest& request) const override;
+
+ private:
+  DpOptions options_;
+};
+
+}  // namespace uavplan

@@ -1,0 +1,44 @@
+// A regular-grid elevation model read through GDAL, interpolated bilinearly between cell centres.
+// In this version the raster's own coordinates are taken as the scenario's frame, scaled by
+// xy_to_km and z_to_km (e.g. 0.001 for metres); geo-referencing comes with the real-terrain work.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "uavplan/terrain/terrain.hpp"
+
+namespace uavplan {
+
+struct RasterOptions {
+  double xy_to_km = 1.0;  // multiply raster x/y coordinates by this to get km
+  double z_to_km = 1.0;   // multiply raster values by this to get km
+};
+
+class RasterTerrain final : public Terrain {
+ public:
+  // Throws InputError (field "terrain.path") when the file is missing, not a raster, or holds
+  // no-data cells.
+  static RasterTerrain load(const std::string& path, const RasterOptions& options);
+  // Grid given directly: heights_km row-major, row 0 at y = y0_km (south), column 0 at x0_km.
+  RasterTerrain(int cols, int rows, double x0_km, double y0_km, double cell_x_km,
+                double cell_y_km, std::vector<double> heights_km, std::string source);
+
+  double height_km(double x_km, double y_km) const override;
+  Extent extent() const override;
+  std::string describe() const override { return "raster " + source_; }
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+
+ private:
+  int cols_;
+  int rows_;
+  double x0_km_;  // centre of cell (0, 0)
+  double y0_km_;
+  double cell_x_km_;
+  double cell_y_km_;
+  std::vector<double> z_km_;
+  std::string source_;
+};
+
+}  // namespace uavplan

@@ -1,0 +1,33 @@
+// The paper's analytic "original terrain", eq. 1 with the Table 1 parameters, used exactly as
+// printed: z1 = sin(x + a) + b sin x + c cos(d r) + e cos y + f sin(f r) + g cos y, r = |(x, y)|.
+#pragma once
+
+#include "uavplan/terrain/terrain.hpp"
+
+namespace uavplan {
+
+struct SineTerrainParams {
+  double a = 5.0;
+  double b = 0.2;
+  double c = 0.1;
+  double d = 0.3;
+  double e = 1.0;
+  double f = 0.1;
+  double g = 0.1;
+  static SineTerrainParams paper() { return {}; }
+};
+
+class SineTerrain final : public Terrain {
+ public:
+  SineTerrain(SineTerrainParams params, Extent extent) : p_(params), extent_(extent) {}
+  double height_km(double x_km, double y_km) const override;
+  Extent extent() const override { return extent_; }
+  std::string describe() const override { return "sine (paper eq. 1)"; }
+  const SineTerrainParams& params() const { return p_; }
+
+ private:
+  SineTerrainParams p_;
+  Extent extent_;
+};
+
+}  // namespace uavplan

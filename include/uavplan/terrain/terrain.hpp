@@ -1,0 +1,30 @@
+// The one height interface: z(x, y) in km over a rectangular extent in km. Every planner and the
+// evaluator see terrain only through it, so an analytic surface and a raster DEM are
+// interchangeable (spec section 1).
+#pragma once
+
+#include <string>
+
+namespace uavplan {
+
+struct Extent {
+  double x_min_km = 0.0;
+  double x_max_km = 0.0;
+  double y_min_km = 0.0;
+  double y_max_km = 0.0;
+  bool contains(double x_km, double y_km) const {
+    return x_km >= x_min_km && x_km <= x_max_km && y_km >= y_min_km && y_km <= y_max_km;
+  }
+};
+
+class Terrain {
+ public:
+  virtual ~Terrain() = default;
+  // Height of the obstacle surface at (x, y); defined on the whole extent().
+  virtual double height_km(double x_km, double y_km) const = 0;
+  virtual Extent extent() const = 0;
+  // One line for result files and tables, e.g. "sine (paper eq. 1)".
+  virtual std::string describe() const = 0;
+};
+
+}  // namespace uavplan

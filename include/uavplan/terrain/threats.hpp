@@ -1,0 +1,42 @@
+// Threats that the paper folds into the height field. A Gaussian peak is one term of eq. 2;
+// ThreatTerrain is eq. 3: z = max(z1, z2) with z2 the sum of every peak, over any base terrain
+// (analytic or raster). New threat kinds join the Threats list.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "uavplan/terrain/terrain.hpp"
+
+namespace uavplan {
+
+struct GaussianPeak {
+  double h_km = 0.0;   // height of the apex
+  double x0_km = 0.0;  // apex position
+  double y0_km = 0.0;
+  double x1_km = 1.0;  // contour (slope) parameters along x and y, paper eq. 2
+  double y1_km = 1.0;
+  double height_km(double x_km, double y_km) const;
+};
+
+struct Threats {
+  std::vector<GaussianPeak> gaussian_peaks;
+  bool empty() const { return gaussian_peaks.empty(); }
+};
+
+class ThreatTerrain final : public Terrain {
+ public:
+  ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats)
+      : base_(std::move(base)), threats_(std::move(threats)) {}
+  double height_km(double x_km, double y_km) const override;
+  Extent extent() const override { return base_->extent(); }
+  std::string describe() const override;
+  const Terrain& base() const { return *base_; }
+  const Threats& threats() const { return threats_; }
+
+ private:
+  std::shared_ptr<const Terrain> base_;
+  Threats threats_;
+};
+
+}  // namespace uavplan
