@@ -15,7 +15,8 @@ inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b
 inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline Vec3 operator*(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 inline double horizontal_distance(const Vec3& a, const Vec3& b) {
-  return std::hypot(b.x - a.x, b.y - a.y);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return std::sqrt(dx * dx + dy * dy);
 }
 inline double distance(const Vec3& a, const Vec3& b) {
   const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z;

@@ -23,6 +23,14 @@ double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c);
 // Number of sampling intervals m = ceil(horizontal length / step), at least 1.
 int sample_intervals(double horizontal_km, double step_km);
 
+// Horizontal position of sample s of m on the line a -> b: a + (b - a) * s / m.
+inline void sample_xy(double ax, double ay, double bx, double by, int s, int m, double& x,
+                      double& y) {
+  const double t = static_cast<double>(s) / m;
+  x = ax + (bx - ax) * t;
+  y = ay + (by - ay) * t;
+}
+
 // Terrain height at the m + 1 sample points of the horizontal line a->b (s = 0..m, point
 // a + (b - a) * s / m). Written into out (resized).
 void terrain_profile(const Terrain& terrain, double ax, double ay, double bx, double by, int m,

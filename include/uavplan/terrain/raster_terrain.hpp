@@ -26,6 +26,8 @@ class RasterTerrain final : public Terrain {
 
   double height_km(double x_km, double y_km) const override;
   Extent extent() const override;
+  // Largest gradient norm of the bilinear surface: per cell, the steepest edge in x and in y.
+  double slope_bound() const override { return slope_bound_; }
   std::string describe() const override { return "raster " + source_; }
   int cols() const { return cols_; }
   int rows() const { return rows_; }
@@ -39,6 +41,7 @@ class RasterTerrain final : public Terrain {
   double cell_y_km_;
   std::vector<double> z_km_;
   std::string source_;
+  double slope_bound_ = 0.0;
 };
 
 }  // namespace uavplan

@@ -22,6 +22,8 @@ class SineTerrain final : public Terrain {
   SineTerrain(SineTerrainParams params, Extent extent) : p_(params), extent_(extent) {}
   double height_km(double x_km, double y_km) const override;
   Extent extent() const override { return extent_; }
+  // sqrt((1 + |b|)^2 + (|e| + |g|)^2) + |c d| + f^2, from the gradient of eq. 1.
+  double slope_bound() const override;
   std::string describe() const override { return "sine (paper eq. 1)"; }
   const SineTerrainParams& params() const { return p_; }
 

@@ -23,6 +23,10 @@ class Terrain {
   // Height of the obstacle surface at (x, y); defined on the whole extent().
   virtual double height_km(double x_km, double y_km) const = 0;
   virtual Extent extent() const = 0;
+  // A Lipschitz constant of height_km over the extent (km of height per km of horizontal
+  // distance), or +inf when none is known. The lattice uses it to skip clearance samples that are
+  // provably clear; docs/model.md derives the analytic bounds.
+  virtual double slope_bound() const = 0;
   // One line for result files and tables, e.g. "sine (paper eq. 1)".
   virtual std::string describe() const = 0;
 };

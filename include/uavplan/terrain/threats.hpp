@@ -17,6 +17,8 @@ struct GaussianPeak {
   double x1_km = 1.0;  // contour (slope) parameters along x and y, paper eq. 2
   double y1_km = 1.0;
   double height_km(double x_km, double y_km) const;
+  // |h| sqrt(2/e) / min(x1, y1): the largest gradient norm of eq. 2's term.
+  double slope_bound() const;
 };
 
 struct Threats {
@@ -26,10 +28,12 @@ struct Threats {
 
 class ThreatTerrain final : public Terrain {
  public:
-  ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats)
-      : base_(std::move(base)), threats_(std::move(threats)) {}
+  ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats);
   double height_km(double x_km, double y_km) const override;
   Extent extent() const override { return base_->extent(); }
+  // max(base bound, sum of the peaks' bounds): a max of two functions is Lipschitz with the
+  // larger constant.
+  double slope_bound() const override;
   std::string describe() const override;
   const Terrain& base() const { return *base_; }
   const Threats& threats() const { return threats_; }
@@ -37,6 +41,7 @@ class ThreatTerrain final : public Terrain {
  private:
   std::shared_ptr<const Terrain> base_;
   Threats threats_;
+  bool all_peaks_non_negative_ = true;
 };
 
 }  // namespace uavplan

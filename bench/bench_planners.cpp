@@ -1,0 +1,67 @@
+// Google Benchmark programs for the figures in docs/performance.md. "DP total" is the honest
+// comparison with the paper's 11.68 s: it builds the lattice tables (terrain sampling, edge
+// feasibility) and runs the DP, from the scenario, every iteration.
+#include <benchmark/benchmark.h>
+
+#include "uavplan/model/lattice.hpp"
+#include "uavplan/model/problem.hpp"
+#include "uavplan/planners/dp_planner.hpp"
+
+namespace {
+
+using namespace uavplan;
+
+Scenario paper_with_n(int n) {
+  Scenario s = Scenario::paper();
+  s.lattice.n = n;
+  return s;
+}
+
+void BM_TerrainHeight(benchmark::State& state) {
+  const Scenario s = Scenario::paper();
+  auto terrain = make_terrain(s);
+  double x = 0.1, acc = 0.0;
+  for (auto _ : state) {
+    acc += terrain->height_km(x, 100.0 - x);
+    x += 0.37;
+    if (x > 100.0) x -= 100.0;
+  }
+  benchmark::DoNotOptimize(acc);
+}
+BENCHMARK(BM_TerrainHeight);
+
+// Scenario -> Problem (lattice tables) -> DP result: the DP's whole cost.
+void BM_DpTotal(benchmark::State& state) {
+  const Scenario s = paper_with_n(static_cast<int>(state.range(0)));
+  const int threads = static_cast<int>(state.range(1));
+  DpPlanner dp;
+  double cost = 0.0;
+  for (auto _ : state) {
+    Problem p = Problem::build(s, {threads});
+    PlanResult r = dp.plan(p, {});
+    cost = r.cost;
+    benchmark::DoNotOptimize(cost);
+  }
+  state.counters["cost"] = benchmark::Counter(cost);
+}
+BENCHMARK(BM_DpTotal)
+    ->ArgsProduct({{10, 20}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The DP recursion alone on prebuilt tables.
+void BM_DpSearchOnly(benchmark::State& state) {
+  const Problem p = Problem::build(paper_with_n(static_cast<int>(state.range(0))));
+  DpPlanner dp;
+  for (auto _ : state) {
+    PlanResult r = dp.plan(p, {});
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["states"] = static_cast<double>(p.lattice().stats().nodes);
+}
+BENCHMARK(BM_DpSearchOnly)->Arg(10)->Arg(20)->ArgName("n")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,230 @@
+// Builds the shared lattice tables. The expensive part is clearance: for every horizontal line
+// between a source column of plane k and a row of plane k + 1, the terrain samples (spec
+// section 3) are shared by every altitude pair over that line and evaluated lazily, skipping
+// those the terrain's slope bound proves clear (detail/clearance_walk.hpp). Planes are independent, so they are built in
+// parallel; each plane's tables depend only on the plane, never on the thread count.
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "model/detail/clearance_walk.hpp"
+#include "uavplan/core/timer.hpp"
+#include "uavplan/model/lattice.hpp"
+#include "uavplan/model/problem.hpp"
+#include "uavplan/model/segment.hpp"
+
+namespace uavplan {
+
+int Lattice::node_at(int k, int row, int level) const {
+  const Plane& p = planes_[k];
+  if (k == 0 || k == planes() - 1) {
+    return (p.rows[0] == row && p.levels[0] == level) ? 0 : -1;
+  }
+  if (row < row_min_ || row > row_max_ || level < 0 || level > level_max_) return -1;
+  return (row - row_min_) * (level_max_ + 1) + level;
+}
+
+bool Lattice::turn_ok(int k, int u, int prev_row, int next_row) const {
+  const Plane& p = planes_[k];
+  const int dy = 2 * l_y_ + 1;
+  const int r = p.rows[u];
+  const int idx = ((r - p.turn_row_base) * dy + (r - prev_row + l_y_)) * dy + (next_row - r + l_y_);
+  return p.turn[idx] != 0;
+}
+
+struct LatticeBuilder {
+  const Problem& problem;
+  Lattice& lat;
+  double h_y, h_z;
+
+  void make_nodes() {
+    const int n = problem.n();
+    const Scenario& sc = problem.scenario();
+    const Terrain& terrain = problem.terrain();
+    lat.planes_.resize(n);
+    for (int k = 0; k < n; ++k) {
+      Lattice::Plane& pl = lat.planes_[k];
+      if (k == 0 || k == n - 1) {
+        const Vec3 e = k == 0 ? problem.start() : problem.target();
+        // Off-grid endpoints take the nearest row and level (spec section 4).
+        const int row = std::clamp(static_cast<int>(std::lround(e.y / h_y)), lat.row_min_,
+                                   lat.row_max_);
+        pl.nodes = {e};
+        pl.rows = {row};
+        pl.levels = {static_cast<int>(std::lround(e.z / h_z))};
+        pl.clear = {1};
+        continue;
+      }
+      const double x = problem.plane_x(k);
+      for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
+        const double y = r * h_y;
+        const double ground = terrain.height_km(x, y) + sc.constraints.clearance_km;
+        for (int j = 0; j <= lat.level_max_; ++j) {
+          const double z = j * h_z;
+          pl.nodes.push_back({x, y, z});
+          pl.rows.push_back(r);
+          pl.levels.push_back(j);
+          pl.clear.push_back(z >= ground ? 1 : 0);
+        }
+      }
+    }
+  }
+
+  int lattice_level_of(int k) const { return lat.planes_[k].levels[0]; }
+
+  // Edge and turn tables of plane k (edges to plane k + 1, turns at plane k).
+  long build_plane(int k) {
+    const int n = problem.n();
+    const Constraints& c = problem.scenario().constraints;
+    const double max_climb = deg_to_rad(c.max_climb_deg);
+    const double max_turn = deg_to_rad(c.max_turn_deg);
+    const int ly = lat.l_y_, lz = lat.l_z_;
+    const int dcount = lat.decisions();
+    Lattice::Plane& pl = lat.planes_[k];
+    long samples = 0;
+
+    if (k > 0 && k < n - 1) {
+      const Lattice::Plane& prev = lat.planes_[k - 1];
+      const Lattice::Plane& next = lat.planes_[k + 1];
+      const int dy = 2 * ly + 1;
+      pl.turn_row_base = lat.row_min_;
+      const int rows = lat.row_max_ - lat.row_min_ + 1;
+      pl.turn.assign(static_cast<std::size_t>(rows) * dy * dy, 0);
+      const double x = problem.plane_x(k);
+      for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
+        const Vec3 cur{x, r * h_y, 0.0};
+        for (int a = -ly; a <= ly; ++a) {
+          const int prow = r - a;
+          const Vec3 pp = (k == 1) ? prev.nodes[0] : Vec3{problem.plane_x(k - 1), prow * h_y, 0.0};
+          for (int b = -ly; b <= ly; ++b) {
+            const int nrow = r + b;
+            const Vec3 np =
+                (k + 1 == n - 1) ? next.nodes[0] : Vec3{problem.plane_x(k + 1), nrow * h_y, 0.0};
+            const bool ok = turn_angle_rad(pp, cur, np) <= max_turn;
+            pl.turn[((r - lat.row_min_) * dy + (a + ly)) * dy + (b + ly)] = ok ? 1 : 0;
+          }
+        }
+      }
+    }
+
+    if (k == n - 1) return 0;
+    const std::size_t size = pl.nodes.size() * dcount;
+    pl.edge_target.assign(size, -1);
+    pl.edge_cost.assign(size, Lattice::kInfinity);
+    pl.edge_status.assign(size, EdgeStatus::no_node);
+
+    const bool first = k == 0;
+    const bool last = k + 1 == n - 1;
+    // Nodes of plane k are grouped by row ("columns" of equal x, y); all share one line per di.
+    const int levels_here = first ? 1 : lat.level_max_ + 1;
+    const int columns = static_cast<int>(pl.nodes.size()) / levels_here;
+    for (int col = 0; col < columns; ++col) {
+      const int u0 = col * levels_here;
+      const Vec3& a0 = pl.nodes[u0];
+      const int row = pl.rows[u0];
+      for (int di = -ly; di <= ly; ++di) {
+        const int trow = row + di;
+        // Representative target on the line: the first existing level.
+        int v0 = -1;
+        for (int j = 0; j <= lat.level_max_ && v0 < 0; ++j) v0 = lat.node_at(k + 1, trow, j);
+        if (v0 < 0) continue;
+        const Vec3& b0 = lat.planes_[k + 1].nodes[v0];
+        const int m = sample_intervals(horizontal_distance(a0, b0), c.sampling_step_km);
+        // The trajectory's own endpoints are governed by the placement rule, not sampled.
+        detail::LineClearance line(problem.terrain(), c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
+                                   first ? 1 : 0, last ? m - 1 : m);
+        // Lowest clear target level per source level. Clearance is monotone in both altitudes
+        // (every sample altitude is non-decreasing in za and zb, also in floating point), so
+        // the lowest clear target level never rises with the source level and each source level
+        // needs only the tests that step below the previous one.
+        const int none = lat.level_max_ + 1;
+        int known_clear = none;
+        for (int lu = 0; lu < levels_here; ++lu) {
+          const int u = u0 + lu;
+          const Vec3& a = pl.nodes[u];
+          const int lev = pl.levels[u];
+          int lowest;
+          if (last) {
+            lowest = line.clear(a.z, b0.z) ? lattice_level_of(k + 1) : none;
+          } else {
+            const int lo = std::max(0, lev - lz), hi = std::min(lat.level_max_, lev + lz);
+            lowest = std::max(lo, std::min(known_clear, hi + 1));
+            while (lowest - 1 >= lo && line.clear(a.z, (lowest - 1) * h_z)) --lowest;
+            if (lowest <= hi) known_clear = lowest;
+            if (lowest > hi) lowest = none;
+          }
+          for (int dj = -lz; dj <= lz; ++dj) {
+            const int v = lat.node_at(k + 1, trow, lev + dj);
+            if (v < 0) continue;
+            const int e = u * dcount + lat.decision(di, dj);
+            const Vec3& b = lat.planes_[k + 1].nodes[v];
+            pl.edge_target[e] = v;
+            if (distance(a, b) < c.min_segment_km) {
+              pl.edge_status[e] = EdgeStatus::min_segment;
+              continue;
+            }
+            if (climb_angle_rad(a, b) > max_climb) {
+              pl.edge_status[e] = EdgeStatus::max_climb;
+              continue;
+            }
+            if (lev + dj < lowest) {
+              pl.edge_status[e] = EdgeStatus::clearance;
+              continue;
+            }
+            pl.edge_status[e] = EdgeStatus::ok;
+            pl.edge_cost[e] = segment_cost(a, b, problem.scenario().cost);
+          }
+        }
+        samples += line.samples_evaluated();
+      }
+    }
+    return samples;
+  }
+};
+
+std::shared_ptr<const Lattice> Lattice::build(const Problem& problem, int threads) {
+  Stopwatch watch;
+  auto lat = std::make_shared<Lattice>();
+  const Scenario& sc = problem.scenario();
+  const Extent ext = problem.terrain().extent();
+  const double h_y = sc.lattice.h_y_km, h_z = sc.lattice.h_z_km;
+  lat->l_y_ = problem.l_y();
+  lat->l_z_ = problem.l_z();
+  lat->row_min_ = static_cast<int>(std::ceil(ext.y_min_km / h_y - 1e-9));
+  lat->row_max_ = static_cast<int>(std::floor(ext.y_max_km / h_y + 1e-9));
+  lat->level_max_ = static_cast<int>(std::floor(sc.constraints.z_max_km / h_z + 1e-9));
+
+  LatticeBuilder b{problem, *lat, h_y, h_z};
+  b.make_nodes();
+  const int n = problem.n();
+  std::vector<long> samples(n, 0);
+  const int workers = std::clamp(threads, 1, n);
+  if (workers == 1) {
+    for (int k = 0; k < n; ++k) samples[k] = b.build_plane(k);
+  } else {
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w) {
+      pool.emplace_back([&, w] {
+        for (int k = w; k < n; k += workers) samples[k] = b.build_plane(k);
+      });
+    }
+    for (auto& t : pool) t.join();
+  }
+
+  LatticeStats& st = lat->stats_;
+  for (int k = 0; k < n; ++k) {
+    const Plane& p = lat->planes_[k];
+    st.nodes += static_cast<long>(p.nodes.size());
+    st.terrain_samples += samples[k];
+    for (std::size_t e = 0; e < p.edge_status.size(); ++e) {
+      if (p.edge_target[e] >= 0) ++st.edges;
+      if (p.edge_status[e] == EdgeStatus::ok) ++st.feasible_edges;
+    }
+    st.memory_bytes += p.nodes.size() * (sizeof(Vec3) + 2 * sizeof(int) + 1) +
+                       p.edge_target.size() * (sizeof(int) + sizeof(double) + 1) + p.turn.size();
+  }
+  st.build_seconds = watch.seconds();
+  return lat;
+}
+
+}  // namespace uavplan

@@ -1,0 +1,110 @@
+// The paper preset (Tables 1 and 3, plus spec section 2 for what the paper omits) and the
+// per-field rules of a scenario. Field names in errors are the JSON paths of io/scenario_json.
+#include <cmath>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/model/scenario.hpp"
+
+namespace uavplan {
+
+Scenario Scenario::paper() {
+  Scenario s;
+  s.name = "paper";
+  s.terrain.kind = TerrainKind::sine;
+  s.terrain.sine = SineTerrainParams::paper();
+  s.terrain.extent = {0.0, 100.0, 0.0, 100.0};
+  // Table 1: h, x0, y0, x1, y1.
+  s.threats.gaussian_peaks = {{2.0, 25.0, 35.0, 10.0, 8.0},
+                              {3.0, 40.0, 80.0, 9.0, 9.0},
+                              {4.5, 60.0, 56.0, 12.0, 10.0},
+                              {1.5, 80.0, 20.0, 10.0, 10.0}};
+  s.start = {2.4, 5.4, 0.0};
+  s.target = {99.4, 99.4, 0.0};
+  s.lattice = LatticeSpec{};
+  s.constraints = Constraints{};
+  s.cost = CostWeights{};
+  return s;
+}
+
+namespace {
+
+void require(bool ok, const std::string& field, double value, const std::string& rule) {
+  if (!ok) throw InputError(field, format_number(value), rule);
+}
+void finite(const std::string& field, double v) {
+  require(std::isfinite(v), field, v, "must be a finite number");
+}
+void positive(const std::string& field, double v) {
+  finite(field, v);
+  require(v > 0.0, field, v, "must be > 0");
+}
+void non_negative(const std::string& field, double v) {
+  finite(field, v);
+  require(v >= 0.0, field, v, "must be >= 0");
+}
+void angle(const std::string& field, double v) {
+  finite(field, v);
+  require(v > 0.0 && v < 180.0, field, v, "must lie in the open interval (0, 180) degrees");
+}
+
+}  // namespace
+
+void Scenario::validate() const {
+  if (terrain.kind == TerrainKind::sine) {
+    const SineTerrainParams& p = terrain.sine;
+    finite("terrain.a", p.a);
+    finite("terrain.b", p.b);
+    finite("terrain.c", p.c);
+    finite("terrain.d", p.d);
+    finite("terrain.e", p.e);
+    finite("terrain.f", p.f);
+    finite("terrain.g", p.g);
+    const Extent& e = terrain.extent;
+    finite("terrain.extent_km.x_min", e.x_min_km);
+    finite("terrain.extent_km.y_min", e.y_min_km);
+    finite("terrain.extent_km.x_max", e.x_max_km);
+    finite("terrain.extent_km.y_max", e.y_max_km);
+    require(e.x_max_km > e.x_min_km, "terrain.extent_km.x_max", e.x_max_km, "must be > x_min");
+    require(e.y_max_km > e.y_min_km, "terrain.extent_km.y_max", e.y_max_km, "must be > y_min");
+  } else {
+    if (terrain.raster_path.empty()) throw InputError("terrain.path", "", "must name a raster file");
+    positive("terrain.xy_to_km", terrain.raster.xy_to_km);
+    positive("terrain.z_to_km", terrain.raster.z_to_km);
+  }
+  for (std::size_t i = 0; i < threats.gaussian_peaks.size(); ++i) {
+    const GaussianPeak& p = threats.gaussian_peaks[i];
+    const std::string f = "threats.gaussian_peaks[" + std::to_string(i) + "].";
+    finite(f + "h", p.h_km);
+    finite(f + "x0", p.x0_km);
+    finite(f + "y0", p.y0_km);
+    positive(f + "x1", p.x1_km);
+    positive(f + "y1", p.y1_km);
+  }
+  finite("start.x_km", start.x_km);
+  finite("start.y_km", start.y_km);
+  non_negative("start.agl_km", start.agl_km);
+  finite("target.x_km", target.x_km);
+  finite("target.y_km", target.y_km);
+  non_negative("target.agl_km", target.agl_km);
+  require(target.x_km > start.x_km, "target.x_km", target.x_km,
+          "must be greater than start.x_km: the planes of the lattice run along x from S to T");
+  if (lattice.n) {
+    require(*lattice.n >= 3, "lattice.n", *lattice.n,
+            "must be >= 3 (S, T and at least one interior plane)");
+  }
+  positive("lattice.h_x_km", lattice.h_x_km);
+  positive("lattice.h_y_km", lattice.h_y_km);
+  positive("lattice.h_z_km", lattice.h_z_km);
+  positive("lattice.lambda_y", lattice.lambda_y);
+  positive("lattice.lambda_z", lattice.lambda_z);
+  non_negative("constraints.min_segment_km", constraints.min_segment_km);
+  angle("constraints.max_turn_deg", constraints.max_turn_deg);
+  angle("constraints.max_climb_deg", constraints.max_climb_deg);
+  non_negative("constraints.clearance_km", constraints.clearance_km);
+  positive("constraints.z_max_km", constraints.z_max_km);
+  positive("constraints.sampling_step_km", constraints.sampling_step_km);
+  non_negative("cost.w1", cost.w1);
+  non_negative("cost.w2", cost.w2);
+}
+
+}  // namespace uavplan

@@ -1,0 +1,53 @@
+// The explicit planner list. Each entry turns a JSON options object into a configured planner.
+#include "uavplan/planners/registry.hpp"
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/planners/dp_planner.hpp"
+
+namespace uavplan {
+
+namespace {
+
+void reject_unknown(const nlohmann::json& options, const std::string& planner,
+                    std::initializer_list<const char*> allowed) {
+  if (!options.is_object()) {
+    throw InputError("options", options.dump(), "planner options must be a JSON object");
+  }
+  for (const auto& [key, value] : options.items()) {
+    bool ok = false;
+    std::string list;
+    for (const char* a : allowed) {
+      ok = ok || key == a;
+      list += list.empty() ? a : std::string(", ") + a;
+    }
+    if (!ok) {
+      throw InputError("options." + key, value.dump(),
+                       "not an option of planner '" + planner + "'" +
+                           (list.empty() ? " (it has none)" : "; allowed: " + list));
+    }
+  }
+}
+
+}  // namespace
+
+const std::vector<PlannerEntry>& planner_registry() {
+  static const std::vector<PlannerEntry> entries = {
+      {"dp", "exact dynamic programming over the lattice (paper eq. 7-8, turn-aware state)",
+       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
+         reject_unknown(options, "dp", {});
+         return std::make_unique<DpPlanner>(DpOptions{});
+       }},
+  };
+  return entries;
+}
+
+std::unique_ptr<Planner> make_planner(const std::string& name, const nlohmann::json& options) {
+  std::string known;
+  for (const PlannerEntry& e : planner_registry()) {
+    if (e.name == name) return e.make(options);
+    known += known.empty() ? e.name : ", " + e.name;
+  }
+  throw InputError("algo", name, "unknown planner; known: " + known);
+}
+
+}  // namespace uavplan

@@ -1,0 +1,131 @@
+// Raster DEM through GDAL: the first band is read once into memory (km), then interpolated
+// bilinearly between cell centres. The extent is the rectangle of cell centres, so every point
+// of it has four neighbours; no-data cells are rejected at load time.
+#include <gdal_priv.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/terrain/raster_terrain.hpp"
+
+namespace uavplan {
+
+namespace {
+void register_gdal_once() {
+  static std::once_flag flag;
+  std::call_once(flag, [] {
+    GDALAllRegister();
+    CPLSetErrorHandler(CPLQuietErrorHandler);
+  });
+}
+}  // namespace
+
+RasterTerrain::RasterTerrain(int cols, int rows, double x0_km, double y0_km, double cell_x_km,
+                             double cell_y_km, std::vector<double> heights_km, std::string source)
+    : cols_(cols),
+      rows_(rows),
+      x0_km_(x0_km),
+      y0_km_(y0_km),
+      cell_x_km_(cell_x_km),
+      cell_y_km_(cell_y_km),
+      z_km_(std::move(heights_km)),
+      source_(std::move(source)) {
+  if (cols_ < 2 || rows_ < 2 || z_km_.size() != static_cast<std::size_t>(cols_) * rows_ ||
+      !(cell_x_km_ > 0) || !(cell_y_km_ > 0)) {
+    throw InputError("terrain.path", source_,
+                     "raster must be at least 2 x 2 cells with positive cell size");
+  }
+  // On a bilinear cell the x-derivative is a blend of its south and north edge slopes (and the
+  // y-derivative of its west and east ones), so the edge slopes bound the gradient.
+  double gx = 0.0, gy = 0.0;
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c + 1 < cols_; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * cols_ + c;
+      gx = std::max(gx, std::abs(z_km_[i + 1] - z_km_[i]) / cell_x_km_);
+    }
+  }
+  for (int r = 0; r + 1 < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * cols_ + c;
+      gy = std::max(gy, std::abs(z_km_[i + cols_] - z_km_[i]) / cell_y_km_);
+    }
+  }
+  slope_bound_ = std::sqrt(gx * gx + gy * gy);
+}
+
+RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& options) {
+  register_gdal_once();
+  const bool virtual_path = path.rfind("/vsi", 0) == 0;
+  if (!virtual_path && !std::filesystem::exists(path)) {
+    throw InputError("terrain.path", path, "file does not exist");
+  }
+  std::unique_ptr<GDALDataset> ds(
+      static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  if (!ds) {
+    throw InputError("terrain.path", path,
+                     std::string("not a raster GDAL can read: ") + CPLGetLastErrorMsg());
+  }
+  if (ds->GetRasterCount() < 1) throw InputError("terrain.path", path, "raster has no band");
+  double gt[6];
+  if (ds->GetGeoTransform(gt) != CE_None) {
+    throw InputError("terrain.path", path, "raster has no geotransform (origin and cell size)");
+  }
+  if (gt[2] != 0.0 || gt[4] != 0.0) {
+    throw InputError("terrain.path", path, "rotated rasters are not supported");
+  }
+  const int cols = ds->GetRasterXSize();
+  const int rows = ds->GetRasterYSize();
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  std::vector<double> raw(static_cast<std::size_t>(cols) * rows);
+  if (band->RasterIO(GF_Read, 0, 0, cols, rows, raw.data(), cols, rows, GDT_Float64, 0, 0) !=
+      CE_None) {
+    throw InputError("terrain.path", path, std::string("read failed: ") + CPLGetLastErrorMsg());
+  }
+  int has_nodata = 0;
+  const double nodata = band->GetNoDataValue(&has_nodata);
+  // GDAL rows run north to south when gt[5] < 0; store south-up so that row index grows with y.
+  const bool north_up = gt[5] < 0;
+  std::vector<double> z(raw.size());
+  for (int r = 0; r < rows; ++r) {
+    const int src = north_up ? rows - 1 - r : r;
+    for (int c = 0; c < cols; ++c) {
+      const double v = raw[static_cast<std::size_t>(src) * cols + c];
+      if ((has_nodata && v == nodata) || !std::isfinite(v)) {
+        throw InputError("terrain.path", path,
+                         "no-data value at cell (column " + std::to_string(c) + ", row " +
+                             std::to_string(src) + ")");
+      }
+      z[static_cast<std::size_t>(r) * cols + c] = v * options.z_to_km;
+    }
+  }
+  const double cell_x = std::abs(gt[1]) * options.xy_to_km;
+  const double cell_y = std::abs(gt[5]) * options.xy_to_km;
+  // Centre of the south-west cell.
+  const double x0 = (gt[0] + 0.5 * gt[1]) * options.xy_to_km;
+  const double y0 =
+      (north_up ? gt[3] + (rows - 0.5) * gt[5] : gt[3] + 0.5 * gt[5]) * options.xy_to_km;
+  return RasterTerrain(cols, rows, x0, y0, cell_x, cell_y, std::move(z), path);
+}
+
+Extent RasterTerrain::extent() const {
+  return {x0_km_, x0_km_ + (cols_ - 1) * cell_x_km_, y0_km_, y0_km_ + (rows_ - 1) * cell_y_km_};
+}
+
+double RasterTerrain::height_km(double x, double y) const {
+  const double fx = std::clamp((x - x0_km_) / cell_x_km_, 0.0, static_cast<double>(cols_ - 1));
+  const double fy = std::clamp((y - y0_km_) / cell_y_km_, 0.0, static_cast<double>(rows_ - 1));
+  const int c = std::min(static_cast<int>(fx), cols_ - 2);
+  const int r = std::min(static_cast<int>(fy), rows_ - 2);
+  const double tx = fx - c;
+  const double ty = fy - r;
+  const double* row0 = &z_km_[static_cast<std::size_t>(r) * cols_ + c];
+  const double* row1 = row0 + cols_;
+  const double south = row0[0] + (row0[1] - row0[0]) * tx;
+  const double north = row1[0] + (row1[1] - row1[0]) * tx;
+  return south + (north - south) * ty;
+}
+
+}  // namespace uavplan

@@ -1,0 +1,61 @@
+// Paper eq. 2 (Gaussian peaks) and eq. 3 (z = max(z1, z2)).
+#include <algorithm>
+#include <cmath>
+
+#include "uavplan/terrain/threats.hpp"
+
+namespace uavplan {
+
+double GaussianPeak::height_km(double x, double y) const {
+  const double u = (x - x0_km) / x1_km;
+  const double v = (y - y0_km) / y1_km;
+  return h_km * std::exp(-u * u - v * v);
+}
+
+ThreatTerrain::ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats)
+    : base_(std::move(base)), threats_(std::move(threats)) {
+  for (const GaussianPeak& p : threats_.gaussian_peaks) {
+    all_peaks_non_negative_ = all_peaks_non_negative_ && p.h_km >= 0.0;
+  }
+}
+
+double GaussianPeak::slope_bound() const {
+  // |grad h exp(-u^2 - v^2)| = 2 |h| exp(-rho^2) |(u / x1, v / y1)| <= 2 |h| rho exp(-rho^2) /
+  // min(x1, y1), and 2 rho exp(-rho^2) peaks at sqrt(2 / e).
+  return std::abs(h_km) * std::sqrt(2.0 / std::exp(1.0)) / std::min(x1_km, y1_km);
+}
+
+double ThreatTerrain::slope_bound() const {
+  double peaks = 0.0;
+  for (const GaussianPeak& p : threats_.gaussian_peaks) peaks += p.slope_bound();
+  return std::max(base_->slope_bound(), peaks);
+}
+
+double ThreatTerrain::height_km(double x, double y) const {
+  const double z1 = base_->height_km(x, y);
+  const std::vector<GaussianPeak>& peaks = threats_.gaussian_peaks;
+  if (peaks.empty()) return z1;
+  // Shortcut that cannot change the result: with every h >= 0, exp(-q) <= 1 / (1 + q + q^2 / 2)
+  // bounds z2 from above; when that bound is below z1 by more than any rounding, max(z1, z2) is
+  // z1 whatever the exact z2, so the exponentials are skipped. About half the map qualifies.
+  if (all_peaks_non_negative_ && z1 > 0.0) {
+    double bound = 0.0;
+    for (const GaussianPeak& p : peaks) {
+      const double u = (x - p.x0_km) / p.x1_km;
+      const double v = (y - p.y0_km) / p.y1_km;
+      const double q = u * u + v * v;
+      bound += p.h_km / (1.0 + q + 0.5 * q * q);
+    }
+    if (bound < z1 * (1.0 - 1e-12)) return z1;
+  }
+  double z2 = 0.0;
+  for (const GaussianPeak& p : peaks) z2 += p.height_km(x, y);
+  return std::max(z1, z2);
+}
+
+std::string ThreatTerrain::describe() const {
+  return base_->describe() + " + " + std::to_string(threats_.gaussian_peaks.size()) +
+         " Gaussian peaks (paper eq. 2-3)";
+}
+
+}  // namespace uavplan
