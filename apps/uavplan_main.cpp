@@ -1,0 +1,439 @@
+// The `uavplan` command line: print a scenario, plan on it, evaluate a trajectory file, list the
+// planners. Exit codes are part of the interface so that scripts can branch on them: 0 success
+// (solved / feasible), 1 a valid run with no feasible answer, 2 bad input or bad usage, 3 an
+// internal error. Everything here is glue; the model, planners and file formats live in the
+// library so that the tests and the benchmarks see the same code.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/core/timer.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/io/scenario_json.hpp"
+#include "uavplan/io/trajectory_csv.hpp"
+#include "uavplan/model/evaluator.hpp"
+#include "uavplan/model/lattice.hpp"
+#include "uavplan/model/problem.hpp"
+#include "uavplan/planners/planner.hpp"
+#include "uavplan/planners/registry.hpp"
+
+namespace {
+
+using nlohmann::json;
+using namespace uavplan;
+
+constexpr int kExitOk = 0;
+constexpr int kExitNoSolution = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 3;
+
+// CLI11's Range validator prints its upper bound, which for "no upper bound" is a 300-digit
+// number; this one says only what is required.
+CLI::Validator at_least(int min) {
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        long long v = 0;
+        if (!CLI::detail::lexical_cast(text, v)) return "expected an integer";
+        return v >= min ? "" : "must be >= " + std::to_string(min);
+      },
+      ">= " + std::to_string(min));
+}
+
+// Where the scenario comes from; shared by every subcommand that needs one.
+struct ScenarioSource {
+  std::string preset = "paper";
+  std::string file;
+  std::optional<int> n;
+};
+
+void add_scenario_options(CLI::App* cmd, ScenarioSource& src) {
+  auto* preset = cmd->add_option("--preset", src.preset,
+                                 "Built-in scenario (known: paper = the paper's Tables 1 and 3 "
+                                 "plus the spec's values for what the paper omits)")
+                     ->type_name("NAME")
+                     ->capture_default_str();
+  auto* file = cmd->add_option("--scenario", src.file,
+                               "Scenario JSON file (see README, \"Scenario file reference\"); "
+                               "relative raster paths are resolved against its directory")
+                   ->type_name("FILE");
+  preset->excludes(file);
+  cmd->add_option("--n", src.n,
+                  "Lattice planes including S and T (>= 3); overrides the scenario's "
+                  "lattice.n (default \"auto\": round((T.x - S.x) / h_x) + 1, 20 for paper)")
+      ->type_name("N")
+      ->check(at_least(3));
+}
+
+Scenario load_scenario(const ScenarioSource& src) {
+  Scenario s = src.file.empty() ? scenario_preset(src.preset) : load_scenario_file(src.file);
+  if (src.n) {
+    s.lattice.n = *src.n;
+    s.validate();
+  }
+  return s;
+}
+
+int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw == 0 ? 1 : static_cast<int>(hw);
+}
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(digits);
+  out << v;
+  return out.str();
+}
+
+// Column widths follow the content so that the table stays aligned for any planner name or
+// cost magnitude. align holds one letter per column: 'l' for text, 'r' for numbers.
+void print_table(std::ostream& out, const std::vector<std::string>& header,
+                 const std::vector<std::vector<std::string>>& rows, const std::string& align) {
+  std::vector<std::size_t> width(header.size());
+  for (std::size_t c = 0; c < header.size(); ++c) width[c] = header[c].size();
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string text;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::string pad(width[c] - cells[c].size(), ' ');
+      if (c > 0) text += "  ";
+      text += c < align.size() && align[c] == 'r' ? pad + cells[c] : cells[c] + pad;
+    }
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    out << text << '\n';
+  };
+  line(header);
+  for (const auto& row : rows) line(row);
+}
+
+// --------------------------------------------------------------------------------------------
+// uavplan scenario
+
+int run_scenario(const ScenarioSource& src) {
+  std::cout << scenario_to_json(load_scenario(src)).dump(2) << '\n';
+  return kExitOk;
+}
+
+// --------------------------------------------------------------------------------------------
+// uavplan plan
+
+struct PlanArgs {
+  ScenarioSource scenario;
+  std::string algo = "dp";
+  std::uint64_t seed = 1;
+  int threads = 1;
+  double time_limit_s = std::numeric_limits<double>::infinity();
+  std::optional<int> q;
+  std::vector<std::string> opts;
+  std::string out_json;
+  std::string out_csv;
+  bool quiet = false;
+};
+
+// --opt values are JSON when they parse as JSON, so that numbers and booleans arrive typed;
+// anything else (a bare word such as a strategy name) is taken as a string rather than refused.
+json planner_options(const PlanArgs& args) {
+  json options = json::object();
+  if (args.q) options["q"] = *args.q;
+  for (const std::string& opt : args.opts) {
+    const auto eq = opt.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--opt", opt, "expected KEY=VALUE");
+    const std::string key = opt.substr(0, eq);
+    const std::string text = opt.substr(eq + 1);
+    if (options.contains(key)) {
+      throw InputError("--opt", opt,
+                       key == "q" && args.q ? "q is already given by --q" : "key given twice");
+    }
+    json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+    options[key] = value.is_discarded() ? json(text) : value;
+  }
+  return options;
+}
+
+// Progress goes to stderr and only to a terminal: a redirected stderr (a log, a CI job) should
+// hold the messages that matter, not a stream of carriage returns.
+std::function<void(double, const std::string&)> make_progress(bool quiet) {
+  if (quiet || isatty(STDERR_FILENO) == 0) return {};
+  auto last = std::make_shared<double>(-1.0);
+  auto clock = std::make_shared<Stopwatch>();
+  return [last, clock](double fraction, const std::string& what) {
+    const double now = clock->seconds();
+    if (now - *last < 0.2 && fraction < 1.0) return;
+    *last = now;
+    std::fprintf(stderr, "\r\033[K[%3.0f%%] %s", 100.0 * fraction, what.c_str());
+    if (fraction >= 1.0) std::fprintf(stderr, "\r\033[K");
+    std::fflush(stderr);
+  };
+}
+
+// Planners may already lead their message with the verdict; saying it twice reads as a bug.
+std::string with_prefix(const std::string& prefix, const std::string& message) {
+  return message.starts_with(prefix) ? message : prefix + message;
+}
+
+int run_plan(const PlanArgs& args) {
+  const Scenario scenario = load_scenario(args.scenario);
+  const json options = planner_options(args);
+  // The planner is made before the (possibly long) lattice build so that a bad option fails
+  // at once.
+  const std::unique_ptr<Planner> planner = make_planner(args.algo, options);
+  const int threads = resolve_threads(args.threads);
+  const Problem problem = Problem::build(scenario, ProblemOptions{threads});
+
+  PlanRequest request;
+  request.seed = args.seed;
+  request.threads = threads;
+  request.time_limit_s = args.time_limit_s;
+  request.progress = make_progress(args.quiet);
+  const PlanResult result = planner->plan(problem, request);
+  if (request.progress) request.progress(1.0, "");
+
+  if (!args.out_json.empty()) write_json_file(args.out_json, result_to_json(problem, result));
+  if (!args.out_csv.empty()) {
+    if (result.nodes.empty()) {
+      std::cerr << "note: no trajectory to write to " << args.out_csv << '\n';
+    } else {
+      write_trajectory_csv(args.out_csv, result.nodes);
+    }
+  }
+
+  if (!args.quiet) {
+    const LatticeStats& st = problem.lattice().stats();
+    std::cout << "scenario  " << scenario.name << " (" << problem.terrain().describe() << ")\n"
+              << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
+              << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, " << st.feasible_edges
+              << " feasible edges of " << st.edges << "; built in "
+              << fixed(problem.lattice_build_seconds(), 3) << " s on " << threads
+              << (threads == 1 ? " thread\n" : " threads\n") << "seed      " << result.seed
+              << "\n\n";
+    const Evaluation& e = result.evaluation;
+    // With no trajectory the evaluator's zeros are not measurements; show them as absent.
+    const bool have = !result.nodes.empty();
+    auto metric = [have](double v, int digits) { return have ? fixed(v, digits) : "-"; };
+    print_table(std::cout,
+                {"planner", "status", "feasible", "cost", "length_km", "max_turn_deg",
+                 "max_climb_deg", "min_clearance_km", "nodes", "time_s"},
+                {{result.planner, to_string(result.status), e.feasible ? "yes" : "no",
+                  metric(e.cost, 4), metric(e.length_km, 3), metric(e.max_turn_deg, 2),
+                  metric(e.max_climb_deg, 2), metric(e.min_clearance_km, 3),
+                  std::to_string(result.nodes.size()), fixed(result.wall_seconds, 3)}},
+                "lllrrrrrrr");
+  }
+
+  switch (result.status) {
+    case PlanStatus::solved:
+      return kExitOk;
+    case PlanStatus::infeasible:
+      std::cerr << with_prefix("no feasible trajectory: ", result.message) << '\n';
+      return kExitNoSolution;
+    case PlanStatus::budget_exhausted:
+      std::cerr << with_prefix("budget exhausted: ", result.message) << '\n';
+      return kExitNoSolution;
+  }
+  return kExitInternal;
+}
+
+// --------------------------------------------------------------------------------------------
+// uavplan eval
+
+struct EvalArgs {
+  ScenarioSource scenario;
+  std::string csv;
+  std::string out_json;
+};
+
+int run_eval(const EvalArgs& args) {
+  const Scenario scenario = load_scenario(args.scenario);
+  // Read before the lattice build so that a bad file fails at once.
+  const Trajectory nodes = read_trajectory_csv(args.csv);
+  const Problem problem = Problem::build(scenario);
+  const Evaluation e = evaluate(problem, nodes);
+  if (!args.out_json.empty()) write_json_file(args.out_json, evaluation_to_json(e));
+
+  const Vec3& s = problem.start();
+  const Vec3& t = problem.target();
+  std::cout << "scenario          " << scenario.name << " (" << problem.terrain().describe()
+            << ")\n"
+            << "endpoints         S = (" << format_number(s.x) << ", " << format_number(s.y) << ", "
+            << format_number(s.z) << "), T = (" << format_number(t.x) << ", " << format_number(t.y)
+            << ", " << format_number(t.z) << ")\n"
+            << "trajectory        " << args.csv << ", " << nodes.size() << " nodes\n"
+            << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
+            << "cost              " << fixed(e.cost, 4)
+            << (e.feasible ? ""
+                           : " (eq. 4 sum ignoring the violations: " + fixed(e.raw_cost, 4) + ")")
+            << '\n'
+            << "length_km         " << fixed(e.length_km, 3) << '\n'
+            << "min_segment_km    " << fixed(e.min_segment_km, 3) << '\n'
+            << "max_turn_deg      " << fixed(e.max_turn_deg, 2) << '\n'
+            << "max_climb_deg     " << fixed(e.max_climb_deg, 2) << '\n'
+            << "min_clearance_km  " << fixed(e.min_clearance_km, 3) << '\n'
+            << "altitude_km       " << fixed(e.min_altitude_km, 3) << " .. "
+            << fixed(e.max_altitude_km, 3) << '\n'
+            << "samples_checked   " << e.samples_checked << '\n'
+            << "violations        " << e.violations.size() << '\n';
+  if (!e.violations.empty()) {
+    std::vector<std::vector<std::string>> rows;
+    for (const Violation& v : e.violations) {
+      rows.push_back({to_string(v.kind), std::to_string(v.index),
+                      v.sample >= 0 ? std::to_string(v.sample) : "-", format_number(v.value),
+                      format_number(v.limit), v.message});
+    }
+    std::cout << '\n';
+    print_table(std::cout, {"kind", "index", "sample", "value", "limit", "message"}, rows,
+                "lrrrrl");
+  }
+  return e.feasible ? kExitOk : kExitNoSolution;
+}
+
+// --------------------------------------------------------------------------------------------
+// uavplan planners
+
+int run_planners() {
+  std::vector<std::vector<std::string>> rows;
+  for (const PlannerEntry& p : planner_registry()) rows.push_back({p.name, p.summary});
+  print_table(std::cout, {"name", "summary"}, rows, "ll");
+  return kExitOk;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "uavplan: 3-D UAV trajectory planning over terrain on the lattice of the DPGA paper.\n"
+      "Units: km for lengths and heights, degrees for angles.\n"
+      "Exit codes: 0 solved/feasible, 1 no feasible trajectory or budget exhausted, 2 bad "
+      "input or usage, 3 internal error."};
+  app.set_version_flag("--version", uavplan_version());
+  app.require_subcommand(1);
+
+  ScenarioSource scenario_src;
+  auto* scenario_cmd = app.add_subcommand(
+      "scenario",
+      "Print a scenario as JSON (indent 2): the preset by default, or a scenario file after "
+      "validation. The output is a valid --scenario file to start from.");
+  add_scenario_options(scenario_cmd, scenario_src);
+
+  std::vector<std::string> algo_names;
+  for (const PlannerEntry& p : planner_registry()) algo_names.push_back(p.name);
+  PlanArgs plan;
+  auto* plan_cmd = app.add_subcommand(
+      "plan",
+      "Plan a trajectory from S to T and print a summary table. Builds the lattice (spec "
+      "section 4) once, runs one planner, re-checks its result with the evaluator.");
+  add_scenario_options(plan_cmd, plan.scenario);
+  plan_cmd->add_option("--algo", plan.algo, "Planner (see `uavplan planners`)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(algo_names));
+  plan_cmd->add_option("--seed", plan.seed, "Seed of every random engine the planner uses")
+      ->type_name("S")
+      ->capture_default_str();
+  plan_cmd
+      ->add_option("--threads", plan.threads,
+                   "Worker threads for the lattice build and the planner; 0 = all hardware "
+                   "threads. Results do not depend on it")
+      ->type_name("T")
+      ->capture_default_str()
+      ->check(at_least(0));
+  plan_cmd
+      ->add_option("--time-limit", plan.time_limit_s,
+                   "Wall-time budget of the planner in seconds (default: none); a planner "
+                   "stopped by it reports status budget_exhausted")
+      ->type_name("SEC")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = 0.0;
+            return CLI::detail::lexical_cast(text, v) && v > 0.0 ? "" : "must be > 0 seconds";
+          },
+          "> 0"));
+  plan_cmd->add_option("--q", plan.q, "Number of stages (DPGA); shorthand for --opt q=Q")
+      ->type_name("Q")
+      ->check(at_least(1));
+  plan_cmd
+      ->add_option("--opt", plan.opts,
+                   "Planner option KEY=VALUE, repeatable; VALUE is read as JSON when it parses "
+                   "(numbers, true/false), else as a string")
+      ->type_name("KEY=VALUE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  plan_cmd
+      ->add_option("--out", plan.out_json,
+                   "Write the full result as JSON to this file (also when no feasible "
+                   "trajectory is found)")
+      ->type_name("FILE");
+  plan_cmd
+      ->add_option("--csv", plan.out_csv,
+                   "Write the trajectory nodes to this CSV file (header x,y,z; km)")
+      ->type_name("FILE");
+  plan_cmd->add_flag("--quiet", plan.quiet, "Print nothing to stdout (errors still go to stderr)");
+
+  EvalArgs eval;
+  auto* eval_cmd = app.add_subcommand(
+      "eval",
+      "Evaluate a trajectory CSV (header x,y,z; km) against a scenario: cost (paper eq. 4) and "
+      "every constraint of spec section 3, listing each violation. Exit 0 feasible, 1 "
+      "infeasible.");
+  eval_cmd->add_option("PATH.csv", eval.csv, "Trajectory CSV file")->required();
+  add_scenario_options(eval_cmd, eval.scenario);
+  eval_cmd->add_option("--json", eval.out_json, "Also write the evaluation as JSON to this file")
+      ->type_name("FILE");
+
+  auto* planners_cmd = app.add_subcommand("planners", "List the planners --algo accepts.");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 reports a mistyped subcommand as "A subcommand is required", which hides the typo.
+    const std::vector<std::string> extra = app.remaining();
+    if (app.get_subcommands().empty() && !extra.empty() && !extra.front().starts_with("-")) {
+      std::string known;
+      for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+        known += (known.empty() ? "" : ", ") + sub->get_name();
+      }
+      std::cerr << "unknown subcommand \"" << extra.front() << "\"; known: " << known << '\n'
+                << "Run with --help for more information.\n";
+      return kExitBadInput;
+    }
+    // app.exit prints help (code 0) or the parse error (CLI11's own nonzero codes); the
+    // interface promises 2 for every usage error.
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+
+  if (scenario_cmd->parsed()) return run_scenario(scenario_src);
+  if (plan_cmd->parsed()) return run_plan(plan);
+  if (eval_cmd->parsed()) return run_eval(eval);
+  if (planners_cmd->parsed()) return run_planners();
+  return kExitInternal;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << '\n';
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,108 @@
+// Result files. A result echoes the scenario and the derived problem geometry so that it can be
+// re-checked and compared without the command line that produced it. Non-finite numbers (the
+// cost of an infeasible trajectory, the minimum over no segments) are written as null: JSON has
+// no NaN or infinity, and a reader should see "no value", not a made-up number.
+#include "uavplan/io/result_json.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/io/scenario_json.hpp"
+#include "uavplan/model/lattice.hpp"
+
+namespace uavplan {
+namespace {
+
+using nlohmann::json;
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json point(const Vec3& p) { return json::array({p.x, p.y, p.z}); }
+
+json violation_to_json(const Violation& v) {
+  return {{"kind", to_string(v.kind)},
+          {"index", v.index},
+          {"sample", v.sample},
+          {"value", finite_or_null(v.value)},
+          {"limit", finite_or_null(v.limit)},
+          {"message", v.message}};
+}
+
+json lattice_stats_to_json(const LatticeStats& s) {
+  return {{"nodes", s.nodes},
+          {"edges", s.edges},
+          {"feasible_edges", s.feasible_edges},
+          {"terrain_samples", s.terrain_samples},
+          {"memory_bytes", s.memory_bytes},
+          {"build_seconds", s.build_seconds}};
+}
+
+}  // namespace
+
+// Set from CMake's project version when the build defines it; the fallback keeps a build that
+// does not still labelled.
+#ifdef UAVPLAN_VERSION
+const char* uavplan_version() { return UAVPLAN_VERSION; }
+#else
+const char* uavplan_version() { return "0.1.0"; }
+#endif
+
+nlohmann::json evaluation_to_json(const Evaluation& e) {
+  json violations = json::array();
+  for (const Violation& v : e.violations) violations.push_back(violation_to_json(v));
+  return {{"feasible", e.feasible},
+          {"cost", finite_or_null(e.cost)},
+          {"raw_cost", finite_or_null(e.raw_cost)},
+          {"length_km", finite_or_null(e.length_km)},
+          {"min_segment_km", finite_or_null(e.min_segment_km)},
+          {"max_turn_deg", finite_or_null(e.max_turn_deg)},
+          {"max_climb_deg", finite_or_null(e.max_climb_deg)},
+          {"min_clearance_km", finite_or_null(e.min_clearance_km)},
+          {"min_altitude_km", finite_or_null(e.min_altitude_km)},
+          {"max_altitude_km", finite_or_null(e.max_altitude_km)},
+          {"samples_checked", e.samples_checked},
+          {"violations", violations}};
+}
+
+nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) {
+  json nodes = json::array();
+  for (const Vec3& p : result.nodes) nodes.push_back(point(p));
+  json history = json::array();
+  for (double v : result.history) history.push_back(finite_or_null(v));
+  return {
+      {"uavplan_version", uavplan_version()},
+      {"scenario", scenario_to_json(problem.scenario())},
+      {"problem",
+       {{"n", problem.n()},
+        {"l_y", problem.l_y()},
+        {"l_z", problem.l_z()},
+        {"terrain", problem.terrain().describe()},
+        {"start", point(problem.start())},
+        {"target", point(problem.target())},
+        {"lattice", lattice_stats_to_json(problem.lattice().stats())}}},
+      {"planner", result.planner},
+      {"options", result.options.is_null() ? json::object() : result.options},
+      {"status", to_string(result.status)},
+      {"message", result.message},
+      {"seed", result.seed},
+      {"cost", finite_or_null(result.cost)},
+      {"evaluations", result.evaluations},
+      {"wall_seconds", result.wall_seconds},
+      {"evaluation", evaluation_to_json(result.evaluation)},
+      {"nodes", nodes},
+      {"history", history},
+      {"details", result.details.is_null() ? json::object() : result.details},
+  };
+}
+
+void write_json_file(const std::string& path, const nlohmann::json& j) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(path, "", "cannot open file for writing");
+  // A planner message with a stray non-UTF-8 byte must not cost the user the whole result file.
+  out << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n';
+  out.close();
+  if (!out) throw InputError(path, "", "error while writing file");
+}
+
+}  // namespace uavplan

@@ -1,0 +1,332 @@
+// Scenario files, read strictly: every object lists the keys it allows, every key is required
+// unless documented otherwise, and every error names the key by its dotted path so that a user
+// can find it in the file. Value rules (positive steps, angle ranges) are Scenario::validate()'s
+// job; this file only checks shape and types, so the two never disagree about a rule.
+#include "uavplan/io/scenario_json.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <set>
+#include <string_view>
+#include <vector>
+
+#include "uavplan/core/error.hpp"
+
+namespace uavplan {
+namespace {
+
+using nlohmann::json;
+
+// Error messages quote the offending JSON value; a whole sub-object would drown the message.
+std::string quote_value(const json& j) {
+  constexpr std::size_t kMax = 60;
+  std::string s = j.dump();
+  if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
+  return s;
+}
+
+std::string join(std::initializer_list<std::string_view> keys) {
+  std::string out;
+  for (std::string_view k : keys) {
+    if (!out.empty()) out += ", ";
+    out += k;
+  }
+  return out;
+}
+
+// A JSON object together with its path in the file, so that nested readers report
+// "terrain.extent_km.x_min" rather than "x_min".
+class ObjectReader {
+ public:
+  ObjectReader(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j_.is_object()) {
+      throw InputError(path_.empty() ? "scenario" : path_, quote_value(j_),
+                       std::string("expected a JSON object, got ") + j_.type_name());
+    }
+  }
+
+  std::string child(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+
+  // Checked before any required key so that a misspelt key is reported as the misspelling,
+  // not as the correctly spelt key being missing.
+  void allow_only(std::initializer_list<std::string_view> keys,
+                  const std::string& qualifier = "") const {
+    for (const auto& [key, value] : j_.items()) {
+      bool known = false;
+      for (std::string_view k : keys) known = known || key == k;
+      if (!known) {
+        throw InputError(child(key), quote_value(value),
+                         "unknown key" + qualifier + "; allowed: " + join(keys));
+      }
+    }
+  }
+
+  const json* find(std::string_view key) const {
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+
+  const json& require(std::string_view key) const {
+    const json* v = find(key);
+    if (v == nullptr) throw InputError(child(key), "", "required key missing");
+    return *v;
+  }
+
+  double number(std::string_view key) const {
+    const json& v = require(key);
+    if (!v.is_number()) {
+      throw InputError(child(key), quote_value(v),
+                       std::string("expected a number, got ") + v.type_name());
+    }
+    return v.get<double>();
+  }
+
+  std::string string(std::string_view key) const {
+    const json& v = require(key);
+    if (!v.is_string()) {
+      throw InputError(child(key), quote_value(v),
+                       std::string("expected a string, got ") + v.type_name());
+    }
+    return v.get<std::string>();
+  }
+
+  ObjectReader object(std::string_view key) const { return {require(key), child(key)}; }
+
+ private:
+  const json& j_;
+  std::string path_;
+};
+
+Extent read_extent(const ObjectReader& r) {
+  r.allow_only({"x_min", "x_max", "y_min", "y_max"});
+  return {r.number("x_min"), r.number("x_max"), r.number("y_min"), r.number("y_max")};
+}
+
+TerrainSpec read_terrain(const ObjectReader& r, const std::string& base_dir) {
+  TerrainSpec t;
+  const json& kind = r.require("kind");
+  if (!kind.is_string() || (kind != "sine" && kind != "raster")) {
+    throw InputError(r.child("kind"), quote_value(kind), "expected \"sine\" or \"raster\"");
+  }
+  if (kind == "sine") {
+    r.allow_only({"kind", "a", "b", "c", "d", "e", "f", "g", "extent_km"}, " for kind \"sine\"");
+    t.kind = TerrainKind::sine;
+    t.sine.a = r.number("a");
+    t.sine.b = r.number("b");
+    t.sine.c = r.number("c");
+    t.sine.d = r.number("d");
+    t.sine.e = r.number("e");
+    t.sine.f = r.number("f");
+    t.sine.g = r.number("g");
+    t.extent = read_extent(r.object("extent_km"));
+  } else {
+    r.allow_only({"kind", "path", "xy_to_km", "z_to_km"}, " for kind \"raster\"");
+    t.kind = TerrainKind::raster;
+    std::filesystem::path p(r.string("path"));
+    if (!p.empty() && p.is_relative() && !base_dir.empty() && base_dir != ".") {
+      p = (std::filesystem::path(base_dir) / p).lexically_normal();
+    }
+    t.raster_path = p.string();
+    t.raster.xy_to_km = r.number("xy_to_km");
+    t.raster.z_to_km = r.number("z_to_km");
+  }
+  return t;
+}
+
+Threats read_threats(const ObjectReader& r) {
+  r.allow_only({"gaussian_peaks"});
+  const json& peaks = r.require("gaussian_peaks");
+  const std::string path = r.child("gaussian_peaks");
+  if (!peaks.is_array()) {
+    throw InputError(path, quote_value(peaks),
+                     std::string("expected an array, got ") + peaks.type_name());
+  }
+  Threats threats;
+  for (std::size_t i = 0; i < peaks.size(); ++i) {
+    ObjectReader p(peaks[i], path + "[" + std::to_string(i) + "]");
+    p.allow_only({"h", "x0", "y0", "x1", "y1"});
+    threats.gaussian_peaks.push_back(
+        {p.number("h"), p.number("x0"), p.number("y0"), p.number("x1"), p.number("y1")});
+  }
+  return threats;
+}
+
+Endpoint read_endpoint(const ObjectReader& r) {
+  r.allow_only({"x_km", "y_km", "agl_km"});
+  return {r.number("x_km"), r.number("y_km"), r.number("agl_km")};
+}
+
+LatticeSpec read_lattice(const ObjectReader& r) {
+  r.allow_only({"n", "h_x_km", "h_y_km", "h_z_km", "lambda_y", "lambda_z"});
+  LatticeSpec l;
+  if (const json* n = r.find("n"); n != nullptr && *n != "auto") {
+    // A float such as 20.0 is refused too: the plane count is a count, and accepting 20.5
+    // by truncation would be a silent default of exactly the kind this reader avoids.
+    const char* rule = "expected an integer >= 3 or \"auto\"";
+    if (!n->is_number_integer()) throw InputError(r.child("n"), quote_value(*n), rule);
+    // The lower bound is validate()'s; only what cannot be represented is refused here.
+    constexpr int kMax = std::numeric_limits<int>::max();
+    const bool fits = n->is_number_unsigned()
+                          ? n->get<unsigned long long>() <= static_cast<unsigned long long>(kMax)
+                          : n->get<long long>() >= std::numeric_limits<int>::min();
+    if (!fits) throw InputError(r.child("n"), quote_value(*n), rule);
+    l.n = static_cast<int>(n->get<long long>());
+  }
+  l.h_x_km = r.number("h_x_km");
+  l.h_y_km = r.number("h_y_km");
+  l.h_z_km = r.number("h_z_km");
+  l.lambda_y = r.number("lambda_y");
+  l.lambda_z = r.number("lambda_z");
+  return l;
+}
+
+Constraints read_constraints(const ObjectReader& r) {
+  r.allow_only({"min_segment_km", "max_turn_deg", "max_climb_deg", "clearance_km", "z_max_km",
+                "sampling_step_km"});
+  Constraints c;
+  c.min_segment_km = r.number("min_segment_km");
+  c.max_turn_deg = r.number("max_turn_deg");
+  c.max_climb_deg = r.number("max_climb_deg");
+  c.clearance_km = r.number("clearance_km");
+  c.z_max_km = r.number("z_max_km");
+  c.sampling_step_km = r.number("sampling_step_km");
+  return c;
+}
+
+CostWeights read_cost(const ObjectReader& r) {
+  r.allow_only({"w1", "w2"});
+  return {r.number("w1"), r.number("w2")};
+}
+
+// nlohmann keeps the last of duplicate keys without a word; in a hand-edited scenario a
+// duplicate is almost always an edit that did not take effect, so it is refused.
+json parse_rejecting_duplicates(std::istream& in) {
+  std::vector<std::set<std::string>> keys_per_object;
+  json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      keys_per_object.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      keys_per_object.pop_back();
+    } else if (event == json::parse_event_t::key) {
+      const auto& key = parsed.get_ref<const std::string&>();
+      if (!keys_per_object.back().insert(key).second) {
+        throw InputError("scenario", "\"" + key + "\"", "duplicate key in the same object");
+      }
+    }
+    return true;
+  };
+  return json::parse(in, cb);
+}
+
+}  // namespace
+
+nlohmann::json scenario_to_json(const Scenario& s) {
+  json terrain;
+  if (s.terrain.kind == TerrainKind::sine) {
+    const SineTerrainParams& p = s.terrain.sine;
+    const Extent& e = s.terrain.extent;
+    terrain = {{"kind", "sine"},
+               {"a", p.a},
+               {"b", p.b},
+               {"c", p.c},
+               {"d", p.d},
+               {"e", p.e},
+               {"f", p.f},
+               {"g", p.g},
+               {"extent_km",
+                {{"x_min", e.x_min_km},
+                 {"x_max", e.x_max_km},
+                 {"y_min", e.y_min_km},
+                 {"y_max", e.y_max_km}}}};
+  } else {
+    terrain = {{"kind", "raster"},
+               {"path", s.terrain.raster_path},
+               {"xy_to_km", s.terrain.raster.xy_to_km},
+               {"z_to_km", s.terrain.raster.z_to_km}};
+  }
+  json peaks = json::array();
+  for (const GaussianPeak& p : s.threats.gaussian_peaks) {
+    peaks.push_back(
+        {{"h", p.h_km}, {"x0", p.x0_km}, {"y0", p.y0_km}, {"x1", p.x1_km}, {"y1", p.y1_km}});
+  }
+  auto endpoint = [](const Endpoint& e) {
+    return json{{"x_km", e.x_km}, {"y_km", e.y_km}, {"agl_km", e.agl_km}};
+  };
+  const LatticeSpec& l = s.lattice;
+  const Constraints& c = s.constraints;
+  return {{"name", s.name},
+          {"terrain", terrain},
+          {"threats", {{"gaussian_peaks", peaks}}},
+          {"start", endpoint(s.start)},
+          {"target", endpoint(s.target)},
+          {"lattice",
+           {{"n", l.n ? json(*l.n) : json("auto")},
+            {"h_x_km", l.h_x_km},
+            {"h_y_km", l.h_y_km},
+            {"h_z_km", l.h_z_km},
+            {"lambda_y", l.lambda_y},
+            {"lambda_z", l.lambda_z}}},
+          {"constraints",
+           {{"min_segment_km", c.min_segment_km},
+            {"max_turn_deg", c.max_turn_deg},
+            {"max_climb_deg", c.max_climb_deg},
+            {"clearance_km", c.clearance_km},
+            {"z_max_km", c.z_max_km},
+            {"sampling_step_km", c.sampling_step_km}}},
+          {"cost", {{"w1", s.cost.w1}, {"w2", s.cost.w2}}}};
+}
+
+Scenario scenario_from_json(const nlohmann::json& j, const std::string& base_dir) {
+  const ObjectReader root(j, "");
+  root.allow_only(
+      {"name", "terrain", "threats", "start", "target", "lattice", "constraints", "cost"});
+  Scenario s;
+  // Without a name the result files would claim the built-in default "paper" for a scenario
+  // that may be nothing like it.
+  s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
+  s.terrain = read_terrain(root.object("terrain"), base_dir);
+  s.threats = read_threats(root.object("threats"));
+  s.start = read_endpoint(root.object("start"));
+  s.target = read_endpoint(root.object("target"));
+  s.lattice = read_lattice(root.object("lattice"));
+  s.constraints = read_constraints(root.object("constraints"));
+  s.cost = read_cost(root.object("cost"));
+  s.validate();
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError("scenario", path, "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("scenario", path, "cannot open file (missing or unreadable)");
+  json j;
+  try {
+    j = parse_rejecting_duplicates(in);
+  } catch (const json::parse_error& e) {
+    // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: ...";
+    // the bracketed id means nothing to a user, the position does.
+    std::string what = e.what();
+    if (auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 && pos != what.npos) {
+      what = what.substr(pos + 2);
+    }
+    throw InputError("scenario", path,
+                     "invalid JSON: " + what + " (byte " + std::to_string(e.byte) + ")");
+  }
+  const fs::path parent = fs::path(path).parent_path();
+  Scenario s = scenario_from_json(j, parent.empty() ? "." : parent.string());
+  if (j.find("name") == j.end()) s.name = fs::path(path).stem().string();
+  return s;
+}
+
+Scenario scenario_preset(const std::string& name) {
+  if (name == "paper") return Scenario::paper();
+  throw InputError("preset", name, "known presets: paper");
+}
+
+}  // namespace uavplan
