@@ -24,6 +24,7 @@ target_include_directories(uavplan
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavplan PUBLIC nlohmann_json::nlohmann_json GDAL::GDAL Threads::Threads)
+target_compile_definitions(uavplan PRIVATE UAVPLAN_VERSION="${PROJECT_VERSION}")
 # -fno-math-errno changes no result; it lets libm calls skip the errno wrapper.
 target_compile_options(uavplan PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 

@@ -141,7 +141,7 @@ struct PlanArgs {
   ScenarioSource scenario;
   std::string algo = "dp";
   std::uint64_t seed = 1;
-  int threads = 1;
+  int threads = 0;
   double time_limit_s = std::numeric_limits<double>::infinity();
   std::optional<int> q;
   std::vector<std::string> opts;

@@ -52,7 +52,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
     os << below << " of " << lat.plane_size(k) << " nodes lie below terrain + clearance ("
        << problem.scenario().constraints.clearance_km << " km) or z_max; ";
   }
-  os << "of the candidate segments from the reachable nodes of plane " << (k - 1) << ": "
+  os << "Of the candidate segments from the reachable nodes of plane " << (k - 1) << ": "
      << clearance << " fail clearance along the segment, " << min_seg
      << " are shorter than L_min, " << climb << " exceed the climb/dive angle, " << turn
      << " exceed the turning angle";
@@ -109,6 +109,15 @@ PlanResult DpPlanner::plan(const Problem& problem, const PlanRequest& request) c
           }
         }
       }
+    }
+    if (watch.seconds() > request.time_limit_s) {
+      result.status = PlanStatus::budget_exhausted;
+      result.message = "time limit of " + std::to_string(request.time_limit_s) +
+                       " s reached after plane " + std::to_string(k + 1) + " of " +
+                       std::to_string(n - 1);
+      result.evaluations = relaxations;
+      result.wall_seconds = watch.seconds();
+      return result;
     }
     if (!any) {
       result.status = PlanStatus::infeasible;

@@ -1,0 +1,22 @@
+# GoogleTest suite. Each test_*.cpp is one executable whose tests CTest discovers one by one.
+include(GoogleTest)
+
+function(uavplan_add_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE uavplan GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  # PRE_TEST: discovery runs when ctest runs, so a build never fails because a test binary
+  # cannot start (e.g. the library is still half-written).
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 120)
+endfunction()
+
+uavplan_add_test(test_terrain)
+uavplan_add_test(test_evaluator)
+uavplan_add_test(test_dp)
+uavplan_add_test(test_cli)
+uavplan_add_test(test_lattice)
+
+target_compile_definitions(test_cli PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
+add_dependencies(test_cli uavplan_cli)

@@ -1,0 +1,192 @@
+// The lattice tables against a dense, independent re-derivation: every edge's verdict (length,
+// climb, clearance at every sample, endpoints exempt) and every turn-table entry must equal what
+// spec section 3 says, computed here sample by sample without the lattice's slope-bound skipping
+// or monotonicity shortcuts. Also checks that the slope bounds those shortcuts rely on hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "uavplan/model/lattice.hpp"
+#include "uavplan/model/problem.hpp"
+#include "uavplan/model/segment.hpp"
+#include "uavplan/terrain/raster_terrain.hpp"
+
+namespace {
+
+using namespace uavplan;
+
+EdgeStatus dense_status(const Problem& p, int k, const Vec3& a, const Vec3& b) {
+  const Constraints& c = p.scenario().constraints;
+  if (distance(a, b) < c.min_segment_km) return EdgeStatus::min_segment;
+  if (rad_to_deg(std::atan(std::abs(b.z - a.z) / horizontal_distance(a, b))) >
+      c.max_climb_deg + 1e-9) {
+    return EdgeStatus::max_climb;
+  }
+  const int m = static_cast<int>(std::ceil(horizontal_distance(a, b) / c.sampling_step_km));
+  const int first = k == 0 ? 1 : 0;
+  const int last = k + 2 == p.n() ? m - 1 : m;
+  for (int s = first; s <= last; ++s) {
+    const double t = static_cast<double>(s) / m;
+    const double x = a.x + (b.x - a.x) * t, y = a.y + (b.y - a.y) * t;
+    const double z = a.z + (b.z - a.z) * t;
+    if (z < p.terrain().height_km(x, y) + c.clearance_km) return EdgeStatus::clearance;
+  }
+  return EdgeStatus::ok;
+}
+
+void expect_tables_match_dense_check(const Problem& p) {
+  const Lattice& lat = p.lattice();
+  long checked = 0, feasible = 0;
+  for (int k = 0; k + 1 < lat.planes(); ++k) {
+    for (int u = 0; u < lat.plane_size(k); ++u) {
+      for (int d = 0; d < lat.decisions(); ++d) {
+        const int v = lat.edge_target(k, u, d);
+        if (v < 0) {
+          EXPECT_EQ(lat.edge_status(k, u, d), EdgeStatus::no_node);
+          continue;
+        }
+        const Vec3& a = lat.node(k, u);
+        const Vec3& b = lat.node(k + 1, v);
+        EXPECT_EQ(lat.row(k + 1, v) - lat.row(k, u), lat.decision_di(d));
+        EXPECT_EQ(lat.level(k + 1, v) - lat.level(k, u), lat.decision_dj(d));
+        const EdgeStatus want = dense_status(p, k, a, b);
+        ASSERT_EQ(lat.edge_status(k, u, d), want)
+            << "plane " << k << " node " << u << " decision " << d;
+        ++checked;
+        if (want == EdgeStatus::ok) {
+          ++feasible;
+          const double len2 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) +
+                              (b.z - a.z) * (b.z - a.z);
+          EXPECT_NEAR(lat.edge_cost(k, u, d),
+                      p.scenario().cost.w1 * len2 + p.scenario().cost.w2 * (a.z + b.z) / 2, 1e-12);
+        } else {
+          EXPECT_TRUE(std::isinf(lat.edge_cost(k, u, d)));
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, lat.stats().edges);
+  EXPECT_EQ(feasible, lat.stats().feasible_edges);
+  EXPECT_GT(feasible, 0);
+  EXPECT_LT(feasible, checked);  // the clearance rule must actually bite somewhere
+}
+
+void expect_turn_table_matches(const Problem& p) {
+  const Lattice& lat = p.lattice();
+  const double limit = p.scenario().constraints.max_turn_deg;
+  int blocked = 0;
+  for (int k = 1; k + 1 < lat.planes(); ++k) {
+    for (int u = 0; u < lat.plane_size(k); u += lat.level_max() + 1) {
+      const int r = lat.row(k, u);
+      for (int a = -lat.l_y(); a <= lat.l_y(); ++a) {
+        for (int b = -lat.l_y(); b <= lat.l_y(); ++b) {
+          const Vec3 prev = k == 1 ? p.start() : Vec3{p.plane_x(k - 1), (r - a) * p.scenario().lattice.h_y_km, 0};
+          const Vec3 next =
+              k + 2 == lat.planes() ? p.target() : Vec3{p.plane_x(k + 1), (r + b) * p.scenario().lattice.h_y_km, 0};
+          const Vec3 cur = lat.node(k, u);
+          const double h1 = std::atan2(cur.y - prev.y, cur.x - prev.x);
+          const double h2 = std::atan2(next.y - cur.y, next.x - cur.x);
+          double turn = std::abs(rad_to_deg(h2 - h1));
+          if (turn > 180) turn = 360 - turn;
+          if (std::abs(turn - limit) < 1e-9) continue;  // too close to call independently
+          const bool ok = lat.turn_ok(k, u, r - a, r + b);
+          EXPECT_EQ(ok, turn <= limit) << "plane " << k << " row " << r << " a " << a << " b " << b;
+          blocked += ok ? 0 : 1;
+        }
+      }
+    }
+  }
+  EXPECT_GT(blocked, 0);  // at 50 deg the paper lattice has turns it forbids
+}
+
+TEST(Lattice, PaperTablesEqualDenseCheckAtN20) {
+  Scenario s = Scenario::paper();
+  s.lattice.n = 20;
+  const Problem p = Problem::build(s);
+  expect_tables_match_dense_check(p);
+  expect_turn_table_matches(p);
+}
+
+TEST(Lattice, PaperTablesEqualDenseCheckAtN10) {
+  Scenario s = Scenario::paper();
+  s.lattice.n = 10;
+  const Problem p = Problem::build(s);
+  expect_tables_match_dense_check(p);
+  expect_turn_table_matches(p);
+}
+
+TEST(Lattice, RoughRasterTablesEqualDenseCheck) {
+  // A rough random raster written as an ESRI ASCII grid: steep cell-to-cell steps make the
+  // slope-bound skipping work hard.
+  const std::string path = ::testing::TempDir() + "uavplan_rough.asc";
+  {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> h(0.0, 2.5);
+    FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f, "ncols 41\nnrows 41\nxllcorner -0.5\nyllcorner -0.5\ncellsize 1\n");
+    for (int r = 0; r < 41; ++r) {
+      for (int c = 0; c < 41; ++c) std::fprintf(f, "%.4f ", h(rng));
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+  }
+  Scenario s = Scenario::paper();
+  s.terrain.kind = TerrainKind::raster;
+  s.terrain.raster_path = path;
+  s.threats.gaussian_peaks.clear();
+  s.start = {1.0, 2.0, 0.0};
+  s.target = {39.0, 37.0, 0.0};
+  s.lattice.n = 9;
+  s.lattice.h_y_km = 2.5;
+  s.constraints.z_max_km = 4.0;
+  const Problem p = Problem::build(s);
+  expect_tables_match_dense_check(p);
+}
+
+TEST(Lattice, TablesDoNotDependOnThreads) {
+  const Problem p1 = Problem::build(Scenario::paper(), {1});
+  const Problem p2 = Problem::build(Scenario::paper(), {2});
+  const Lattice& a = p1.lattice();
+  const Lattice& b = p2.lattice();
+  ASSERT_EQ(a.planes(), b.planes());
+  for (int k = 0; k + 1 < a.planes(); ++k) {
+    for (int u = 0; u < a.plane_size(k); ++u) {
+      for (int d = 0; d < a.decisions(); ++d) {
+        ASSERT_EQ(a.edge_status(k, u, d), b.edge_status(k, u, d));
+        ASSERT_EQ(a.edge_cost(k, u, d), b.edge_cost(k, u, d));
+      }
+    }
+  }
+  EXPECT_EQ(a.stats().terrain_samples, b.stats().terrain_samples);
+}
+
+// The slope bounds are Lipschitz constants: no pair of nearby points may beat them.
+void expect_lipschitz(const Terrain& t, double box) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(0.0, box), step(-0.05, 0.05);
+  const double bound = t.slope_bound();
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = pos(rng), y = pos(rng);
+    const double x2 = std::clamp(x + step(rng), 0.0, box), y2 = std::clamp(y + step(rng), 0.0, box);
+    const double d = std::hypot(x2 - x, y2 - y);
+    if (d < 1e-6) continue;
+    worst = std::max(worst, std::abs(t.height_km(x2, y2) - t.height_km(x, y)) / d);
+  }
+  EXPECT_LE(worst, bound);
+  EXPECT_GT(worst, 0.5 * bound) << "bound " << bound << " is valid but very loose";
+}
+
+TEST(Lattice, SlopeBoundsHold) {
+  const Scenario s = Scenario::paper();
+  expect_lipschitz(SineTerrain(s.terrain.sine, s.terrain.extent), 100.0);
+  expect_lipschitz(*make_terrain(s), 100.0);
+  std::vector<double> z(11 * 11);
+  std::mt19937 rng(3);
+  for (double& v : z) v = std::uniform_real_distribution<double>(0, 1)(rng);
+  expect_lipschitz(RasterTerrain(11, 11, 0.0, 0.0, 1.0, 1.0, z, "test"), 10.0);
+}
+
+}  // namespace
