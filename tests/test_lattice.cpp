@@ -88,7 +88,9 @@ void expect_turn_table_matches(const Problem& p) {
           const double h1 = std::atan2(cur.y - prev.y, cur.x - prev.x);
           const double h2 = std::atan2(next.y - cur.y, next.x - cur.x);
           double turn = std::abs(rad_to_deg(h2 - h1));
-          if (turn > 180) turn = 360 - turn;
+          if (turn > 180) {
+            turn = 360 - turn;
+          }
           if (std::abs(turn - limit) < 1e-9) continue;  // too close to call independently
           const bool ok = lat.turn_ok(k, u, r - a, r + b);
           EXPECT_EQ(ok, turn <= limit) << "plane " << k << " row " << r << " a " << a << " b " << b;

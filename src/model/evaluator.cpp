@@ -44,7 +44,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
   const Terrain& terrain = problem.terrain();
   const Extent extent = terrain.extent();
   const double max_turn = deg_to_rad(c.max_turn_deg);
-  const double max_climb = deg_to_rad(c.max_climb_deg);
+  const ClimbLimit climb_limit(c.max_climb_deg);
   bool feasible = true;
   auto add = [&](Violation v) {
     feasible = false;
@@ -108,7 +108,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
     }
     const double climb = climb_angle_rad(a, b);
     ev.max_climb_deg = std::max(ev.max_climb_deg, rad_to_deg(climb));
-    if (climb > max_climb) {
+    if (!climb_limit.allows(a, b)) {
       add({ConstraintKind::max_climb, i, -1, rad_to_deg(climb), c.max_climb_deg,
            "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) +
                " deg > " + fmt(c.max_climb_deg)});

@@ -76,7 +76,7 @@ struct LatticeBuilder {
   long build_plane(int k) {
     const int n = problem.n();
     const Constraints& c = problem.scenario().constraints;
-    const double max_climb = deg_to_rad(c.max_climb_deg);
+    const ClimbLimit climb(c.max_climb_deg);
     const double max_turn = deg_to_rad(c.max_turn_deg);
     const int ly = lat.l_y_, lz = lat.l_z_;
     const int dcount = lat.decisions();
@@ -163,7 +163,7 @@ struct LatticeBuilder {
               pl.edge_status[e] = EdgeStatus::min_segment;
               continue;
             }
-            if (climb_angle_rad(a, b) > max_climb) {
+            if (!climb.allows(a, b)) {
               pl.edge_status[e] = EdgeStatus::max_climb;
               continue;
             }

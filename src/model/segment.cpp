@@ -16,6 +16,19 @@ double climb_angle_rad(const Vec3& a, const Vec3& b) {
   return std::atan2(std::abs(b.z - a.z), horizontal_distance(a, b));
 }
 
+ClimbLimit::ClimbLimit(double max_climb_deg)
+    : max_rad_(deg_to_rad(max_climb_deg)), tan_max_(std::tan(max_rad_)) {}
+
+bool ClimbLimit::allows(const Vec3& a, const Vec3& b) const {
+  if (max_rad_ < 0.5 * kPi) {
+    const double dz = std::abs(b.z - a.z);
+    const double limit = tan_max_ * horizontal_distance(a, b);
+    if (dz < limit * (1.0 - 1e-9)) return true;
+    if (dz > limit * (1.0 + 1e-9)) return false;
+  }
+  return climb_angle_rad(a, b) <= max_rad_;
+}
+
 double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double ux = b.x - a.x, uy = b.y - a.y;
   const double vx = c.x - b.x, vy = c.y - b.y;

@@ -17,6 +17,20 @@ double segment_cost(const Vec3& a, const Vec3& b, const CostWeights& w);
 // atan(|dz| / horizontal length), radians.
 double climb_angle_rad(const Vec3& a, const Vec3& b);
 
+// The climb/dive rule climb_angle_rad(a, b) <= max. allows() decides without atan2 when |dz| is
+// clearly on one side of tan(max) * horizontal length (relative margin 1e-9, far above atan2's
+// error), so its verdict is always the angle comparison's. Evaluator and lattice both use it.
+class ClimbLimit {
+ public:
+  explicit ClimbLimit(double max_climb_deg);
+  bool allows(const Vec3& a, const Vec3& b) const;
+  double max_rad() const { return max_rad_; }
+
+ private:
+  double max_rad_;
+  double tan_max_;
+};
+
 // Angle between the horizontal projections of a->b and b->c, radians in [0, pi].
 double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c);
 

@@ -16,6 +16,7 @@ namespace uavplan::detail {
 class LineClearance {
  public:
   static constexpr double kSlack = 1e-9;
+  static constexpr int kReuseWindow = 8;
 
   // Line a -> b with m sampling intervals; samples s_first..s_last are checked.
   LineClearance(const Terrain& terrain, double clearance_km, double ax, double ay, double bx,
@@ -57,7 +58,18 @@ class LineClearance {
         return true;  // the segment climbs away faster than the terrain can rise
       } else {
         const double skip = std::floor(margin / deficit_growth) + 1.0;
-        s = skip > static_cast<double>(s_last_ - s) ? s_last_ + 1 : s + static_cast<int>(skip);
+        if (skip > static_cast<double>(s_last_ - s)) return true;
+        // Samples s + 1 .. next - 1 are proven clear. Land on an already evaluated sample in
+        // (s, next] when there is one nearby: it costs no terrain evaluation.
+        const int next = s + static_cast<int>(skip);
+        int land = next;
+        for (int t = next; t > s && t > next - kReuseWindow; --t) {
+          if (!std::isnan(need_[t])) {
+            land = t;
+            break;
+          }
+        }
+        s = land;
       }
     }
     return true;

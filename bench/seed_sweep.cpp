@@ -1,0 +1,139 @@
+// The 100-seed measurement of docs/performance.md ("GA and DPGA"): builds the paper preset once,
+// takes the DP optimum as the reference, then runs each planner configuration for seeds 1..S and
+// reports how often it reaches the optimum (|cost - DP| <= 1e-9), the mean and worst gap in
+// percent, the median wall time, mean evaluations and GA runs, and any run that is infeasible
+// or below the optimum (a bug). The DP's median time is measured with and without the lattice
+// build. Usage:
+//   uavplan_seed_sweep [--seeds S] [--threads T] [--n N] [--config LABEL=ALGO:JSON]...
+// With no --config, the configurations of docs/performance.md are run.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "uavplan/core/timer.hpp"
+#include "uavplan/model/problem.hpp"
+#include "uavplan/planners/registry.hpp"
+
+namespace {
+
+using namespace uavplan;
+
+struct Config {
+  std::string label, algo;
+  nlohmann::json options;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 100, threads = 1, n = 20;
+  std::vector<Config> configs;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << arg << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (arg == "--seeds") {
+      seeds = std::stoi(value());
+    } else if (arg == "--threads") {
+      threads = std::stoi(value());
+    } else if (arg == "--n") {
+      n = std::stoi(value());
+    } else if (arg == "--config") {
+      const std::string c = value();
+      const auto eq = c.find('='), colon = c.find(':');
+      if (eq == std::string::npos) {
+        std::cerr << "--config LABEL=ALGO[:JSON]\n";
+        return 2;
+      }
+      const std::string algo = c.substr(eq + 1, colon == std::string::npos ? std::string::npos
+                                                                          : colon - eq - 1);
+      configs.push_back({c.substr(0, eq), algo,
+                         colon == std::string::npos ? nlohmann::json::object()
+                                                    : nlohmann::json::parse(c.substr(colon + 1))});
+    } else {
+      std::cerr << "unknown argument " << arg << "\n";
+      return 2;
+    }
+  }
+  if (configs.empty()) {
+    configs = {
+        {"GA (default budget M=100, N=200)", "ga", nlohmann::json::object()},
+        {"DPGA q=4 default (bound screening)", "dpga", {{"q", 4}}},
+        {"DPGA q=4 default, paper screening", "dpga", {{"q", 4}, {"screening", "pareto"}}},
+        {"DPGA q=4 equal effort (eq. 18)", "dpga", {{"q", 4}, {"equal_effort", true}}},
+        {"DPGA q=4 equal effort, paper screening", "dpga",
+         {{"q", 4}, {"equal_effort", true}, {"screening", "pareto"}}},
+    };
+  }
+
+  Scenario scenario = Scenario::paper();
+  scenario.lattice.n = n;
+  // DP reference and its time, with and without the lattice build.
+  std::vector<double> dp_total, dp_search;
+  double opt = 0.0;
+  auto dp = make_planner("dp");
+  for (int r = 0; r < 21; ++r) {
+    Stopwatch w;
+    const Problem p = Problem::build(scenario, {threads});
+    PlanRequest req;
+    req.threads = threads;
+    const PlanResult res = dp->plan(p, req);
+    dp_total.push_back(w.seconds());
+    dp_search.push_back(res.wall_seconds);
+    opt = res.cost;
+  }
+  const Problem problem = Problem::build(scenario, {threads});
+  std::printf("paper preset, n = %d, %d seeds (1..%d), %d thread(s)\n", n, seeds, seeds, threads);
+  std::printf("DP optimum %.10f; DP median time %.2f ms with the lattice build, %.2f ms search only"
+              " (21 runs)\n\n", opt, 1e3 * median(dp_total), 1e3 * median(dp_search));
+  std::printf("%-42s %9s %10s %10s %11s %12s %8s %s\n", "planner", "optimum", "mean gap%",
+              "worst gap%", "median ms", "mean evals", "GA runs", "bugs");
+  for (const Config& c : configs) {
+    auto planner = make_planner(c.algo, c.options);
+    int hits = 0, bugs = 0;
+    double gap_sum = 0.0, gap_max = 0.0, evals = 0.0, runs = 0.0;
+    std::vector<double> times;
+    for (int s = 1; s <= seeds; ++s) {
+      PlanRequest req;
+      req.seed = static_cast<std::uint64_t>(s);
+      req.threads = threads;
+      const PlanResult r = planner->plan(problem, req);
+      times.push_back(r.wall_seconds);
+      evals += static_cast<double>(r.evaluations);
+      if (r.details.contains("ga_runs")) runs += r.details["ga_runs"].get<double>();
+      if (r.status != PlanStatus::solved || !r.evaluation.feasible ||
+          r.cost < opt - 1e-9 || std::abs(r.cost - r.evaluation.cost) > 1e-9) {
+        ++bugs;
+        std::printf("  seed %d: status %s cost %.10f evaluator %.10f\n", s, to_string(r.status),
+                    r.cost, r.evaluation.cost);
+        continue;
+      }
+      const double gap = 100.0 * (r.cost - opt) / opt;
+      if (std::abs(r.cost - opt) <= 1e-9) ++hits;
+      gap_sum += gap;
+      gap_max = std::max(gap_max, gap);
+    }
+    std::printf("%-42s %5d/%-3d %10.3f %10.3f %11.2f %12.0f %8.0f %d\n", c.label.c_str(), hits,
+                seeds, gap_sum / seeds, gap_max, 1e3 * median(times), evals / seeds, runs / seeds,
+                bugs);
+    std::fflush(stdout);
+  }
+  return 0;
+}
