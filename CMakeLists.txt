@@ -17,6 +17,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GDAL CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 file(GLOB_RECURSE UAVPLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(uavplan STATIC ${UAVPLAN_SOURCES})
@@ -24,6 +25,8 @@ target_include_directories(uavplan
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(uavplan PUBLIC nlohmann_json::nlohmann_json GDAL::GDAL Threads::Threads)
+# GA / DPGA parallelism (population evaluation, GA runs of a DPGA stage).
+target_link_libraries(uavplan PUBLIC OpenMP::OpenMP_CXX)
 target_compile_definitions(uavplan PRIVATE UAVPLAN_VERSION="${PROJECT_VERSION}")
 # -fno-math-errno changes no result; it lets libm calls skip the errno wrapper.
 target_compile_options(uavplan PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)

@@ -3,6 +3,8 @@
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/planners/dp_planner.hpp"
+#include "uavplan/planners/dpga_planner.hpp"
+#include "uavplan/planners/ga_planner.hpp"
 
 namespace uavplan {
 
@@ -36,6 +38,22 @@ const std::vector<PlannerEntry>& planner_registry() {
        [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
          reject_unknown(options, "dp", {});
          return std::make_unique<DpPlanner>(DpOptions{});
+       }},
+      {"ga", "genetic algorithm over whole lattice paths with elitism (paper IV.A.2, Theorem 1)",
+       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
+         reject_unknown(options, "ga",
+                        {"population", "generations", "crossover_probability",
+                         "mutation_probability", "tournament_size", "elites"});
+         return std::make_unique<GaPlanner>(GaOptions::from_json(options));
+       }},
+      {"dpga", "dynamic programming over stage boundaries with GA stage segments (Algorithm 1)",
+       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
+         reject_unknown(options, "dpga",
+                        {"q", "stage_population", "stage_generations", "crossover_probability",
+                         "mutation_probability", "tournament_size", "elites", "equal_effort",
+                         "population", "generations", "screening", "max_states",
+                         "max_targets"});
+         return std::make_unique<DpgaPlanner>(DpgaOptions::from_json(options));
        }},
   };
   return entries;

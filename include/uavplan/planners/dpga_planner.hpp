@@ -1,0 +1,56 @@
+// The dynamic programming-genetic algorithm of paper section IV.B and Algorithm 1: the n planes
+// are split into q stages by eq. 11; a dynamic programme over the stage-boundary planes (eq. 8),
+// whose state carries the incoming row offset so the turn across a boundary is exact, combines
+// stage segments that the GA (the same code as the `ga` planner) plans between boundary nodes.
+// Boundary nodes are screened before GA runs, either by the paper's non-inferior rule on
+// (cost so far, best-trajectory-state value M of eq. 10) or by this project's lower-bound rule.
+// q = 1 is the GA (same seed and budget give the same result); q = n - 1 is the exact DP.
+#pragma once
+
+#include <string>
+
+#include "uavplan/planners/planner.hpp"
+
+namespace uavplan {
+
+struct DpgaOptions {
+  int q = 4;                           // stages (eq. 11); 1 <= q <= n - 1
+  int stage_population = 24;           // M1 of each stage GA run
+  int stage_generations = 24;          // N1 of each stage GA run
+  double crossover_probability = 0.9;  // p_c of the stage GA
+  double mutation_probability = 0.3;   // p_m of the stage GA
+  int tournament_size = 3;
+  int elites = 1;
+  // eq. 18: when true, M1 = max(4, round(M / q)) and N1 = max(1, round(N * M / (q^2 * M1))),
+  // so N1 * M1 = N * M / q^2 with (M, N) = (population, generations) below.
+  bool equal_effort = false;
+  int population = 100;   // M of the GA whose budget eq. 18 splits (equal_effort only)
+  int generations = 200;  // N of that GA
+  std::string screening = "bound";  // "bound" (this project) or "pareto" (paper, eq. 10)
+  int max_states = 16;   // boundary states kept as GA sources per stage
+  int max_targets = 24;  // boundary nodes kept as GA targets per stage
+
+  void validate() const;
+  nlohmann::json to_json() const;
+  static DpgaOptions from_json(const nlohmann::json& j);
+  // The stage GA budget actually used (eq. 18 applied when equal_effort).
+  int effective_stage_population() const;
+  int effective_stage_generations() const;
+};
+
+class DpgaPlanner final : public Planner {
+ public:
+  explicit DpgaPlanner(DpgaOptions options = {}) : options_(options) { options_.validate(); }
+  std::string name() const override { return "dpga"; }
+  nlohmann::json options_json() const override { return options_.to_json(); }
+  // history: best boundary value f_k after each stage. evaluations: individuals scored over all
+  // GA runs plus single edges scored by edge-only stages. details: stages, budgets, GA runs,
+  // screening counts. Throws InputError("options.q", ...) when q does not fit the lattice.
+  PlanResult plan(const Problem& problem, const PlanRequest& request) const override;
+  const DpgaOptions& options() const { return options_; }
+
+ private:
+  DpgaOptions options_;
+};
+
+}  // namespace uavplan

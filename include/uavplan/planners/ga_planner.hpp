@@ -1,0 +1,42 @@
+// The genetic algorithm of paper section IV.A.2 over whole trajectories on the shared lattice:
+// an individual is one lattice node per interior plane from S to T; tournament selection,
+// one-point crossover at a feasible junction (probability p_c), one-node mutation within the
+// limits of its neighbours (probability p_m), and elitism so the best is never lost (Theorem 1).
+// Fitness is the spec's eq. 4 cost read from the lattice tables. Options and defaults are listed
+// in docs/planners.md.
+#pragma once
+
+#include "uavplan/planners/planner.hpp"
+
+namespace uavplan {
+
+struct GaOptions {
+  int population = 100;                // M
+  int generations = 200;               // N
+  double crossover_probability = 0.9;  // p_c
+  double mutation_probability = 0.3;   // p_m, per child
+  int tournament_size = 3;             // selection pressure
+  int elites = 1;                      // individuals copied unchanged (>= 1: Theorem 1)
+
+  // Throws InputError("options.<field>", value, rule) on the first bad field.
+  void validate() const;
+  nlohmann::json to_json() const;
+  // Defaults overridden by the keys present; unknown keys are rejected by the registry.
+  static GaOptions from_json(const nlohmann::json& j);
+};
+
+class GaPlanner final : public Planner {
+ public:
+  explicit GaPlanner(GaOptions options = {}) : options_(options) { options_.validate(); }
+  std::string name() const override { return "ga"; }
+  nlohmann::json options_json() const override { return options_.to_json(); }
+  // history: best cost after the initial population and after each of the N generations.
+  // evaluations: individuals scored. details: budget and generations run.
+  PlanResult plan(const Problem& problem, const PlanRequest& request) const override;
+  const GaOptions& options() const { return options_; }
+
+ private:
+  GaOptions options_;
+};
+
+}  // namespace uavplan
