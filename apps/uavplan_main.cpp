@@ -266,7 +266,10 @@ int run_eval(const EvalArgs& args) {
   const Scenario scenario = load_scenario(args.scenario);
   // Read before the lattice build so that a bad file fails at once.
   const Trajectory nodes = read_trajectory_csv(args.csv);
-  const Problem problem = Problem::build(scenario);
+  // The evaluator needs the terrain and the placed endpoints, not the lattice tables.
+  ProblemOptions options;
+  options.build_lattice = false;
+  const Problem problem = Problem::build(scenario, options);
   const Evaluation e = evaluate(problem, nodes);
   if (!args.out_json.empty()) write_json_file(args.out_json, evaluation_to_json(e));
 

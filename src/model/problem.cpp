@@ -1,6 +1,7 @@
 // From a validated Scenario to the concrete Problem: terrain, endpoint placement (spec section
 // 2), lattice geometry (spec section 4) and the shared lattice tables.
 #include <cmath>
+#include <stdexcept>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
@@ -25,6 +26,11 @@ double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constra
   const double z = terrain.height_km(e.x_km, e.y_km) + std::max(e.agl_km, c.clearance_km);
   // The tolerance keeps an altitude that is already a multiple of h_z (up to rounding) in place.
   return std::ceil(z / h_z_km - 1e-9) * h_z_km;
+}
+
+const Lattice& Problem::lattice() const {
+  if (!lattice_) throw std::logic_error("Problem built without its lattice (ProblemOptions)");
+  return *lattice_;
 }
 
 double Problem::plane_x(int k) const {
@@ -92,9 +98,11 @@ Problem Problem::build(const Scenario& scenario, const ProblemOptions& options) 
                      "no multiple of h_y lies inside the map's y range");
   }
 
-  Stopwatch watch;
-  p.lattice_ = Lattice::build(p, options.threads);
-  p.lattice_build_seconds_ = watch.seconds();
+  if (options.build_lattice) {
+    Stopwatch watch;
+    p.lattice_ = Lattice::build(p, options.threads);
+    p.lattice_build_seconds_ = watch.seconds();
+  }
   return p;
 }
 

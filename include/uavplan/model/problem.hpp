@@ -15,7 +15,8 @@ namespace uavplan {
 class Lattice;
 
 struct ProblemOptions {
-  int threads = 1;  // threads used to build the lattice tables (results do not depend on it)
+  int threads = 1;            // threads used to build the lattice tables (results do not depend on it)
+  bool build_lattice = true;  // false: evaluation only (lattice() must not be called)
 };
 
 class Problem {
@@ -27,7 +28,7 @@ class Problem {
   const Scenario& scenario() const { return scenario_; }
   const Terrain& terrain() const { return *terrain_; }
   std::shared_ptr<const Terrain> terrain_ptr() const { return terrain_; }
-  const Lattice& lattice() const { return *lattice_; }
+  const Lattice& lattice() const;  // throws std::logic_error if built without a lattice
   const Vec3& start() const { return start_; }
   const Vec3& target() const { return target_; }
   int n() const { return n_; }            // planes, S and T included
