@@ -20,3 +20,8 @@ uavplan_add_test(test_lattice)
 
 target_compile_definitions(test_cli PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_cli uavplan_cli)
+
+# GA and DPGA (issue 3). test_ga also tests the segment GA in src/planners/detail directly.
+uavplan_add_test(test_ga)
+uavplan_add_test(test_dpga)
+target_include_directories(test_ga PRIVATE ${PROJECT_SOURCE_DIR}/src)

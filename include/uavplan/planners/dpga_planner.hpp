@@ -15,10 +15,10 @@ namespace uavplan {
 
 struct DpgaOptions {
   int q = 4;                           // stages (eq. 11); 1 <= q <= n - 1
-  int stage_population = 24;           // M1 of each stage GA run
-  int stage_generations = 24;          // N1 of each stage GA run
+  int stage_population = 60;           // M1 of each stage GA run
+  int stage_generations = 15;          // N1 of each stage GA run
   double crossover_probability = 0.9;  // p_c of the stage GA
-  double mutation_probability = 0.3;   // p_m of the stage GA
+  double mutation_probability = 1.0;   // p_m of the stage GA
   int tournament_size = 3;
   int elites = 1;
   // eq. 18: when true, M1 = max(4, round(M / q)) and N1 = max(1, round(N * M / (q^2 * M1))),
@@ -27,8 +27,8 @@ struct DpgaOptions {
   int population = 100;   // M of the GA whose budget eq. 18 splits (equal_effort only)
   int generations = 200;  // N of that GA
   std::string screening = "bound";  // "bound" (this project) or "pareto" (paper, eq. 10)
-  int max_states = 16;   // boundary states kept as GA sources per stage
-  int max_targets = 24;  // boundary nodes kept as GA targets per stage
+  int max_states = 4;   // boundary states kept as GA sources per stage
+  int max_targets = 8;  // boundary nodes kept as GA targets per stage
 
   void validate() const;
   nlohmann::json to_json() const;

@@ -14,7 +14,7 @@ struct GaOptions {
   int population = 100;                // M
   int generations = 200;               // N
   double crossover_probability = 0.9;  // p_c
-  double mutation_probability = 0.3;   // p_m, per child
+  double mutation_probability = 1.0;   // p_m, per child: one node moved
   int tournament_size = 3;             // selection pressure
   int elites = 1;                      // individuals copied unchanged (>= 1: Theorem 1)
 

@@ -56,7 +56,7 @@ struct GaParams {
   int population = 100;
   int generations = 200;
   double crossover_probability = 0.9;
-  double mutation_probability = 0.3;
+  double mutation_probability = 1.0;
   int tournament_size = 3;
   int elites = 1;
 };

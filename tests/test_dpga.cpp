@@ -1,0 +1,174 @@
+// Behaviour of the `dpga` planner (no timing): q = n - 1 is the exact DP (cost to 1e-9), q = 1
+// is the GA (same seed and budget give the same trajectory, cost and evaluations), the result is
+// feasible with the evaluator's cost and never below the DP optimum, the stage history and the
+// details are filled, both screening rules run, same seed gives bit-identical results with 1
+// and 2 threads, eq. 18's budget split, and bad options are rejected naming the option.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/model/problem.hpp"
+#include "uavplan/planners/dp_planner.hpp"
+#include "uavplan/planners/dpga_planner.hpp"
+#include "uavplan/planners/ga_planner.hpp"
+#include "uavplan/planners/registry.hpp"
+
+namespace {
+
+using namespace uavplan;
+
+const Problem& paper(int n) {
+  static const Problem p20 = Problem::build(Scenario::paper(), {2});
+  static const Problem p10 = [] {
+    Scenario s = Scenario::paper();
+    s.lattice.n = 10;
+    return Problem::build(s, {2});
+  }();
+  return n == 10 ? p10 : p20;
+}
+
+PlanRequest request(std::uint64_t seed, int threads) {
+  PlanRequest r;
+  r.seed = seed;
+  r.threads = threads;
+  return r;
+}
+
+double dp_cost(const Problem& p) { return DpPlanner().plan(p, {}).cost; }
+
+TEST(Dpga, QEqualsNMinusOneIsTheExactDp) {
+  for (int n : {20, 10}) {
+    const Problem& p = paper(n);
+    DpgaOptions o;
+    o.q = n - 1;
+    for (const char* rule : {"bound", "pareto"}) {
+      o.screening = rule;
+      const PlanResult r = DpgaPlanner(o).plan(p, request(3, 1));
+      ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+      EXPECT_NEAR(r.cost, dp_cost(p), 1e-9) << "n = " << n << ", " << rule;
+      EXPECT_EQ(r.details["ga_runs"], 0);
+      EXPECT_EQ(r.history.size(), static_cast<std::size_t>(n - 1));
+    }
+  }
+}
+
+TEST(Dpga, QEqualsOneIsTheGa) {
+  const Problem& p = paper(20);
+  GaOptions g;
+  g.population = 40;
+  g.generations = 30;
+  DpgaOptions d;
+  d.q = 1;
+  d.equal_effort = true;  // eq. 18 with q = 1: M1 = M, N1 = N
+  d.population = 40;
+  d.generations = 30;
+  EXPECT_EQ(d.effective_stage_population(), 40);
+  EXPECT_EQ(d.effective_stage_generations(), 30);
+  for (std::uint64_t s : {1u, 5u}) {
+    for (int threads : {1, 2}) {
+      const PlanResult a = GaPlanner(g).plan(p, request(s, threads));
+      const PlanResult b = DpgaPlanner(d).plan(p, request(s, threads));
+      ASSERT_EQ(a.status, PlanStatus::solved);
+      ASSERT_EQ(b.status, PlanStatus::solved);
+      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(a.evaluations, b.evaluations);
+      ASSERT_EQ(a.nodes.size(), b.nodes.size());
+      for (std::size_t k = 0; k < a.nodes.size(); ++k) {
+        EXPECT_EQ(a.nodes[k].y, b.nodes[k].y);
+        EXPECT_EQ(a.nodes[k].z, b.nodes[k].z);
+      }
+      ASSERT_EQ(b.history.size(), 1u);
+      EXPECT_EQ(b.history[0], a.history.back());
+    }
+  }
+}
+
+DpgaOptions small_q4() {
+  DpgaOptions o;
+  o.q = 4;
+  o.stage_population = 20;
+  o.stage_generations = 6;
+  return o;
+}
+
+TEST(Dpga, FeasibleNeverBelowOptimumWithStageHistory) {
+  const Problem& p = paper(20);
+  const double opt = dp_cost(p);
+  for (const char* rule : {"bound", "pareto"}) {
+    DpgaOptions o = small_q4();
+    o.screening = rule;
+    for (std::uint64_t s : {1u, 2u}) {
+      const PlanResult r = DpgaPlanner(o).plan(p, request(s, 1));
+      ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+      ASSERT_TRUE(r.evaluation.feasible);
+      EXPECT_NEAR(r.cost, r.evaluation.cost, 1e-9);
+      EXPECT_GE(r.cost, opt - 1e-9);
+      ASSERT_EQ(r.history.size(), 4u);
+      EXPECT_NEAR(r.history.back(), r.cost, 1e-9);
+      EXPECT_EQ(r.details["boundaries"], nlohmann::json({0, 5, 10, 15, 19}));
+      EXPECT_GT(r.details["ga_runs"].get<long>(), 0);
+      EXPECT_EQ(r.details["stages"].size(), 4u);
+      EXPECT_EQ(r.seed, s);
+    }
+  }
+}
+
+TEST(Dpga, SameSeedSameResultWithOneAndTwoThreads) {
+  const Problem& p = paper(20);
+  const DpgaPlanner planner(small_q4());
+  const PlanResult a = planner.plan(p, request(9, 1));
+  const PlanResult b = planner.plan(p, request(9, 2));
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.history, b.history);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.details.dump(), b.details.dump());
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (std::size_t k = 0; k < a.nodes.size(); ++k) {
+    EXPECT_EQ(a.nodes[k].y, b.nodes[k].y);
+    EXPECT_EQ(a.nodes[k].z, b.nodes[k].z);
+  }
+}
+
+TEST(Dpga, EqualEffortSplitsTheGaBudgetByEq18) {
+  DpgaOptions o;
+  o.equal_effort = true;
+  o.q = 4;
+  o.population = 100;
+  o.generations = 200;
+  EXPECT_EQ(o.effective_stage_population(), 25);
+  EXPECT_EQ(o.effective_stage_generations(), 50);  // 25 * 50 = 100 * 200 / 16
+  const auto planner = make_planner("dpga", {{"q", 4}, {"equal_effort", true}});
+  EXPECT_EQ(planner->options_json()["stage_population"], 25);
+  EXPECT_EQ(planner->options_json()["stage_generations"], 50);
+}
+
+void expect_rejected(const nlohmann::json& options, const std::string& field) {
+  try {
+    make_planner("dpga", options);
+    ADD_FAILURE() << "accepted " << options.dump();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+TEST(Dpga, BadOptionsNameTheOption) {
+  expect_rejected({{"q", 0}}, "options.q");
+  expect_rejected({{"q", 2.5}}, "options.q");
+  expect_rejected({{"screening", "greedy"}}, "options.screening");
+  expect_rejected({{"equal_effort", "yes"}}, "options.equal_effort");
+  expect_rejected({{"max_states", 0}}, "options.max_states");
+  expect_rejected({{"max_targets", 0}}, "options.max_targets");
+  expect_rejected({{"stage_population", 1}}, "options.stage_population");
+  expect_rejected({{"stages", 3}}, "options.stages");
+  // q larger than the lattice allows is known only at plan time.
+  const auto planner = make_planner("dpga", {{"q", 25}});
+  try {
+    planner->plan(paper(20), {});
+    ADD_FAILURE() << "q = 25 accepted on n = 20";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "options.q");
+  }
+}
+
+}  // namespace
