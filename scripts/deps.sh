@@ -10,6 +10,7 @@ UAVPLAN_PACKAGES=(
   libgdal-dev          # raster elevation models
   libgtest-dev         # unit tests
   libbenchmark-dev     # benchmarks
+  python3-matplotlib   # figures of `uavplan experiment` / `uavplan plot` (scripts/plots)
 )
 
 uavplan_install_deps() {
