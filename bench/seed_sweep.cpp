@@ -80,18 +80,22 @@ int main(int argc, char** argv) {
         {"DPGA q=4 equal effort (eq. 18)", "dpga", {{"q", 4}, {"equal_effort", true}}},
         {"DPGA q=4 equal effort, paper screening", "dpga",
          {{"q", 4}, {"equal_effort", true}, {"screening", "pareto"}}},
+        {"DPGA q=4 60x10, 2 states x 4 targets", "dpga",
+         {{"q", 4}, {"stage_generations", 10}, {"max_states", 2}, {"max_targets", 4}}},
     };
   }
 
   Scenario scenario = Scenario::paper();
   scenario.lattice.n = n;
   // DP reference and its time, with and without the lattice build.
+  ProblemOptions build_options;
+  build_options.threads = threads;
   std::vector<double> dp_total, dp_search;
   double opt = 0.0;
   auto dp = make_planner("dp");
   for (int r = 0; r < 21; ++r) {
     Stopwatch w;
-    const Problem p = Problem::build(scenario, {threads});
+    const Problem p = Problem::build(scenario, build_options);
     PlanRequest req;
     req.threads = threads;
     const PlanResult res = dp->plan(p, req);
@@ -99,7 +103,7 @@ int main(int argc, char** argv) {
     dp_search.push_back(res.wall_seconds);
     opt = res.cost;
   }
-  const Problem problem = Problem::build(scenario, {threads});
+  const Problem problem = Problem::build(scenario, build_options);
   std::printf("paper preset, n = %d, %d seeds (1..%d), %d thread(s)\n", n, seeds, seeds, threads);
   std::printf("DP optimum %.10f; DP median time %.2f ms with the lattice build, %.2f ms search only"
               " (21 runs)\n\n", opt, 1e3 * median(dp_total), 1e3 * median(dp_search));

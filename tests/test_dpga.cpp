@@ -19,11 +19,11 @@ namespace {
 using namespace uavplan;
 
 const Problem& paper(int n) {
-  static const Problem p20 = Problem::build(Scenario::paper(), {2});
+  static const Problem p20 = Problem::build(Scenario::paper(), ProblemOptions{});
   static const Problem p10 = [] {
     Scenario s = Scenario::paper();
     s.lattice.n = 10;
-    return Problem::build(s, {2});
+    return Problem::build(s, ProblemOptions{});
   }();
   return n == 10 ? p10 : p20;
 }

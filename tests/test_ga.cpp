@@ -24,7 +24,7 @@ namespace {
 using namespace uavplan;
 
 const Problem& paper() {
-  static const Problem p = Problem::build(Scenario::paper(), {2});
+  static const Problem p = Problem::build(Scenario::paper(), ProblemOptions{});
   return p;
 }
 
@@ -153,8 +153,8 @@ TEST(GaPlanner, FeasibleCostMatchesEvaluatorAndElitismKeepsTheBest) {
 TEST(GaPlanner, SameSeedSameResultWithOneAndTwoThreads) {
   const Problem& p = paper();
   GaOptions o;
-  o.population = 80;  // >= 64: the population is scored in parallel
-  o.generations = 20;
+  o.population = 1000;  // 1000 x 20 nodes: each generation is scored in parallel
+  o.generations = 3;
   const GaPlanner ga(o);
   const PlanResult a = ga.plan(p, request(11, 1));
   const PlanResult b = ga.plan(p, request(11, 2));

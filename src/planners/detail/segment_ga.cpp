@@ -18,6 +18,7 @@ namespace uavplan::detail {
 namespace {
 
 constexpr double kInf = Lattice::kInfinity;
+constexpr long kParallelWork = 16384;  // individuals x nodes per generation
 constexpr int kMaxDecisions = 1024;  // (2 l_y + 1)(2 l_z + 1); checked in SegmentGa
 
 // Turn at node u of plane k between rows prev_row and next_row; planes 0 and n-1 have none.
@@ -169,6 +170,10 @@ class SegmentGa {
       res.arrival_path.assign(dy_, {});
     }
     if (!mask_.test(seg_.k0, seg_.u0, seg_.a0, seg_.target)) return res;  // no feasible path
+    // Fork/join per generation costs more than scoring a small population (measured: 100
+    // individuals of 20 nodes ran 6x slower on 2 busy cores), so a generation is split across
+    // threads only when it holds enough work.
+    const bool parallel = threads > 1 && static_cast<long>(m) * len_ >= kParallelWork;
     std::vector<int> pop(static_cast<std::size_t>(m) * len_), next_pop(pop.size());
     std::vector<Fitness> fit(m), next_fit(m);
 
@@ -181,7 +186,7 @@ class SegmentGa {
       return res;
     }
 
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && m >= 64)
+#pragma omp parallel for num_threads(threads) schedule(static) if (parallel)
     for (int c = 0; c < m; ++c) {
       Rng rng(derive_seed(stream, {0, static_cast<std::uint64_t>(c)}));
       int* child = &pop[static_cast<std::size_t>(c) * len_];
@@ -205,7 +210,7 @@ class SegmentGa {
                     &next_pop[static_cast<std::size_t>(e) * len_]);
         next_fit[e] = fit[order[e]];
       }
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && m >= 64)
+#pragma omp parallel for num_threads(threads) schedule(static) if (parallel)
       for (int c = elites; c < m; ++c) {
         Rng rng(derive_seed(stream, {static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(c)}));
         const int pa = tournament(rng, fit);
