@@ -15,6 +15,7 @@ endfunction()
 uavplan_add_test(test_terrain)
 uavplan_add_test(test_evaluator)
 uavplan_add_test(test_dp)
+uavplan_add_test(test_lattice_reference)
 uavplan_add_test(test_cli)
 uavplan_add_test(test_lattice)
 
