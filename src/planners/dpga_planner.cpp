@@ -428,7 +428,9 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
   for (int k = 0; k < n; ++k) result.nodes[k] = lat.node(k, path[k]);
   result.cost = detail::path_cost(lat, path);
   result.status = PlanStatus::solved;
-  result.message = "DPGA, q = " + std::to_string(q) + ", " + std::to_string(ga_runs) + " GA runs";
+  result.message = "DPGA, q = " + std::to_string(q) + ", " + std::to_string(ga_runs) +
+                   " GA runs of " + std::to_string(params.population) + " x " +
+                   std::to_string(params.generations);
   result.wall_seconds = watch.seconds();
   finalize_result(problem, result);
   return result;
