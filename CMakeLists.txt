@@ -18,6 +18,14 @@ find_package(CLI11 REQUIRED)
 find_package(GDAL CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Continuous refinement (src/refine): Debian's libnlopt-cxx-dev ships NLoptConfig.cmake twice
+# (nlopt and nlopt_cxx); either target carries the C API that nlopt.hpp wraps.
+find_package(NLopt CONFIG REQUIRED)
+if(TARGET NLopt::nlopt)
+  set(UAVPLAN_NLOPT_TARGET NLopt::nlopt)
+else()
+  set(UAVPLAN_NLOPT_TARGET NLopt::nlopt_cxx)
+endif()
 
 file(GLOB_RECURSE UAVPLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(uavplan STATIC ${UAVPLAN_SOURCES})
@@ -27,7 +35,10 @@ target_include_directories(uavplan
 target_link_libraries(uavplan PUBLIC nlohmann_json::nlohmann_json GDAL::GDAL Threads::Threads)
 # GA / DPGA parallelism (population evaluation, GA runs of a DPGA stage).
 target_link_libraries(uavplan PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(uavplan PRIVATE ${UAVPLAN_NLOPT_TARGET})
 target_compile_definitions(uavplan PRIVATE UAVPLAN_VERSION="${PROJECT_VERSION}")
+# Where the experiment figures find scripts/plots when the build tree is elsewhere.
+target_compile_definitions(uavplan PRIVATE UAVPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # -fno-math-errno changes no result; it lets libm calls skip the errno wrapper.
 target_compile_options(uavplan PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <limits>
@@ -23,6 +24,8 @@
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/experiment/experiment.hpp"
+#include "uavplan/experiment/plot.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"
@@ -41,6 +44,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitNoSolution = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
+constexpr int kExitTool = 4;  // a needed external tool (python3 + matplotlib for figures) is missing
 
 // CLI11's Range validator prints its upper bound, which for "no upper bound" is a 300-digit
 // number; this one says only what is required.
@@ -147,6 +151,7 @@ struct PlanArgs {
   std::vector<std::string> opts;
   std::string out_json;
   std::string out_csv;
+  std::string plot_dir;
   bool quiet = false;
 };
 
@@ -197,6 +202,8 @@ int run_plan(const PlanArgs& args) {
   // The planner is made before the (possibly long) lattice build so that a bad option fails
   // at once.
   const std::unique_ptr<Planner> planner = make_planner(args.algo, options);
+  // A missing matplotlib should fail before the planning, not after it.
+  if (!args.plot_dir.empty()) find_plot_environment();
   const int threads = resolve_threads(args.threads);
   const Problem problem = Problem::build(scenario, ProblemOptions{threads});
 
@@ -214,6 +221,17 @@ int run_plan(const PlanArgs& args) {
       std::cerr << "note: no trajectory to write to " << args.out_csv << '\n';
     } else {
       write_trajectory_csv(args.out_csv, result.nodes);
+    }
+  }
+  std::vector<std::string> figures;
+  if (!args.plot_dir.empty()) {
+    if (result.nodes.empty()) {
+      std::cerr << "note: no trajectory to plot into " << args.plot_dir << '\n';
+    } else {
+      std::filesystem::create_directories(args.plot_dir);
+      const std::string json_path = (std::filesystem::path(args.plot_dir) / "result.json").string();
+      write_json_file(json_path, result_to_json(problem, result));
+      figures = plot_result_file(json_path, args.plot_dir);
     }
   }
 
@@ -238,6 +256,11 @@ int run_plan(const PlanArgs& args) {
                   metric(e.max_climb_deg, 2), metric(e.min_clearance_km, 3),
                   std::to_string(result.nodes.size()), fixed(result.wall_seconds, 3)}},
                 "lllrrrrrrr");
+    if (!figures.empty()) {
+      std::cout << "\nfigures  ";
+      for (std::size_t i = 0; i < figures.size(); ++i) std::cout << (i ? ", " : "") << figures[i];
+      std::cout << '\n';
+    }
   }
 
   switch (result.status) {
@@ -260,6 +283,7 @@ struct EvalArgs {
   ScenarioSource scenario;
   std::string csv;
   std::string out_json;
+  bool certified = false;
 };
 
 int run_eval(const EvalArgs& args) {
@@ -270,7 +294,9 @@ int run_eval(const EvalArgs& args) {
   ProblemOptions options;
   options.build_lattice = false;
   const Problem problem = Problem::build(scenario, options);
-  const Evaluation e = evaluate(problem, nodes);
+  EvaluateOptions eval_options;
+  eval_options.certified = args.certified;
+  const Evaluation e = evaluate(problem, nodes, eval_options);
   if (!args.out_json.empty()) write_json_file(args.out_json, evaluation_to_json(e));
 
   const Vec3& s = problem.start();
@@ -295,6 +321,16 @@ int run_eval(const EvalArgs& args) {
             << fixed(e.max_altitude_km, 3) << '\n'
             << "samples_checked   " << e.samples_checked << '\n'
             << "violations        " << e.violations.size() << '\n';
+  if (e.certified_checked) {
+    // Lower bound over every point of every segment (model/certified.hpp); the verdict above
+    // stays the spec's sampled one.
+    std::cout << "certified         " << to_string(e.certified_verdict) << ": min margin >= "
+              << format_number(e.certified_min_margin_km) << " km (attained "
+              << format_number(e.certified_attained_margin_km) << " km on segment "
+              << e.certified_worst_segment << " at t = " << fixed(e.certified_worst_t, 6)
+              << "; " << e.certified_evaluations << " terrain evaluations)\n";
+    if (!e.certified_note.empty()) std::cout << "certified_note    " << e.certified_note << '\n';
+  }
   if (!e.violations.empty()) {
     std::vector<std::vector<std::string>> rows;
     for (const Violation& v : e.violations) {
@@ -307,6 +343,83 @@ int run_eval(const EvalArgs& args) {
                 "lrrrrl");
   }
   return e.feasible ? kExitOk : kExitNoSolution;
+}
+
+// --------------------------------------------------------------------------------------------
+// uavplan experiment / uavplan plot
+
+struct ExperimentArgs {
+  ScenarioSource scenario;
+  std::string name;
+  ExperimentOptions options;
+  bool no_plots = false;
+  bool quiet = false;
+};
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 60) {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lds", t);
+  }
+  return buf;
+}
+
+// On a terminal one line rewritten in place; otherwise (a log, CI) a line every 15 s and at
+// each experiment's start, so that a long run is visibly alive without flooding the log.
+std::function<void(const ExperimentProgress&)> make_experiment_progress(bool quiet) {
+  if (quiet) return {};
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  auto last = std::make_shared<double>(-1e9);
+  auto last_experiment = std::make_shared<std::string>();
+  return [tty, last, last_experiment](const ExperimentProgress& p) {
+    const bool fresh = p.experiment != *last_experiment;
+    if (!fresh && p.elapsed_s - *last < (tty ? 0.2 : 15.0)) return;
+    *last = p.elapsed_s;
+    *last_experiment = p.experiment;
+    std::string line = "[" + std::to_string(p.experiment_index) + "/" +
+                       std::to_string(p.experiment_count) + " " + p.experiment + "] run " +
+                       std::to_string(p.done) + "/" + std::to_string(p.total) + ", elapsed " +
+                       duration(p.elapsed_s) + ", left in " + p.experiment + " ~" +
+                       duration(p.eta_s) + " (" + p.what + ")";
+    if (tty) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  };
+}
+
+int run_experiment_cmd(ExperimentArgs& args) {
+  ExperimentOptions& o = args.options;
+  o.scenario = load_scenario(args.scenario);
+  o.scenario_label = args.scenario.file.empty()
+                         ? args.scenario.preset
+                         : std::filesystem::path(args.scenario.file).filename().string();
+  o.plots = !args.no_plots;
+  o.progress = make_experiment_progress(args.quiet);
+  const ExperimentOutput out = run_experiment(args.name, o);
+  if (o.progress && isatty(STDERR_FILENO) != 0) std::fprintf(stderr, "\r\033[K");
+  if (!args.quiet) {
+    std::cout << "experiment " << args.name << " done in " << fixed(out.wall_seconds, 1)
+              << " s\nreport     " << out.report_md << "\nruns       " << out.runs_csv
+              << "\nsummary    " << out.summary_json << '\n';
+    for (const std::string& f : out.figures) std::cout << "figure     " << f << '\n';
+  }
+  return kExitOk;
+}
+
+int run_plot_cmd(const std::string& result, const std::string& out_dir) {
+  const std::string dir =
+      out_dir.empty() ? std::filesystem::path(result).parent_path().string() : out_dir;
+  for (const std::string& f : plot_result_file(result, dir.empty() ? "." : dir)) {
+    std::cout << f << '\n';
+  }
+  return kExitOk;
 }
 
 // --------------------------------------------------------------------------------------------
@@ -324,7 +437,8 @@ int run(int argc, char** argv) {
       "uavplan: 3-D UAV trajectory planning over terrain on the lattice of the DPGA paper.\n"
       "Units: km for lengths and heights, degrees for angles.\n"
       "Exit codes: 0 solved/feasible, 1 no feasible trajectory or budget exhausted, 2 bad "
-      "input or usage, 3 internal error."};
+      "input or usage, 3 internal error, 4 missing external tool (python3 + matplotlib for "
+      "figures)."};
   app.set_version_flag("--version", uavplan_version());
   app.require_subcommand(1);
 
@@ -386,6 +500,11 @@ int run(int argc, char** argv) {
       ->add_option("--csv", plan.out_csv,
                    "Write the trajectory nodes to this CSV file (header x,y,z; km)")
       ->type_name("FILE");
+  plan_cmd
+      ->add_option("--plot", plan.plot_dir,
+                   "Also write DIR/result.json and draw its Figure 7 panels and terrain into DIR "
+                   "(as `uavplan plot`; needs python3-matplotlib, exit 4 without it)")
+      ->type_name("DIR");
   plan_cmd->add_flag("--quiet", plan.quiet, "Print nothing to stdout (errors still go to stderr)");
 
   EvalArgs eval;
@@ -398,8 +517,99 @@ int run(int argc, char** argv) {
   add_scenario_options(eval_cmd, eval.scenario);
   eval_cmd->add_option("--json", eval.out_json, "Also write the evaluation as JSON to this file")
       ->type_name("FILE");
+  eval_cmd->add_flag("--certified", eval.certified,
+                     "Also certify clearance over the whole continuous segments (not only the "
+                     "samples) and report the certified minimum margin; the verdict stays the "
+                     "sampled one");
 
   auto* planners_cmd = app.add_subcommand("planners", "List the planners --algo accepts.");
+
+  ExperimentArgs exp;
+  auto* exp_cmd = app.add_subcommand(
+      "experiment",
+      "Run the paper's section V experiments and write DIR/report.md (paper numbers beside "
+      "ours), DIR/runs.csv (one row per run), DIR/summary.json, DIR/data/ and DIR/figures/ (PNG "
+      "+ SVG via python3-matplotlib). NAME: table2 (DP and GA at n = 10, 20, 30, 40; default "
+      "100 runs), stages (DPGA q = 1..8, fixed and eq. 18 budgets; default 40 runs), table4 "
+      "(DP, GA, DPGA q = 4, Figures 1 and 7, convergence; default 100 runs), scaling (two "
+      "refinement sweeps r = 1.. until the DP passes --dp-time-limit; 3 runs per size), all "
+      "(the four; with the defaults about 10 minutes on a 2-core machine, under 15). Progress "
+      "on stderr.");
+  exp_cmd->add_option("NAME", exp.name, "table2, stages, table4, scaling or all")
+      ->required()
+      ->check(CLI::IsMember(experiment_names()));
+  add_scenario_options(exp_cmd, exp.scenario);
+  exp_cmd
+      ->add_option("--runs", exp.options.runs,
+                   "Seeded runs per configuration for table2, stages and table4 (default: "
+                   "100, 40, 100)")
+      ->type_name("R")
+      ->check(at_least(1));
+  exp_cmd->add_option("--seed", exp.options.seed, "Base seed; run i uses derive_seed(S, {i})")
+      ->type_name("S")
+      ->capture_default_str();
+  exp_cmd
+      ->add_option("--threads", exp.options.threads,
+                   "Threads per run (lattice build and planner); runs go one at a time. 1 "
+                   "keeps the time ratios between planners fair")
+      ->type_name("T")
+      ->capture_default_str()
+      ->check(at_least(1));
+  exp_cmd->add_option("--out", exp.options.out_dir, "Output directory (created)")
+      ->type_name("DIR")
+      ->capture_default_str();
+  exp_cmd
+      ->add_option("--table2-n", exp.options.table2_n, "Node counts of table2 (n >= 3)")
+      ->type_name("N,...")
+      ->delimiter(',')
+      ->capture_default_str();
+  exp_cmd
+      ->add_option("--stages-q", exp.options.stages_q, "Stage counts of stages (q >= 1)")
+      ->type_name("Q,...")
+      ->delimiter(',')
+      ->capture_default_str();
+  exp_cmd->add_option("--table4-q", exp.options.table4_q, "DPGA stages in table4 and scaling")
+      ->type_name("Q")
+      ->capture_default_str()
+      ->check(at_least(1));
+  exp_cmd
+      ->add_option("--dp-time-limit", exp.options.dp_time_limit_s,
+                   "scaling: stop a sweep after the first size where the DP (lattice build + "
+                   "search) takes longer, in seconds")
+      ->type_name("SEC")
+      ->capture_default_str();
+  exp_cmd->add_option("--max-r", exp.options.max_r, "scaling: largest refinement factor r")
+      ->type_name("R")
+      ->capture_default_str()
+      ->check(at_least(1));
+  exp_cmd
+      ->add_option("--scaling-runs", exp.options.scaling_runs,
+                   "scaling: GA and DPGA runs per size")
+      ->type_name("R")
+      ->capture_default_str()
+      ->check(at_least(1));
+  exp_cmd
+      ->add_option("--max-lattice-mb", exp.options.max_lattice_mb,
+                   "scaling: do not build a lattice whose tables would need more (estimated)")
+      ->type_name("MB")
+      ->capture_default_str();
+  exp_cmd->add_flag("--no-plots", exp.no_plots,
+                    "Write data and report only (no python3/matplotlib needed)");
+  exp_cmd->add_flag("--quiet", exp.quiet, "No progress on stderr and no summary on stdout");
+
+  std::string plot_result, plot_out;
+  auto* plot_cmd = app.add_subcommand(
+      "plot",
+      "Draw the Figure 7 panels (3-D view over the terrain, x-y projection over contours with "
+      "the threat peaks, x-z profile over the terrain under the path) and the terrain (Figure "
+      "1) of a result JSON written by `uavplan plan --out`, as PNG and SVG (python3-matplotlib)."
+      " Exit 4 when python3 with matplotlib is missing.");
+  plot_cmd->add_option("RESULT.json", plot_result, "Result file of `uavplan plan --out`")
+      ->required();
+  plot_cmd
+      ->add_option("--out", plot_out,
+                   "Directory for the figures (default: the result file's directory)")
+      ->type_name("DIR");
 
   try {
     app.parse(argc, argv);
@@ -424,6 +634,8 @@ int run(int argc, char** argv) {
   if (plan_cmd->parsed()) return run_plan(plan);
   if (eval_cmd->parsed()) return run_eval(eval);
   if (planners_cmd->parsed()) return run_planners();
+  if (exp_cmd->parsed()) return run_experiment_cmd(exp);
+  if (plot_cmd->parsed()) return run_plot_cmd(plot_result, plot_out);
   return kExitInternal;
 }
 
@@ -435,6 +647,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const ToolError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitTool;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << '\n';
     return kExitInternal;

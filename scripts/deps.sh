@@ -10,6 +10,7 @@ UAVPLAN_PACKAGES=(
   libgdal-dev          # raster elevation models
   libgtest-dev         # unit tests
   libbenchmark-dev     # benchmarks
+  libnlopt-cxx-dev     # continuous refinement (SLSQP)
   python3-matplotlib   # figures of `uavplan experiment` / `uavplan plot` (scripts/plots)
 )
 

@@ -51,7 +51,7 @@ const char* uavplan_version() { return "0.1.0"; }
 nlohmann::json evaluation_to_json(const Evaluation& e) {
   json violations = json::array();
   for (const Violation& v : e.violations) violations.push_back(violation_to_json(v));
-  return {{"feasible", e.feasible},
+  json out = {{"feasible", e.feasible},
           {"cost", finite_or_null(e.cost)},
           {"raw_cost", finite_or_null(e.raw_cost)},
           {"length_km", finite_or_null(e.length_km)},
@@ -63,6 +63,17 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
           {"max_altitude_km", finite_or_null(e.max_altitude_km)},
           {"samples_checked", e.samples_checked},
           {"violations", violations}};
+  if (e.certified_checked) {
+    out["certified"] = {{"verdict", to_string(e.certified_verdict)},
+                        {"min_margin_km", finite_or_null(e.certified_min_margin_km)},
+                        {"attained_margin_km", finite_or_null(e.certified_attained_margin_km)},
+                        {"worst_segment", e.certified_worst_segment},
+                        {"worst_t", e.certified_worst_t},
+                        {"terrain_evaluations", e.certified_evaluations},
+                        {"agrees_with_sampled", e.certified_note.empty()},
+                        {"note", e.certified_note}};
+  }
+  return out;
 }
 
 nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) {

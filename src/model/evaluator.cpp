@@ -152,6 +152,35 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
   ev.raw_cost = cost;
   ev.feasible = feasible;
   ev.cost = feasible ? cost : std::numeric_limits<double>::quiet_NaN();
+  if (options.certified) {
+    // The whole closed segments, S and T included: placement puts them at or above
+    // terrain + clearance, so including them changes nothing for a correctly placed trajectory.
+    const TrajectoryCertificate cert =
+        certify_trajectory(terrain, nodes, c.clearance_km, options.certify);
+    ev.certified_checked = true;
+    ev.certified_verdict = cert.verdict;
+    ev.certified_min_margin_km = cert.lower_km;
+    ev.certified_attained_margin_km = cert.upper_km;
+    ev.certified_worst_segment = cert.worst_segment;
+    ev.certified_worst_t = cert.worst_t;
+    ev.certified_evaluations = cert.evaluations;
+    bool sampled_clear = true;
+    for (const Violation& v : ev.violations) {
+      sampled_clear = sampled_clear && v.kind != ConstraintKind::clearance;
+    }
+    if (ev.violations.size() >= options.max_violations) sampled_clear = false;  // unknown
+    if (sampled_clear && cert.verdict != CertifiedVerdict::clear) {
+      ev.certified_note =
+          "sampled clearance passes but the certified check says " +
+          std::string(to_string(cert.verdict)) + ": segment " +
+          std::to_string(cert.worst_segment) + " at t = " + fmt(cert.worst_t) + " is " +
+          fmt(cert.upper_km) + " km from terrain + clearance (certified lower bound " +
+          fmt(cert.lower_km) + ")";
+    } else if (!sampled_clear && cert.verdict == CertifiedVerdict::clear &&
+               ev.violations.size() < options.max_violations) {
+      ev.certified_note = "sampled clearance fails but the certified check proves it clear";
+    }
+  }
   return ev;
 }
 

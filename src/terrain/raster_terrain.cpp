@@ -128,4 +128,24 @@ double RasterTerrain::height_km(double x, double y) const {
   return south + (north - south) * ty;
 }
 
+bool RasterTerrain::gradient(double x, double y, double& gx, double& gy) const {
+  // z = south + (north - south) ty with south/north linear in tx: differentiate the bilinear
+  // form of the cell height_km uses.
+  const double fx = std::clamp((x - x0_km_) / cell_x_km_, 0.0, static_cast<double>(cols_ - 1));
+  const double fy = std::clamp((y - y0_km_) / cell_y_km_, 0.0, static_cast<double>(rows_ - 1));
+  const int c = std::min(static_cast<int>(fx), cols_ - 2);
+  const int r = std::min(static_cast<int>(fy), rows_ - 2);
+  const double tx = fx - c;
+  const double ty = fy - r;
+  const double* row0 = &z_km_[static_cast<std::size_t>(r) * cols_ + c];
+  const double* row1 = row0 + cols_;
+  const double south = row0[0] + (row0[1] - row0[0]) * tx;
+  const double north = row1[0] + (row1[1] - row1[0]) * tx;
+  const double dsouth = row0[1] - row0[0];
+  const double dnorth = row1[1] - row1[0];
+  gx = (dsouth + (dnorth - dsouth) * ty) / cell_x_km_;
+  gy = (north - south) / cell_y_km_;
+  return true;
+}
+
 }  // namespace uavplan

@@ -12,6 +12,16 @@ double GaussianPeak::height_km(double x, double y) const {
   return h_km * std::exp(-u * u - v * v);
 }
 
+double GaussianPeak::add_gradient(double x, double y, double& gx, double& gy) const {
+  // d/dx h exp(-u^2 - v^2) = -2 h exp(-u^2 - v^2) u / x1, likewise in y.
+  const double u = (x - x0_km) / x1_km;
+  const double v = (y - y0_km) / y1_km;
+  const double z = h_km * std::exp(-u * u - v * v);
+  gx += -2.0 * z * u / x1_km;
+  gy += -2.0 * z * v / y1_km;
+  return z;
+}
+
 ThreatTerrain::ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats)
     : base_(std::move(base)), threats_(std::move(threats)) {
   for (const GaussianPeak& p : threats_.gaussian_peaks) {
@@ -51,6 +61,26 @@ double ThreatTerrain::height_km(double x, double y) const {
   double z2 = 0.0;
   for (const GaussianPeak& p : peaks) z2 += p.height_km(x, y);
   return std::max(z1, z2);
+}
+
+double ThreatTerrain::peaks_height_km(double x, double y) const {
+  double z2 = 0.0;
+  for (const GaussianPeak& p : threats_.gaussian_peaks) z2 += p.height_km(x, y);
+  return z2;
+}
+
+bool ThreatTerrain::gradient(double x, double y, double& gx, double& gy) const {
+  if (!base_->gradient(x, y, gx, gy)) return false;
+  if (threats_.gaussian_peaks.empty()) return true;
+  // Same branch choice as height_km: max(z1, z2) with z1 kept on a tie.
+  const double z1 = base_->height_km(x, y);
+  double z2 = 0.0, px = 0.0, py = 0.0;
+  for (const GaussianPeak& p : threats_.gaussian_peaks) z2 += p.add_gradient(x, y, px, py);
+  if (z2 > z1) {
+    gx = px;
+    gy = py;
+  }
+  return true;
 }
 
 std::string ThreatTerrain::describe() const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "uavplan/core/vec3.hpp"
+#include "uavplan/model/certified.hpp"
 
 namespace uavplan {
 
@@ -41,11 +42,24 @@ struct Evaluation {
   double max_altitude_km = -std::numeric_limits<double>::infinity();
   long samples_checked = 0;
   std::vector<Violation> violations;
+  // Certified clearance (EvaluateOptions::certified; model/certified.hpp). Informational: the
+  // spec's verdict above stays the sampled one; certified_note says where the two disagree.
+  bool certified_checked = false;
+  CertifiedVerdict certified_verdict = CertifiedVerdict::undecided;
+  // Lower bound of min(z - terrain - clearance) over every point of every segment.
+  double certified_min_margin_km = std::numeric_limits<double>::quiet_NaN();
+  double certified_attained_margin_km = std::numeric_limits<double>::quiet_NaN();  // at a point
+  int certified_worst_segment = -1;
+  double certified_worst_t = 0.0;  // that point is a + (b - a) t on the worst segment
+  long certified_evaluations = 0;
+  std::string certified_note;  // empty when the sampled and the certified check agree
 };
 
 struct EvaluateOptions {
   double endpoint_tolerance_km = 1e-6;
   std::size_t max_violations = 1000;  // stop listing (not checking) past this many
+  bool certified = false;             // also run the certified clearance check
+  CertifyOptions certify;
 };
 
 Evaluation evaluate(const Problem& problem, const Trajectory& nodes,

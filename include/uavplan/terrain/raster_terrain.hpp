@@ -29,8 +29,18 @@ class RasterTerrain final : public Terrain {
   // Largest gradient norm of the bilinear surface: per cell, the steepest edge in x and in y.
   double slope_bound() const override { return slope_bound_; }
   std::string describe() const override { return "raster " + source_; }
+  // Bilinear partial derivatives of the cell height_km interpolates in (the west/south cell at
+  // an edge, as height_km picks it).
+  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
   int cols() const { return cols_; }
   int rows() const { return rows_; }
+  // The grid, for exact cell-by-cell work (model/certified.hpp): cell centre (c, r) is at
+  // (x0 + c * cell_x, y0 + r * cell_y) and holds value(c, r).
+  double x0_km() const { return x0_km_; }
+  double y0_km() const { return y0_km_; }
+  double cell_x_km() const { return cell_x_km_; }
+  double cell_y_km() const { return cell_y_km_; }
+  double value(int c, int r) const { return z_km_[static_cast<std::size_t>(r) * cols_ + c]; }
 
  private:
   int cols_;

@@ -24,6 +24,8 @@ class SineTerrain final : public Terrain {
   Extent extent() const override { return extent_; }
   // sqrt((1 + |b|)^2 + (|e| + |g|)^2) + |c d| + f^2, from the gradient of eq. 1.
   double slope_bound() const override;
+  // grad z1 = (A'(x), C'(y)) + B'(r) (x, y) / r; at r = 0 the B term is taken as 0.
+  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
   std::string describe() const override { return "sine (paper eq. 1)"; }
   const SineTerrainParams& params() const { return p_; }
 

@@ -27,6 +27,17 @@ class Terrain {
   // distance), or +inf when none is known. The lattice uses it to skip clearance samples that are
   // provably clear; docs/model.md derives the analytic bounds.
   virtual double slope_bound() const = 0;
+  // Horizontal gradient (dz/dx, dz/dy) of height_km at (x, y), in closed form where the surface
+  // has one (eq. 1-3 differentiate analytically; a bilinear raster cell is a polynomial). At a
+  // kink (the max of eq. 3, a raster cell edge, the cone point of eq. 1 at the origin) it is the
+  // gradient of one adjacent smooth piece. Returns false when the terrain offers none; the
+  // refinement (refine/refine.hpp) then cannot run on it.
+  virtual bool gradient(double x_km, double y_km, double& gx, double& gy) const {
+    (void)x_km;
+    (void)y_km;
+    gx = gy = 0.0;
+    return false;
+  }
   // One line for result files and tables, e.g. "sine (paper eq. 1)".
   virtual std::string describe() const = 0;
 };

@@ -19,6 +19,8 @@ struct GaussianPeak {
   double height_km(double x_km, double y_km) const;
   // |h| sqrt(2/e) / min(x1, y1): the largest gradient norm of eq. 2's term.
   double slope_bound() const;
+  // Adds this term's gradient to (gx, gy); returns its height.
+  double add_gradient(double x_km, double y_km, double& gx, double& gy) const;
 };
 
 struct Threats {
@@ -34,6 +36,10 @@ class ThreatTerrain final : public Terrain {
   // max(base bound, sum of the peaks' bounds): a max of two functions is Lipschitz with the
   // larger constant.
   double slope_bound() const override;
+  // Gradient of the active branch of max(z1, z2) (z1 on a tie); false when the base has none.
+  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
+  // z2 alone (sum of the peaks, eq. 2) and its gradient.
+  double peaks_height_km(double x_km, double y_km) const;
   std::string describe() const override;
   const Terrain& base() const { return *base_; }
   const Threats& threats() const { return threats_; }

@@ -1,0 +1,73 @@
+// Certified clearance: the minimum of z(segment) - terrain - clearance over the whole continuous
+// segment, not only at the spec's sample points. For a bilinear raster the terrain along a
+// straight line is piecewise quadratic between cell-edge crossings, so the minimum is found
+// exactly cell by cell; for the analytic terrain (eq. 1-3) a branch and bound subdivides the
+// segment with a curvature bound and a Lipschitz bound (docs/refinement.md derives both) until
+// every piece is proven above the best point found, within a tolerance. The sampled check stays
+// the spec's rule (model/evaluator.hpp); this one says whether the dips between samples matter.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include "uavplan/core/vec3.hpp"
+#include "uavplan/terrain/terrain.hpp"
+
+namespace uavplan {
+
+using Trajectory = std::vector<Vec3>;
+
+enum class CertifiedVerdict {
+  clear,     // proven: margin >= 0 everywhere on the segment(s)
+  violated,  // a point with margin < 0 was found
+  undecided  // neither within the evaluation budget (the minimum is within tolerance of 0)
+};
+const char* to_string(CertifiedVerdict verdict);
+
+struct CertifyOptions {
+  // The reported lower bound is within this of the true minimum (unless stopped by the budget or
+  // by verdict_only).
+  double tolerance_km = 1e-9;
+  long max_evaluations = 200000;  // terrain evaluations per segment and branch
+  bool verdict_only = false;      // stop as soon as the sign of the minimum is settled
+  // Throws InputError naming the bad field.
+  void validate() const;
+};
+
+struct SegmentCertificate {
+  // Certified: z - terrain - clearance >= lower_km at every point of the segment.
+  double lower_km = std::numeric_limits<double>::infinity();
+  // Attained: the margin at parameter t_min (point a + (b - a) t_min); >= the true minimum.
+  double upper_km = std::numeric_limits<double>::infinity();
+  double t_min = 0.0;
+  CertifiedVerdict verdict = CertifiedVerdict::clear;
+  long evaluations = 0;  // terrain evaluations spent
+};
+
+// Certifies the closed segment a -> b (both ends included) against terrain + clearance.
+SegmentCertificate certify_segment(const Terrain& terrain, const Vec3& a, const Vec3& b,
+                                   double clearance_km, const CertifyOptions& options = {});
+
+struct TrajectoryCertificate {
+  double lower_km = std::numeric_limits<double>::infinity();  // min over segments
+  double upper_km = std::numeric_limits<double>::infinity();
+  int worst_segment = -1;  // segment holding upper_km
+  double worst_t = 0.0;
+  CertifiedVerdict verdict = CertifiedVerdict::clear;
+  long evaluations = 0;
+  std::vector<SegmentCertificate> segments;
+};
+
+// Every segment of the trajectory. The verdict is violated if any segment is, else undecided
+// if any segment is, else clear.
+TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajectory& nodes,
+                                         double clearance_km, const CertifyOptions& options = {});
+
+// H with |d^2 z / ds^2| <= H along every horizontal line at distance >= r_min_km from the
+// origin, for each smooth branch of the terrain (eq. 1 and eq. 2 separately; the max of eq. 3
+// is handled branch by branch). +inf when the terrain has no such bound (a raster: its kinks at
+// cell edges). Between samples h apart on such a line, a margin >= H h^2 / 8 at the samples
+// proves the whole stretch clear; the refinement uses this.
+double line_curvature_bound(const Terrain& terrain, double r_min_km);
+
+}  // namespace uavplan
