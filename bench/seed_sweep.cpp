@@ -57,7 +57,10 @@ int main(int argc, char** argv) {
       n = std::stoi(value());
     } else if (arg == "--config") {
       const std::string c = value();
-      const auto eq = c.find('='), colon = c.find(':');
+      // The label may contain '='; the algorithm name is what follows the last '=' before
+      // the options' ':'.
+      const auto colon = c.find(':');
+      const auto eq = c.rfind('=', colon == std::string::npos ? std::string::npos : colon);
       if (eq == std::string::npos) {
         std::cerr << "--config LABEL=ALGO[:JSON]\n";
         return 2;
