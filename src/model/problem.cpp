@@ -11,14 +11,18 @@
 namespace uavplan {
 
 std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario) {
-  std::shared_ptr<const Terrain> base;
   if (scenario.terrain.kind == TerrainKind::sine) {
-    base = std::make_shared<SineTerrain>(scenario.terrain.sine, scenario.terrain.extent);
-  } else {
-    base = std::make_shared<RasterTerrain>(
-        RasterTerrain::load(scenario.terrain.raster_path, scenario.terrain.raster));
+    // Eq. 3 always: with no peaks z2 is the empty sum 0, so the paper's map is max(z1, 0).
+    return std::make_shared<ThreatTerrain>(
+        std::make_shared<SineTerrain>(scenario.terrain.sine, scenario.terrain.extent),
+        scenario.threats);
   }
-  return std::make_shared<ThreatTerrain>(std::move(base), scenario.threats);
+  auto raster = std::make_shared<RasterTerrain>(
+      RasterTerrain::load(scenario.terrain.raster_path, scenario.terrain.raster));
+  // A measured elevation model is used as it is (ground below sea level stays below 0) unless
+  // threat peaks are added to it.
+  if (scenario.threats.empty()) return raster;
+  return std::make_shared<ThreatTerrain>(std::move(raster), scenario.threats);
 }
 
 double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constraints& c,
