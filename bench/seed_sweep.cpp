@@ -11,10 +11,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/problem.hpp"
@@ -65,8 +64,8 @@ int main(int argc, char** argv) {
         std::cerr << "--config LABEL=ALGO[:JSON]\n";
         return 2;
       }
-      const std::string algo = c.substr(eq + 1, colon == std::string::npos ? std::string::npos
-                                                                          : colon - eq - 1);
+      const std::string algo =
+          c.substr(eq + 1, colon == std::string::npos ? std::string::npos : colon - eq - 1);
       configs.push_back({c.substr(0, eq), algo,
                          colon == std::string::npos ? nlohmann::json::object()
                                                     : nlohmann::json::parse(c.substr(colon + 1))});
@@ -81,9 +80,11 @@ int main(int argc, char** argv) {
         {"DPGA q=4 default (bound screening)", "dpga", {{"q", 4}}},
         {"DPGA q=4 default, paper screening", "dpga", {{"q", 4}, {"screening", "pareto"}}},
         {"DPGA q=4 equal effort (eq. 18)", "dpga", {{"q", 4}, {"equal_effort", true}}},
-        {"DPGA q=4 equal effort, paper screening", "dpga",
+        {"DPGA q=4 equal effort, paper screening",
+         "dpga",
          {{"q", 4}, {"equal_effort", true}, {"screening", "pareto"}}},
-        {"DPGA q=4 60x10, 2 states x 4 targets", "dpga",
+        {"DPGA q=4 60x10, 2 states x 4 targets",
+         "dpga",
          {{"q", 4}, {"stage_generations", 10}, {"max_states", 2}, {"max_targets", 4}}},
     };
   }
@@ -108,8 +109,10 @@ int main(int argc, char** argv) {
   }
   const Problem problem = Problem::build(scenario, build_options);
   std::printf("paper preset, n = %d, %d seeds (1..%d), %d thread(s)\n", n, seeds, seeds, threads);
-  std::printf("DP optimum %.10f; DP median time %.2f ms with the lattice build, %.2f ms search only"
-              " (21 runs)\n\n", opt, 1e3 * median(dp_total), 1e3 * median(dp_search));
+  std::printf(
+      "DP optimum %.10f; DP median time %.2f ms with the lattice build, %.2f ms search only"
+      " (21 runs)\n\n",
+      opt, 1e3 * median(dp_total), 1e3 * median(dp_search));
   std::printf("%-42s %9s %10s %10s %11s %12s %8s %s\n", "planner", "optimum", "mean gap%",
               "worst gap%", "median ms", "mean evals", "GA runs", "bugs");
   for (const Config& c : configs) {
@@ -125,8 +128,8 @@ int main(int argc, char** argv) {
       times.push_back(r.wall_seconds);
       evals += static_cast<double>(r.evaluations);
       if (r.details.contains("ga_runs")) runs += r.details["ga_runs"].get<double>();
-      if (r.status != PlanStatus::solved || !r.evaluation.feasible ||
-          r.cost < opt - 1e-9 || std::abs(r.cost - r.evaluation.cost) > 1e-9) {
+      if (r.status != PlanStatus::solved || !r.evaluation.feasible || r.cost < opt - 1e-9 ||
+          std::abs(r.cost - r.evaluation.cost) > 1e-9) {
         ++bugs;
         std::printf("  seed %d: status %s cost %.10f evaluator %.10f\n", s, to_string(r.status),
                     r.cost, r.evaluation.cost);

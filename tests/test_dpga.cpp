@@ -3,9 +3,9 @@
 // feasible with the evaluator's cost and never below the DP optimum, the stage history and the
 // details are filled, both screening rules run, same seed gives bit-identical results with 1
 // and 2 threads, eq. 18's budget split, and bad options are rejected naming the option.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/model/problem.hpp"

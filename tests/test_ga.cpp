@@ -5,10 +5,10 @@
 // same seed gives bit-identical results with 1 and 2 threads, the reported cost equals the
 // evaluator's, and bad options are rejected with an InputError naming the option. Also the
 // seeded streams of core/random.hpp.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "planners/detail/segment_ga.hpp"
 #include "uavplan/core/error.hpp"
@@ -37,7 +37,8 @@ PlanRequest request(std::uint64_t seed, int threads) {
 
 Trajectory to_nodes(const Lattice& lat, int k0, const std::vector<int>& path) {
   Trajectory t;
-  for (std::size_t i = 0; i < path.size(); ++i) t.push_back(lat.node(k0 + static_cast<int>(i), path[i]));
+  for (std::size_t i = 0; i < path.size(); ++i)
+    t.push_back(lat.node(k0 + static_cast<int>(i), path[i]));
   return t;
 }
 
@@ -112,8 +113,8 @@ TEST(SegmentGa, StageSegmentRespectsSourceTurnAndTarget) {
   ASSERT_TRUE(mask.test(5, u0, a0, 0));
   const detail::Segment seg{5, 10, u0, a0, u1, 0};
   for (std::uint64_t s = 1; s <= 10; ++s) {
-    const auto r = detail::run_segment_ga(lat, seg, mask, reach[10].data(),
-                                          {12, 8, 1.0, 1.0, 2, 1}, s, 1, true);
+    const auto r = detail::run_segment_ga(lat, seg, mask, reach[10].data(), {12, 8, 1.0, 1.0, 2, 1},
+                                          s, 1, true);
     ASSERT_TRUE(r.feasible);
     EXPECT_EQ(r.path.front(), u0);
     EXPECT_EQ(r.path.back(), u1);

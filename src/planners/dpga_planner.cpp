@@ -48,7 +48,8 @@ struct State {
 
 class Boundary {
  public:
-  Boundary(int plane_size, int dy) : dy_(dy), index_(static_cast<std::size_t>(plane_size) * dy, -1) {}
+  Boundary(int plane_size, int dy)
+      : dy_(dy), index_(static_cast<std::size_t>(plane_size) * dy, -1) {}
   void offer(int node, int a, double f, int parent, const std::vector<int>& seg) {
     int& i = index_[static_cast<std::size_t>(node) * dy_ + a];
     if (i < 0) {
@@ -83,9 +84,8 @@ std::vector<int> keep_pareto(const std::vector<double>& f, const std::vector<dou
                              int* fronts_used) {
   std::vector<int> rest(f.size());
   std::iota(rest.begin(), rest.end(), 0);
-  std::stable_sort(rest.begin(), rest.end(), [&](int x, int y) {
-    return f[x] != f[y] ? f[x] < f[y] : m[x] < m[y];
-  });
+  std::stable_sort(rest.begin(), rest.end(),
+                   [&](int x, int y) { return f[x] != f[y] ? f[x] < f[y] : m[x] < m[y]; });
   std::vector<int> kept;
   *fronts_used = 0;
   while (!rest.empty() && static_cast<int>(kept.size()) < keep) {
@@ -275,7 +275,8 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
         targets = {0};
       } else {
         std::vector<std::vector<std::uint8_t>> fw(k1 - k0 + 1);
-        for (int k = k0; k <= k1; ++k) fw[k - k0].assign(static_cast<std::size_t>(lat.plane_size(k)) * dy, 0);
+        for (int k = k0; k <= k1; ++k)
+          fw[k - k0].assign(static_cast<std::size_t>(lat.plane_size(k)) * dy, 0);
         for (int s : kept) fw[0][src[s].node * dy + src[s].a] = 1;
         for (int k = k0; k < k1; ++k) {
           for (int u = 0; u < lat.plane_size(k); ++u) {
@@ -305,8 +306,8 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
         std::vector<double> fhat(feasible.size(), kInf);
         for (std::size_t t = 0; t < feasible.size(); ++t) {
           for (int s : kept) {
-            fhat[t] = std::min(fhat[t], src[s].f + bounds.segment_bound(k0, src[s].node, k1,
-                                                                        feasible[t]));
+            fhat[t] = std::min(fhat[t],
+                               src[s].f + bounds.segment_bound(k0, src[s].node, k1, feasible[t]));
           }
         }
         std::vector<int> chosen;
@@ -360,7 +361,8 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
         seg.target = pairs[r].t;
         res[r] = detail::run_segment_ga(
             lat, seg, mask, reach[k1].data(), params,
-            derive_seed(request.seed, {static_cast<std::uint64_t>(i - 1), static_cast<std::uint64_t>(r)}),
+            derive_seed(request.seed,
+                        {static_cast<std::uint64_t>(i - 1), static_cast<std::uint64_t>(r)}),
             inner, !to_target);
       }
       // eq. 8, in run order.
@@ -370,9 +372,10 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
         stage_evals += res[r].evaluations;
         if (!res[r].feasible) continue;
         if (to_target) {
-          out.offer(0, res[r].path.size() >= 2
-                           ? lat.row(k1, 0) - lat.row(k1 - 1, res[r].path[res[r].path.size() - 2]) + ly
-                           : ly,
+          out.offer(0,
+                    res[r].path.size() >= 2
+                        ? lat.row(k1, 0) - lat.row(k1 - 1, res[r].path[res[r].path.size() - 2]) + ly
+                        : ly,
                     st.f + res[r].cost, pairs[r].s, res[r].path);
           continue;
         }

@@ -67,16 +67,15 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
   const detail::ReachMask mask(lat, 0, n - 1, {0}, nullptr);
-  detail::GaParams params{options_.population,     options_.generations,
-                          options_.crossover_probability, options_.mutation_probability,
-                          options_.tournament_size, options_.elites};
+  detail::GaParams params{
+      options_.population,           options_.generations,     options_.crossover_probability,
+      options_.mutation_probability, options_.tournament_size, options_.elites};
   detail::Segment seg;
   seg.k0 = 0;
   seg.k1 = n - 1;
   seg.a0 = lat.l_y();
-  const detail::SegmentResult r =
-      detail::run_segment_ga(lat, seg, mask, nullptr, params, derive_seed(request.seed, {0, 0}),
-                             request.threads, false);
+  const detail::SegmentResult r = detail::run_segment_ga(
+      lat, seg, mask, nullptr, params, derive_seed(request.seed, {0, 0}), request.threads, false);
   result.evaluations = r.evaluations;
   result.history = r.history;
   result.details = {{"population", options_.population},

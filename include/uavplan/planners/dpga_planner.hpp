@@ -24,11 +24,11 @@ struct DpgaOptions {
   // eq. 18: when true, M1 = max(4, round(M / q)) and N1 = max(1, round(N * M / (q^2 * M1))),
   // so N1 * M1 = N * M / q^2 with (M, N) = (population, generations) below.
   bool equal_effort = false;
-  int population = 100;   // M of the GA whose budget eq. 18 splits (equal_effort only)
-  int generations = 200;  // N of that GA
+  int population = 100;             // M of the GA whose budget eq. 18 splits (equal_effort only)
+  int generations = 200;            // N of that GA
   std::string screening = "bound";  // "bound" (this project) or "pareto" (paper, eq. 10)
-  int max_states = 4;   // boundary states kept as GA sources per stage
-  int max_targets = 8;  // boundary nodes kept as GA targets per stage
+  int max_states = 4;               // boundary states kept as GA sources per stage
+  int max_targets = 8;              // boundary nodes kept as GA targets per stage
 
   void validate() const;
   nlohmann::json to_json() const;

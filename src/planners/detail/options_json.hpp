@@ -4,9 +4,8 @@
 #pragma once
 
 #include <cmath>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "uavplan/core/error.hpp"
 
@@ -15,16 +14,12 @@ namespace uavplan::detail {
 inline void read_option(const nlohmann::json& j, const char* key, int& out) {
   if (!j.contains(key)) return;
   const nlohmann::json& v = j.at(key);
-  if (v.is_number_integer() || (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>() &&
-                                std::abs(v.get<double>()) < 1e9)) {
-    out = v.is_number_integer() ? static_cast<int>(v.get<long long>())
-                                : static_cast<int>(v.get<double>());
-    if (v.is_number_integer() && (v.get<long long>() > 1000000000LL || v.get<long long>() < -1000000000LL)) {
-      throw InputError(std::string("options.") + key, v.dump(), "integer out of range");
-    }
-    return;
-  }
-  throw InputError(std::string("options.") + key, v.dump(), "must be an integer");
+  const std::string field = std::string("options.") + key;
+  // 50 and 50.0 are both accepted; 2.5 and "50" are not.
+  const double d = v.is_number() ? v.get<double>() : 0.5;
+  if (!v.is_number() || std::floor(d) != d) throw InputError(field, v.dump(), "must be an integer");
+  if (std::abs(d) > 1e9) throw InputError(field, v.dump(), "integer out of range");
+  out = static_cast<int>(d);
 }
 
 inline void read_option(const nlohmann::json& j, const char* key, double& out) {

@@ -19,7 +19,7 @@ namespace {
 
 constexpr double kInf = Lattice::kInfinity;
 constexpr long kParallelWork = 16384;  // individuals x nodes per generation
-constexpr int kMaxDecisions = 1024;  // (2 l_y + 1)(2 l_z + 1); checked in SegmentGa
+constexpr int kMaxDecisions = 1024;    // (2 l_y + 1)(2 l_z + 1); checked in SegmentGa
 
 // Turn at node u of plane k between rows prev_row and next_row; planes 0 and n-1 have none.
 bool turn_fine(const Lattice& lat, int k, int u, int prev_row, int next_row) {
@@ -40,8 +40,14 @@ class SegmentGa {
  public:
   SegmentGa(const Lattice& lat, const Segment& seg, const ReachMask& mask,
             const std::uint8_t* end_ok, const GaParams& params)
-      : lat_(lat), seg_(seg), mask_(mask), end_ok_(end_ok), p_(params),
-        len_(seg.k1 - seg.k0 + 1), ly_(lat.l_y()), dy_(2 * lat.l_y() + 1) {
+      : lat_(lat),
+        seg_(seg),
+        mask_(mask),
+        end_ok_(end_ok),
+        p_(params),
+        len_(seg.k1 - seg.k0 + 1),
+        ly_(lat.l_y()),
+        dy_(2 * lat.l_y() + 1) {
     src_prev_row_ = lat.row(seg.k0, seg.u0) - (seg.a0 - ly_);
     if (lat.decisions() > kMaxDecisions) {
       throw std::runtime_error("segment GA: more than 1024 decisions per node");
@@ -212,7 +218,8 @@ class SegmentGa {
       }
 #pragma omp parallel for num_threads(threads) schedule(static) if (parallel)
       for (int c = elites; c < m; ++c) {
-        Rng rng(derive_seed(stream, {static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(c)}));
+        Rng rng(
+            derive_seed(stream, {static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(c)}));
         const int pa = tournament(rng, fit);
         const int pb = tournament(rng, fit);
         int* child = &next_pop[static_cast<std::size_t>(c) * len_];
@@ -311,7 +318,9 @@ std::vector<std::vector<std::uint8_t>> reach_to_target(const Lattice& lat) {
 
 ReachMask::ReachMask(const Lattice& lat, int k0, int k1, const std::vector<int>& targets,
                      const std::uint8_t* end_ok)
-    : k0_(k0), k1_(k1), dy_(offset_count(lat)),
+    : k0_(k0),
+      k1_(k1),
+      dy_(offset_count(lat)),
       words_(std::max<int>(1, (static_cast<int>(targets.size()) + 63) / 64)) {
   const int ly = lat.l_y();
   bits_.resize(k1 - k0 + 1);
@@ -352,8 +361,8 @@ ReachMask::ReachMask(const Lattice& lat, int k0, int k1, const std::vector<int>&
 SegmentResult run_segment_ga(const Lattice& lat, const Segment& seg, const ReachMask& mask,
                              const std::uint8_t* end_ok, const GaParams& params,
                              std::uint64_t stream, int threads, bool track_arrivals) {
-  return SegmentGa(lat, seg, mask, end_ok, params).run(stream, std::max(1, threads),
-                                                       track_arrivals);
+  return SegmentGa(lat, seg, mask, end_ok, params)
+      .run(stream, std::max(1, threads), track_arrivals);
 }
 
 double path_cost(const Lattice& lat, const std::vector<int>& nodes) {
@@ -361,8 +370,8 @@ double path_cost(const Lattice& lat, const std::vector<int>& nodes) {
   for (int k = 0; k + 1 < static_cast<int>(nodes.size()); ++k) {
     const int d = decision_between(lat, k, nodes[k], nodes[k + 1]);
     if (d < 0 || lat.edge_cost(k, nodes[k], d) == kInf) return kInf;
-    if (k > 0 && !turn_fine(lat, k, nodes[k], lat.row(k - 1, nodes[k - 1]),
-                            lat.row(k + 1, nodes[k + 1]))) {
+    if (k > 0 &&
+        !turn_fine(lat, k, nodes[k], lat.row(k - 1, nodes[k - 1]), lat.row(k + 1, nodes[k + 1]))) {
       return kInf;
     }
     cost += lat.edge_cost(k, nodes[k], d);

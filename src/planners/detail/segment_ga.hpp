@@ -38,9 +38,7 @@ class ReachMask {
  public:
   ReachMask(const Lattice& lat, int k0, int k1, const std::vector<int>& targets,
             const std::uint8_t* end_ok);
-  bool test(int k, int u, int a, int t) const {
-    return (at(k, u, a)[t >> 6] >> (t & 63)) & 1u;
-  }
+  bool test(int k, int u, int a, int t) const { return (at(k, u, a)[t >> 6] >> (t & 63)) & 1u; }
   int k0() const { return k0_; }
   int k1() const { return k1_; }
 

@@ -11,7 +11,9 @@ constexpr double kInf = Lattice::kInfinity;
 }
 
 StageBounds::StageBounds(const Problem& problem)
-    : problem_(problem), lat_(problem.lattice()), w1_(problem.scenario().cost.w1),
+    : problem_(problem),
+      lat_(problem.lattice()),
+      w1_(problem.scenario().cost.w1),
       w2_(problem.scenario().cost.w2) {
   const int n = lat_.planes();
   const int ly = lat_.l_y();
@@ -55,8 +57,8 @@ StageBounds::StageBounds(const Problem& problem)
           if (k > 0 && !lat_.turn_ok(k, any_node, r - (a - ly), r2)) continue;
           const double next = g_[k + 1][(r2 - lat_.row_min()) * dy_ + di + ly];
           if (next == kInf) continue;
-          const double yy = to_t ? lat_.node(n - 1, 0).y
-                                 : lat_.node(k + 1, lat_.node_at(k + 1, r2, 0)).y;
+          const double yy =
+              to_t ? lat_.node(n - 1, 0).y : lat_.node(k + 1, lat_.node_at(k + 1, r2, 0)).y;
           const double c = w1_ * (dx * dx + (yy - y) * (yy - y)) +
                            (to_t ? w2_ * zt / 2 : w2_ * zlb_[k + 1][r2 - lat_.row_min()] + next);
           best = std::min(best, c);

@@ -31,10 +31,10 @@ class StageBounds {
   const Lattice& lat_;
   double w1_, w2_;
   int rows_, dy_;
-  std::vector<std::vector<double>> zlb_;   // [k][row - row_min]: lowest clear z, +inf if none
-  std::vector<double> zmin_;               // [k]: lowest clear z on the plane
-  std::vector<std::vector<double>> g_;     // [k][(row - row_min) * dy + a]
-  std::vector<double> dx2_prefix_;         // sum of squared plane spacings
+  std::vector<std::vector<double>> zlb_;  // [k][row - row_min]: lowest clear z, +inf if none
+  std::vector<double> zmin_;              // [k]: lowest clear z on the plane
+  std::vector<std::vector<double>> g_;    // [k][(row - row_min) * dy + a]
+  std::vector<double> dx2_prefix_;        // sum of squared plane spacings
   int row_index(int k, int u) const;
 };
 
