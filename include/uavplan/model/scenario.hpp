@@ -6,13 +6,15 @@
 #include <optional>
 #include <string>
 
+#include "uavplan/model/geo_scenario.hpp"
 #include "uavplan/terrain/raster_terrain.hpp"
 #include "uavplan/terrain/sine_terrain.hpp"
 #include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 
-enum class TerrainKind { sine, raster };
+// geo_raster: a geo-referenced raster warped into the scenario's GeoFrame (Scenario::geo).
+enum class TerrainKind { sine, raster, geo_raster };
 
 struct TerrainSpec {
   TerrainKind kind = TerrainKind::sine;
@@ -26,6 +28,9 @@ struct Endpoint {
   double x_km = 0.0;
   double y_km = 0.0;
   double agl_km = 0.0;  // requested altitude above ground (spec section 2 placement rule)
+  // Geo scenarios may give the altitude above mean sea level instead; it must then be at or
+  // above terrain + clearance and is raised to the next lattice level.
+  std::optional<double> amsl_km;
 };
 
 struct LatticeSpec {
@@ -41,6 +46,9 @@ struct Constraints {
   double min_segment_km = 5.0;
   double max_turn_deg = 50.0;
   double max_climb_deg = 50.0;
+  // Maximum dive angle; absent: max_climb_deg (the paper's single theta_2).
+  std::optional<double> max_dive_deg;
+  double dive_deg() const { return max_dive_deg.value_or(max_climb_deg); }
   double clearance_km = 0.2;
   double z_max_km = 6.0;
   double sampling_step_km = 0.05;  // horizontal step between clearance samples
@@ -60,6 +68,9 @@ struct Scenario {
   LatticeSpec lattice;
   Constraints constraints;
   CostWeights cost;
+  // Set for a geo-referenced scenario (terrain.kind geo_raster): the user's lon/lat/metre
+  // inputs. Problem::build derives every km field above from it.
+  std::optional<GeoSpec> geo;
 
   // The paper's Table 1 and Table 3 with the spec's values for what the paper omits.
   static Scenario paper();

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "uavplan/terrain/no_fly.hpp"
 #include "uavplan/terrain/terrain.hpp"
 
 namespace uavplan {
@@ -25,6 +26,10 @@ struct GaussianPeak {
 
 struct Threats {
   std::vector<GaussianPeak> gaussian_peaks;
+  // Not part of the height field: checked per segment by the evaluator and the lattice.
+  std::vector<NoFlyCylinder> no_fly_cylinders;
+  // No Gaussian peaks, i.e. nothing to fold into the height field (eq. 3); says nothing about
+  // the no-fly cylinders.
   bool empty() const { return gaussian_peaks.empty(); }
 };
 

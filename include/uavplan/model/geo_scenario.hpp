@@ -1,0 +1,64 @@
+// The geo-referenced form of a scenario as the user writes it: longitudes, latitudes, metres,
+// a raster in any CRS. Problem::build converts it once into the km scenario of the model (in a
+// GeoFrame, geo/geo_frame.hpp); nothing downstream of that sees degrees or metres.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uavplan/geo/geo_raster.hpp"
+
+namespace uavplan {
+
+enum class AltitudeRef { agl, amsl };
+// s_to_t: planes perpendicular to the S-T line (local x from S to T); east: the local x axis is
+// projected east, as the paper's x-aligned planes (T must then lie east of S).
+enum class StageAxis { s_to_t, east };
+
+struct GeoEndpoint {
+  double lon_deg = 0.0;
+  double lat_deg = 0.0;
+  double alt_m = 0.0;
+  AltitudeRef ref = AltitudeRef::agl;
+};
+
+struct GeoCylinder {
+  double lon_deg = 0.0;
+  double lat_deg = 0.0;
+  double radius_m = 0.0;
+  std::optional<double> floor_m;    // AMSL
+  std::optional<double> ceiling_m;  // AMSL
+};
+
+struct GeoPeak {  // paper eq. 2, positioned by lon/lat; x1/y1 along the local axes
+  double h_m = 0.0;
+  double lon_deg = 0.0;
+  double lat_deg = 0.0;
+  double x1_m = 1.0;
+  double y1_m = 1.0;
+};
+
+struct GeoSpec {
+  std::string raster_path;
+  GeoRasterOptions raster;
+  StageAxis stage_axis = StageAxis::s_to_t;
+  double corridor_half_width_m = 1000.0;  // map extends this far either side of S and T (local y)
+  double margin_m = 200.0;                // and this far beyond them along local x
+  GeoEndpoint start;
+  GeoEndpoint target;
+  double h_x_m = 500.0;
+  double h_y_m = 200.0;
+  double h_z_m = 50.0;
+  double min_segment_m = 200.0;
+  double clearance_m = 100.0;
+  double z_max_m = 3000.0;  // AMSL
+  double sampling_step_m = 30.0;
+  std::vector<GeoPeak> gaussian_peaks;
+  std::vector<GeoCylinder> no_fly_cylinders;
+};
+
+const char* to_string(StageAxis axis);
+const char* to_string(AltitudeRef ref);
+
+}  // namespace uavplan

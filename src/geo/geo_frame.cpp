@@ -1,0 +1,125 @@
+// Local transverse-Mercator frame through OGR/PROJ. Axis order is set to the traditional GIS
+// order (longitude, latitude; easting, northing) on every spatial reference so that no call
+// depends on the EPSG axis order of the CRS.
+#include "uavplan/geo/geo_frame.hpp"
+
+#include <ogr_spatialref.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/core/vec3.hpp"
+
+namespace uavplan {
+
+namespace {
+
+std::string number17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg)
+    : lon0_(lon0_deg),
+      lat0_(lat0_deg),
+      rotation_deg_(rotation_deg),
+      cos_(std::cos(deg_to_rad(rotation_deg))),
+      sin_(std::sin(deg_to_rad(rotation_deg))),
+      projected_(std::make_unique<OGRSpatialReference>()),
+      wgs84_(std::make_unique<OGRSpatialReference>()) {
+  if (!(std::isfinite(lon0_deg) && std::abs(lon0_deg) <= 180.0 && std::isfinite(lat0_deg) &&
+        std::abs(lat0_deg) < 90.0 && std::isfinite(rotation_deg))) {
+    throw InputError("frame", number17(lon0_deg) + ", " + number17(lat0_deg),
+                     "frame centre must be a longitude in [-180, 180] and a latitude in "
+                     "(-90, 90) degrees");
+  }
+  proj_ = "+proj=tmerc +lat_0=" + number17(lat0_deg) + " +lon_0=" + number17(lon0_deg) +
+          " +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
+  projected_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  wgs84_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  if (projected_->importFromProj4(proj_.c_str()) != OGRERR_NONE ||
+      wgs84_->SetWellKnownGeogCS("WGS84") != OGRERR_NONE) {
+    throw std::runtime_error("PROJ rejected the local frame " + proj_);
+  }
+  to_projected_.reset(OGRCreateCoordinateTransformation(wgs84_.get(), projected_.get()));
+  to_wgs84_.reset(OGRCreateCoordinateTransformation(projected_.get(), wgs84_.get()));
+  if (!to_projected_ || !to_wgs84_) {
+    throw std::runtime_error("PROJ cannot transform between WGS 84 and " + proj_);
+  }
+}
+
+GeoFrame::~GeoFrame() = default;
+
+std::unique_ptr<GeoFrame> GeoFrame::through(double lon_a, double lat_a, double lon_b,
+                                            double lat_b, bool align_x) {
+  // The midpoint in degrees is as good a centre as any for a few hundred km: the projection is
+  // exact in angle and its scale error grows with the square of the distance from lon_0.
+  auto frame = std::make_unique<GeoFrame>(0.5 * (lon_a + lon_b), 0.5 * (lat_a + lat_b), 0.0);
+  if (!align_x) return frame;
+  double xa, ya, xb, yb;
+  frame->to_local_km(lon_a, lat_a, xa, ya);
+  frame->to_local_km(lon_b, lat_b, xb, yb);
+  const double rot = rad_to_deg(std::atan2(yb - ya, xb - xa));
+  return std::make_unique<GeoFrame>(frame->lon0_, frame->lat0_, rot);
+}
+
+std::unique_ptr<GeoFrame> GeoFrame::from_json(const nlohmann::json& j, const std::string& field) {
+  auto num = [&](const char* key) {
+    if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
+      throw InputError(field + "." + key, "", "required number missing");
+    }
+    return j[key].get<double>();
+  };
+  auto frame = std::make_unique<GeoFrame>(num("lon0_deg"), num("lat0_deg"), num("rotation_deg"));
+  if (j.contains("proj") && j["proj"].is_string() && j["proj"] != frame->proj()) {
+    throw InputError(field + ".proj", j["proj"].get<std::string>(),
+                     "does not match the frame centre (expected " + frame->proj() + ")");
+  }
+  return frame;
+}
+
+nlohmann::json GeoFrame::to_json() const {
+  return {{"kind", "local transverse Mercator, WGS 84"},
+          {"proj", proj_},
+          {"lon0_deg", lon0_},
+          {"lat0_deg", lat0_},
+          {"rotation_deg", rotation_deg_},
+          {"units", "km (x, y, z); z above mean sea level"},
+          {"axes",
+           "x = rotation_deg counter-clockwise from projected east, y = 90 deg further; "
+           "E = x cos(r) - y sin(r), N = x sin(r) + y cos(r)"}};
+}
+
+void GeoFrame::to_local_km(double lon, double lat, double& x_km, double& y_km) const {
+  double e = lon, n = lat;
+  if (!to_projected_->Transform(1, &e, &n)) {
+    throw InputError("frame", number17(lon) + ", " + number17(lat), "cannot be projected");
+  }
+  // Rotate projected (E, N) by -rotation into the local axes.
+  x_km = 1e-3 * (cos_ * e + sin_ * n);
+  y_km = 1e-3 * (-sin_ * e + cos_ * n);
+}
+
+void GeoFrame::local_km_to_projected_m(double x_km, double y_km, double& e_m, double& n_m) const {
+  e_m = 1e3 * (cos_ * x_km - sin_ * y_km);
+  n_m = 1e3 * (sin_ * x_km + cos_ * y_km);
+}
+
+void GeoFrame::to_geo(double x_km, double y_km, double& lon, double& lat) const {
+  local_km_to_projected_m(x_km, y_km, lon, lat);
+  if (!to_wgs84_->Transform(1, &lon, &lat)) {
+    throw InputError("frame", number17(x_km) + ", " + number17(y_km), "cannot be unprojected");
+  }
+}
+
+std::string GeoFrame::describe() const {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, ", rotated %.6g deg", rotation_deg_);
+  return proj_ + buf;
+}
+
+}  // namespace uavplan
