@@ -410,7 +410,8 @@ int run_experiment_cmd(ExperimentArgs& args) {
               << "\nsummary    " << out.summary_json << '\n';
     for (const std::string& f : out.figures) std::cout << "figure     " << f << '\n';
   }
-  return kExitOk;
+  for (const std::string& w : out.warnings) std::cerr << "error: " << w << '\n';
+  return out.warnings.empty() ? kExitOk : kExitTool;
 }
 
 int run_plot_cmd(const std::string& result, const std::string& out_dir) {

@@ -1,0 +1,88 @@
+// The paper's section V as functions: table2 (Experiment 1), stages (Experiment 2, Figures 5-6),
+// table4 (Experiment 3, Table 4 and Figure 7), scaling (the curse-of-dimension study the paper
+// only claims) and all. Each takes ExperimentOptions, runs the registry's planners on seeded
+// runs, and writes into the output directory the raw per-run CSV, a summary JSON, the figures
+// (through scripts/plots) and report.md with the paper's numbers beside ours. Planners are named
+// through the registry only, so the experiments run whatever planners it holds.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "uavplan/model/scenario.hpp"
+
+namespace uavplan {
+
+// One progress report: which experiment, how far, how long so far and how long still to go.
+struct ExperimentProgress {
+  std::string experiment;  // "table2", "stages", ...
+  int experiment_index = 1;  // 1-based position within `all` (1 of 1 otherwise)
+  int experiment_count = 1;
+  long done = 0;  // runs finished in this experiment
+  long total = 0;  // runs planned in this experiment (scaling: an estimate, it stops adaptively)
+  double elapsed_s = 0.0;  // since the experiment (or `all`) started
+  double eta_s = -1.0;     // estimated seconds left in this experiment; < 0 when unknown
+  std::string what;        // the run in hand, e.g. "dpga {"q":3} n=20 run 7"
+};
+
+struct ExperimentOptions {
+  Scenario scenario = Scenario::paper();
+  std::string scenario_label = "paper";  // preset name or file name, copied into the CSV
+  // Runs per configuration; 0 = each experiment's default (table2 100, stages 40, table4 100),
+  // chosen so that `all` finishes in under 15 minutes on a 2-core machine.
+  int runs = 0;
+  std::uint64_t seed = 1;  // run i draws from derive_seed(seed, {i}), the same for every planner
+  int threads = 1;         // lattice build and planner threads; 1 keeps time ratios fair
+  std::string out_dir = "results";
+  std::vector<int> table2_n = {10, 20, 30, 40};
+  std::vector<int> stages_q = {1, 2, 3, 4, 5, 6, 7, 8};
+  int table4_q = 4;
+  // Scaling: the refinement factor r runs 1, 2, ... up to max_r, and stops after the first size
+  // at which the DP (lattice build + search) takes longer than dp_time_limit_s, or before a
+  // lattice whose tables would need more than max_lattice_mb.
+  double dp_time_limit_s = 10.0;
+  int max_r = 8;
+  int scaling_runs = 3;  // GA and DPGA runs per size (the DP is deterministic: one run)
+  double max_lattice_mb = 2048.0;
+  bool plots = true;  // false: data and report only (no python3 needed)
+  std::string plots_dir;  // scripts/plots; empty = found next to the executable or the source
+  std::function<void(const ExperimentProgress&)> progress;
+
+  // Throws InputError naming the option (as the command line spells it) on the first bad value.
+  void validate() const;
+  int runs_or(int fallback) const { return runs > 0 ? runs : fallback; }
+};
+
+// What a run of one or more experiments wrote.
+struct ExperimentOutput {
+  std::string report_md;              // path of report.md
+  std::string runs_csv;               // path of runs.csv
+  std::string summary_json;           // path of summary.json
+  std::vector<std::string> figures;   // PNG and SVG paths written
+  nlohmann::json summary;             // the summary.json content
+  // Figures that could not be drawn (a plot script failed); the data and report are written
+  // regardless, and the command line exits 4 when this is not empty.
+  std::vector<std::string> warnings;
+  double wall_seconds = 0.0;
+};
+
+// Each writes runs.csv, summary.json, report.md, data/ and figures/ into options.out_dir.
+ExperimentOutput run_table2(const ExperimentOptions& options);
+ExperimentOutput run_stages(const ExperimentOptions& options);
+ExperimentOutput run_table4(const ExperimentOptions& options);
+ExperimentOutput run_scaling(const ExperimentOptions& options);
+ExperimentOutput run_all(const ExperimentOptions& options);
+
+// By name: table2, stages, table4, scaling, all; InputError("NAME", ...) otherwise.
+ExperimentOutput run_experiment(const std::string& name, const ExperimentOptions& options);
+const std::vector<std::string>& experiment_names();
+
+// "AMD EPYC (2 logical CPUs)" from /proc/cpuinfo; "unknown" when it cannot be read.
+std::string machine_description();
+
+}  // namespace uavplan

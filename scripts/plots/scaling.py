@@ -1,0 +1,46 @@
+"""The scaling study: planner time against the size of the lattice (candidate edges), log axes,
+one panel per sweep; lattice build time and DP time including the build drawn too.
+
+usage: scaling.py SCALING_SUMMARY.json OUT_BASE
+"""
+import matplotlib.pyplot as plt
+
+from _common import args, load, save
+
+data_path, base = args(2, "scaling.py SCALING_SUMMARY.json OUT_BASE")
+d = load(data_path)
+sweeps = d["sweeps"]
+fig, axes = plt.subplots(1, len(sweeps), figsize=(6.6 * len(sweeps), 4.8), squeeze=False)
+style = {"dp": ("k", "o"), "ga": ("tab:blue", "s"), "dpga": ("tab:red", "^")}
+for ax, sw in zip(axes[0], sweeps):
+    pts = sw["points"]
+    edges = [p["edges"] for p in pts]
+    ax.plot(edges, [p["lattice_s"] for p in pts], ":", color="gray", marker=".",
+            label="lattice build (shared)")
+    for name, (c, m) in style.items():
+        xs, ys, ys_tot = [], [], []
+        for p in pts:
+            r = p["planners"].get(name)
+            if r and r.get("median_s") is not None:
+                xs.append(p["edges"])
+                ys.append(max(r["median_s"], 1e-5))
+                ys_tot.append(r["median_total_s"])
+        if xs:
+            slope = sw.get("exponents", {}).get(name, {}).get("search_vs_edges")
+            lab = name.upper() + " search" + ("" if slope is None else " (slope %.2f)" % slope)
+            ax.plot(xs, ys, "-", color=c, marker=m, label=lab)
+            ax.plot(xs, ys_tot, "--", color=c, marker=m, alpha=0.5,
+                    label=name.upper() + " incl. lattice build")
+    for p in pts:
+        ax.annotate("r=%d" % p["r"], (p["edges"], p["lattice_s"]), fontsize=7,
+                    xytext=(2, -9), textcoords="offset points", color="gray")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("lattice size: candidate edges")
+    ax.set_ylabel("wall time (s), median of runs")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    ax.set_title(sw["label"], fontsize=10)
+fig.suptitle("Scaling: time against problem size (%s)" % d.get("machine", ""), fontsize=10)
+fig.tight_layout()
+save(fig, base)

@@ -1,0 +1,48 @@
+"""Figures 5 and 6: DPGA's probability of reaching the lattice optimum, and its time, against
+the number of stages q, for each budget rule.
+
+usage: stages.py STAGES_SUMMARY.json OUT_DIR   (writes fig5_probability.* and fig6_time.*)
+"""
+import os
+
+import matplotlib.pyplot as plt
+
+from _common import args, load, save
+
+data_path, out = args(2, "stages.py STAGES_SUMMARY.json OUT_DIR")
+d = load(data_path)
+markers = ["o", "s", "^", "D"]
+
+fig, ax = plt.subplots(figsize=(6.4, 4.4))
+for i, b in enumerate(d["budgets"]):
+    q = [p["q"] for p in b["points"]]
+    pr = [p["p_optimal"] for p in b["points"]]
+    lo = [p["p_optimal"] - p["p_low"] for p in b["points"]]
+    hi = [p["p_high"] - p["p_optimal"] for p in b["points"]]
+    ax.errorbar(q, pr, yerr=[lo, hi], marker=markers[i % 4], capsize=3, label=b["label"])
+ax.set_xlabel("number of stages q")
+ax.set_ylabel("probability of the lattice optimum")
+ax.set_ylim(-0.03, 1.03)
+ax.set_xticks(sorted({p["q"] for b in d["budgets"] for p in b["points"]}))
+ax.grid(alpha=0.3)
+ax.legend(fontsize=8, title="%d runs per point, 95%% Wilson interval" % d["runs"],
+          title_fontsize=8)
+ax.set_title("Figure 5: optimal trajectory probability (n = %d)" % d["n"])
+save(fig, os.path.join(out, "fig5_probability"))
+
+fig, ax = plt.subplots(figsize=(6.4, 4.4))
+for i, b in enumerate(d["budgets"]):
+    q = [p["q"] for p in b["points"]]
+    ax.plot(q, [p["median_s"] for p in b["points"]], marker=markers[i % 4],
+            label=b["label"] + ", median")
+    ax.plot(q, [p["mean_s"] for p in b["points"]], marker=markers[i % 4], linestyle="--",
+            alpha=0.6, label=b["label"] + ", mean")
+if d.get("dp_median_s") is not None:
+    ax.axhline(d["dp_median_s"], color="k", linewidth=1, label="DP search (median)")
+ax.set_xlabel("number of stages q")
+ax.set_ylabel("planner wall time (s), lattice build excluded")
+ax.set_yscale("log")
+ax.grid(alpha=0.3, which="both")
+ax.legend(fontsize=7)
+ax.set_title("Figure 6: algorithm time (n = %d)" % d["n"])
+save(fig, os.path.join(out, "fig6_time"))

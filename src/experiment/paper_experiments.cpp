@@ -1,0 +1,451 @@
+// Experiments 1-3 of the paper's section V: Table 2 (DP and GA against n), Figures 5-6 (DPGA
+// against the number of stages q) and Table 4 with Figure 7 (DP, GA, DPGA on the paper preset).
+// Each builds its problems once, runs every configuration for the same seeded runs, and writes
+// its tables beside the paper's as printed, comparing only what carries over (spec section 3):
+// gaps, probabilities and time ratios.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "experiment/context.hpp"
+#include "uavplan/core/error.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/model/lattice.hpp"
+
+namespace uavplan::detail {
+
+using nlohmann::json;
+
+namespace {
+
+const Config kDp{"dp", json::object(), "DP"};
+const Config kGa{"ga", json::object(), "GA"};
+
+Config dpga(int q, bool equal_effort) {
+  json o = {{"q", q}};
+  if (equal_effort) o["equal_effort"] = true;
+  return {"dpga", o,
+          "DPGA q=" + std::to_string(q) + (equal_effort ? " (eq. 18 budget)" : " (fixed budget)")};
+}
+
+double ratio(double a, double b) { return std::isfinite(a) && std::isfinite(b) && b > 0 ? a / b : kNaN; }
+
+double num(const json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
+}
+
+std::string with_ci(const json& g) {
+  const double p = num(g, "p_optimal");
+  if (!std::isfinite(p)) return "-";
+  return fmt(p, 2) + " [" + fmt(num(g, "p_optimal_low"), 2) + ", " +
+         fmt(num(g, "p_optimal_high"), 2) + "]";
+}
+
+// The run whose cost is the median of the solved runs (lowest run index among equals): the
+// trajectory a figure shows as "typical", rather than the luckiest run.
+const RunRecord* median_run(const std::vector<const RunRecord*>& runs) {
+  std::vector<const RunRecord*> solved;
+  for (const RunRecord* r : runs) {
+    if (r->solved()) solved.push_back(r);
+  }
+  if (solved.empty()) return nullptr;
+  std::stable_sort(solved.begin(), solved.end(),
+                   [](const RunRecord* a, const RunRecord* b) { return a->cost() < b->cost(); });
+  return solved[(solved.size() - 1) / 2];
+}
+
+std::string first_message(const std::vector<const RunRecord*>& runs) {
+  for (const RunRecord* r : runs) {
+    if (!r->solved()) return r->result.message;
+  }
+  return "";
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------
+// Experiment 1: Table 2
+
+void table2(Context& ctx) {
+  const ExperimentOptions& o = ctx.options();
+  const int runs = o.runs_or(100);
+  struct Entry {
+    int n;
+    std::string variant;
+    std::unique_ptr<Problem> problem;
+  };
+  std::vector<Entry> entries;
+  for (int n : o.table2_n) {
+    Scenario s = o.scenario;
+    s.lattice.n = n;
+    entries.push_back({n, "n=" + std::to_string(n), ctx.build_problem(s)});
+  }
+  const std::vector<Config> configs = {kDp, kGa};
+  ctx.begin("table2", static_cast<long>(runs) * entries.size() * configs.size());
+  std::vector<Job> jobs;
+  for (int run = 0; run < runs; ++run) {
+    for (const Entry& e : entries) {
+      for (const Config& c : configs) jobs.push_back({e.problem.get(), e.variant, c, run});
+    }
+  }
+  ctx.run_jobs(jobs);
+  ctx.assign_gaps();
+
+  json rows = json::array();
+  std::vector<std::vector<std::string>> ours, cmp;
+  std::string notes;
+  double dp10 = kNaN, dp20 = kNaN, dp10_total = kNaN, dp20_total = kNaN;
+  for (const Entry& e : entries) {
+    const json dp = group_summary(ctx.select(e.variant, kDp));
+    const json ga = group_summary(ctx.select(e.variant, kGa));
+    const LatticeStats& st = e.problem->lattice().stats();
+    const double r_search = ratio(num(ga, "median_s"), num(dp, "median_s"));
+    const double r_total = ratio(num(ga, "median_total_s"), num(dp, "median_total_s"));
+    rows.push_back({{"n", e.n},
+                    {"l_y", e.problem->l_y()},
+                    {"l_z", e.problem->l_z()},
+                    {"nodes", st.nodes},
+                    {"edges", st.edges},
+                    {"feasible_edges", st.feasible_edges},
+                    {"lattice_s", e.problem->lattice_build_seconds()},
+                    {"dp", dp},
+                    {"ga", ga},
+                    {"ga_over_dp_time_search", finite_or_null(r_search)},
+                    {"ga_over_dp_time_total", finite_or_null(r_total)}});
+    if (e.n == 10) dp10 = num(dp, "median_s"), dp10_total = num(dp, "median_total_s");
+    if (e.n == 20) dp20 = num(dp, "median_s"), dp20_total = num(dp, "median_total_s");
+    const bool solved = std::isfinite(num(dp, "best"));
+    ours.push_back({std::to_string(e.n), std::to_string(e.problem->l_y()),
+                    solved ? fmt(num(dp, "best"), 4) : "infeasible",
+                    fmt(num(dp, "median_s"), 4) + " / " + fmt(num(dp, "median_total_s"), 4),
+                    fmt(num(ga, "best"), 4) + " / " + fmt(num(ga, "median"), 4) + " / " +
+                        fmt(num(ga, "worst"), 4),
+                    pct(num(ga, "gap_best_pct")) + " / " + pct(num(ga, "gap_median_pct")) +
+                        " / " + pct(num(ga, "gap_worst_pct")),
+                    with_ci(ga),
+                    fmt(num(ga, "median_s"), 4) + " / " + fmt(num(ga, "median_total_s"), 4)});
+    std::string paper_gaps = "-", paper_ratio = "-";
+    if (e.n == 10) {
+      paper_gaps = pct(100 * (PaperNumbers::ga_value_n10[0] / PaperNumbers::dp_value_n10 - 1)) +
+                   ", " + pct(100 * (PaperNumbers::ga_value_n10[1] / PaperNumbers::dp_value_n10 - 1));
+      paper_ratio = fmt(PaperNumbers::ga_time_n10[0] / PaperNumbers::dp_time_n10[0], 2) + ", " +
+                    fmt(PaperNumbers::ga_time_n10[1] / PaperNumbers::dp_time_n10[1], 2);
+    } else if (e.n == 20) {
+      paper_gaps = pct(100 * (PaperNumbers::ga_value_n20[0] / PaperNumbers::dp_value_n20 - 1)) +
+                   ", " + pct(100 * (PaperNumbers::ga_value_n20[1] / PaperNumbers::dp_value_n20 - 1));
+      paper_ratio = fmt(PaperNumbers::ga_time_n20[0] / PaperNumbers::dp_time_n20[0], 2) + ", " +
+                    fmt(PaperNumbers::ga_time_n20[1] / PaperNumbers::dp_time_n20[1], 2);
+    }
+    cmp.push_back({std::to_string(e.n), paper_gaps,
+                   pct(num(ga, "gap_median_pct")) + " [" + pct(num(ga, "gap_best_pct")) + ", " +
+                       pct(num(ga, "gap_worst_pct")) + "]",
+                   paper_ratio, fmt(r_search, 2), fmt(r_total, 2)});
+    if (!solved) {
+      notes += "* n = " + std::to_string(e.n) + ": no feasible trajectory on this lattice. DP: " +
+               first_message(ctx.select(e.variant, kDp)) + "\n";
+    }
+  }
+  json& sum = ctx.summary("table2");
+  sum = {{"runs", runs}, {"rows", rows}};
+
+  std::string md = "## Table 2 (Experiment 1): DP and GA against the number of nodes n\n\n";
+  md += "Paper, as printed (two runs per n):\n\n";
+  md += md_table({"n", "DP value", "DP time/s", "GA value", "GA time/s"},
+                 {{"10", "32.99", "2.71", "32.99", "2.53"},
+                  {"10", "32.99", "3.24", "36.18", "3.15"},
+                  {"20", "37.51", "12.09", "45.76", "4.17"},
+                  {"20", "37.51", "11.68", "39.89", "3.94"}});
+  md += "\nOurs, " + std::to_string(runs) +
+        " seeded runs per planner and n (the DP is deterministic; its time is the median). "
+        "Times in s as `search / incl. lattice`; GA values as `best / median / worst`:\n\n";
+  md += md_table({"n", "l_y = l_z", "DP value", "DP time/s", "GA value", "GA gap to DP",
+                  "P(GA = optimum) [95 % CI]", "GA time/s"},
+                 ours);
+  md += "\nWhat carries over (gap of the GA to the DP, GA time / DP time):\n\n";
+  md += md_table({"n", "paper GA gap (2 runs)", "our GA gap median [best, worst]",
+                  "paper GA/DP time", "our GA/DP time (search)", "our GA/DP time (incl. lattice)"},
+                 cmp);
+  md += "\n";
+  if (!notes.empty()) {
+    md += notes +
+          "  With the paper's L_min = 5 km, h_y = 5 km and theta_1 = 50 deg, plane spacings "
+          "below 5 km make straight segments shorter than L_min and one-row moves (5 km across) "
+          "sharper than the turn limit; the scaling sweep (b) below refines L_min and h_y with "
+          "h_x so that larger n stay feasible.\n";
+  }
+  const double paper_growth =
+      (PaperNumbers::dp_time_n20[0] + PaperNumbers::dp_time_n20[1]) /
+      (PaperNumbers::dp_time_n10[0] + PaperNumbers::dp_time_n10[1]);
+  md += "\n* DP time from n = 10 to n = 20: paper x" + fmt(paper_growth, 2) + "; ours x" +
+        fmt(ratio(dp20, dp10), 2) + " (search), x" + fmt(ratio(dp20_total, dp10_total), 2) +
+        " (incl. lattice). The paper's n = 10 lattice is not the spec's: the spec scales the "
+        "perturbation limits with the plane spacing (l = 4 at n = 10, 2 at n = 20), so the "
+        "n = 10 lattice has more decisions per node.\n";
+  md += "* The paper's GA is 0.93-0.97x the DP's time at n = 10 and 0.34x at n = 20. Here the "
+        "ratio is in the third table: our DP is an exact table-driven recursion that finishes "
+        "in milliseconds, so the GA (20,000 individuals scored) is the slower one.\n";
+  md += "* The paper's GA reaches the DP value at n = 10 in one run of two and misses it at "
+        "n = 20 (gaps 22 % and 6.4 %); compare our P(GA = optimum) and gaps above.\n";
+  ctx.add_section(md);
+}
+
+// ------------------------------------------------------------------------------------------
+// Experiment 2: Figures 5 and 6
+
+void stages(Context& ctx) {
+  const ExperimentOptions& o = ctx.options();
+  const int runs = o.runs_or(40);
+  const std::string variant = "stages";
+  std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
+  const int n = problem->n();
+  std::vector<int> qs;
+  std::string dropped;
+  for (int q : o.stages_q) {
+    if (q <= n - 1) {
+      qs.push_back(q);
+    } else {
+      dropped += (dropped.empty() ? "" : ", ") + std::to_string(q);
+    }
+  }
+  struct Budget {
+    std::string key;
+    std::string label;
+    bool equal_effort;
+  };
+  const std::vector<Budget> budgets = {
+      {"fixed", "fixed per-stage budget", false},
+      {"eq18", "eq. 18 equal-effort budget", true}};
+  std::vector<Config> configs = {kDp};
+  for (const Budget& b : budgets) {
+    for (int q : qs) configs.push_back(dpga(q, b.equal_effort));
+  }
+  ctx.begin("stages", static_cast<long>(runs) * configs.size());
+  std::vector<Job> jobs;
+  for (int run = 0; run < runs; ++run) {
+    for (const Config& c : configs) jobs.push_back({problem.get(), variant, c, run});
+  }
+  ctx.run_jobs(jobs);
+  ctx.assign_gaps();
+
+  const json dp = group_summary(ctx.select(variant, kDp));
+  json jb = json::array();
+  std::vector<std::vector<std::string>> rows;
+  std::string findings;
+  for (const Budget& b : budgets) {
+    json points = json::array();
+    std::vector<double> p_by_q, t_by_q;
+    for (int q : qs) {
+      const std::vector<const RunRecord*> rs = ctx.select(variant, dpga(q, b.equal_effort));
+      const json g = group_summary(rs);
+      const json& d = rs.empty() ? json::object() : rs.front()->result.details;
+      const int m1 = d.value("stage_population", 0);
+      const int n1 = d.value("stage_generations", 0);
+      points.push_back({{"q", q},
+                        {"p_optimal", g["p_optimal"]},
+                        {"p_low", g["p_optimal_low"]},
+                        {"p_high", g["p_optimal_high"]},
+                        {"gap_mean_pct", g["gap_mean_pct"]},
+                        {"gap_worst_pct", g["gap_worst_pct"]},
+                        {"median_s", g["median_s"]},
+                        {"mean_s", g["mean_s"]},
+                        {"median_total_s", g["median_total_s"]},
+                        {"stage_population", m1},
+                        {"stage_generations", n1},
+                        {"median_evaluations", g["median_evaluations"]},
+                        {"summary", g}});
+      p_by_q.push_back(num(g, "p_optimal"));
+      t_by_q.push_back(num(g, "median_s"));
+      rows.push_back({b.label, std::to_string(q), std::to_string(m1) + " x " + std::to_string(n1),
+                      with_ci(g), pct(num(g, "gap_mean_pct")), pct(num(g, "gap_worst_pct")),
+                      fmt(num(g, "median_s"), 4), fmt(num(g, "mean_s"), 4),
+                      fmt(ratio(num(g, "median_s"), num(dp, "median_s")), 1)});
+    }
+    jb.push_back({{"key", b.key}, {"label", b.label}, {"points", points}});
+    // The paper's two claims over q = 1..5, checked on our numbers.
+    std::size_t upto = 0;
+    while (upto < qs.size() && qs[upto] <= 5) ++upto;
+    bool rising = upto >= 2;
+    for (std::size_t i = 1; i < upto; ++i) rising = rising && p_by_q[i] >= p_by_q[i - 1];
+    std::size_t tmin = 0;
+    for (std::size_t i = 1; i < t_by_q.size(); ++i) {
+      if (t_by_q[i] < t_by_q[tmin]) tmin = i;
+    }
+    std::size_t pbest = 0;
+    for (std::size_t i = 1; i < p_by_q.size(); ++i) {
+      if (p_by_q[i] > p_by_q[pbest] + 1e-12) pbest = i;
+    }
+    findings += "* " + b.label + ": P(optimum) over q = 1..5 is " +
+                (rising ? "non-decreasing, as in Figure 5" : "not monotone (Figure 5 has it rising)") +
+                "; it first reaches its maximum " + fmt(p_by_q.empty() ? kNaN : p_by_q[pbest], 2) +
+                " at q = " + (qs.empty() ? "-" : std::to_string(qs[pbest])) +
+                ". Median time is lowest at q = " + (qs.empty() ? "-" : std::to_string(qs[tmin])) +
+                (tmin > 0 && tmin + 1 < qs.size()
+                     ? " (falls, then rises: the shape of Figure 6)"
+                     : (tmin == 0 ? " (the smallest q: time only rises with q, unlike Figure 6)"
+                                  : " (the largest q tried: time only falls)")) +
+                ".\n";
+  }
+  json& sum = ctx.summary("stages");
+  sum = {{"runs", runs}, {"n", n}, {"qs", qs}, {"dp", dp},
+         {"dp_median_s", dp["median_s"]}, {"budgets", jb}};
+  const std::string data = ctx.data_path("stages_summary.json");
+  write_json_file(data, sum);
+  const std::string figdir = std::filesystem::path(ctx.figure_base("x")).parent_path().string();
+  ctx.plot("stages.py", {data, figdir},
+           {ctx.figure_base("fig5_probability"), ctx.figure_base("fig6_time")});
+
+  std::string md = "## Figures 5 and 6 (Experiment 2): DPGA against the number of stages q\n\n";
+  md += "Paper: 100 runs per q = 1..5; the probability of the optimal trajectory rises with q "
+        "(Figure 5), the running time first falls then rises (Figure 6), and q = 4 is chosen. "
+        "The paper prints these only as figures, so its values are not tabulated here.\n\n";
+  md += "Ours: n = " + std::to_string(n) + ", " + std::to_string(runs) +
+        " seeded runs per q and budget. Budgets: *fixed* = the same GA (population x "
+        "generations) in every stage; *eq. 18* = M1 x N1 = M N / q^2 with the GA's M = 100, "
+        "N = 200. DP optimum " + fmt(num(dp, "best"), 4) + ", DP search time " +
+        fmt(num(dp, "median_s"), 4) + " s (median). Times exclude the shared lattice build (" +
+        fmt(problem->lattice_build_seconds(), 4) + " s).\n\n";
+  if (!dropped.empty()) md += "q = " + dropped + " dropped: more stages than n - 1.\n\n";
+  md += md_table({"budget", "q", "stage GA M1 x N1", "P(optimum) [95 % CI]", "mean gap",
+                  "worst gap", "median time/s", "mean time/s", "median time / DP"},
+                 rows);
+  md += "\n" + findings + "\n";
+  md += ctx.figure_md(ctx.figure_base("fig5_probability"), "Figure 5: probability of the optimum against q");
+  md += "\n" + ctx.figure_md(ctx.figure_base("fig6_time"), "Figure 6: time against q");
+  ctx.add_section(md);
+}
+
+// ------------------------------------------------------------------------------------------
+// Experiment 3: Table 4 and Figure 7
+
+void table4(Context& ctx) {
+  const ExperimentOptions& o = ctx.options();
+  const int runs = o.runs_or(100);
+  const std::string variant = "table4";
+  std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
+  const int q = std::min(o.table4_q, problem->n() - 1);
+  const std::vector<Config> configs = {kDp, kGa, dpga(q, false), dpga(q, true)};
+  ctx.begin("table4", static_cast<long>(runs) * configs.size());
+  std::vector<Job> jobs;
+  for (int run = 0; run < runs; ++run) {
+    for (const Config& c : configs) jobs.push_back({problem.get(), variant, c, run});
+  }
+  ctx.run_jobs(jobs);
+  ctx.assign_gaps();
+
+  const json dp = group_summary(ctx.select(variant, kDp));
+  const double dp_s = num(dp, "median_s"), dp_total = num(dp, "median_total_s");
+  struct PaperRow {
+    double value, time;
+  };
+  const PaperRow paper[] = {{PaperNumbers::t4_dp_value, PaperNumbers::t4_dp_time},
+                            {PaperNumbers::t4_ga_value, PaperNumbers::t4_ga_time},
+                            {PaperNumbers::t4_dpga_value, PaperNumbers::t4_dpga_time},
+                            {kNaN, kNaN}};
+  json groups = json::array();
+  std::vector<std::vector<std::string>> rows;
+  std::vector<NamedTrajectory> trajectories;
+  json conv = json::array();
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    const std::vector<const RunRecord*> rs = ctx.select(variant, configs[i]);
+    const json g = group_summary(rs);
+    groups.push_back(g);
+    const PaperRow& p = paper[i];
+    rows.push_back({configs[i].label, std::isfinite(p.value) ? fmt(p.value, 2) : "-",
+                    std::isfinite(p.value) ? pct(100 * (p.value / paper[0].value - 1)) : "-",
+                    std::isfinite(p.time) ? fmt(p.time, 2) : "-",
+                    std::isfinite(p.time) ? fmt(p.time / paper[0].time, 2) : "-",
+                    fmt(num(g, "best"), 4) + " / " + fmt(num(g, "median"), 4),
+                    pct(num(g, "gap_median_pct")) + " [" + pct(num(g, "gap_best_pct")) + ", " +
+                        pct(num(g, "gap_worst_pct")) + "]",
+                    with_ci(g), fmt(num(g, "median_s"), 4), fmt(ratio(num(g, "median_s"), dp_s), 2),
+                    fmt(num(g, "median_total_s"), 4),
+                    fmt(ratio(num(g, "median_total_s"), dp_total), 2)});
+    if (const RunRecord* m = median_run(rs)) {
+      const std::string tag = configs[i].planner + (configs[i].options.value("equal_effort", false)
+                                                        ? "_eq18"
+                                                        : "");
+      write_json_file(ctx.data_path("table4_" + tag + "_result.json"),
+                      result_to_json(*problem, m->result));
+      trajectories.push_back(
+          {configs[i].label + (configs[i].planner == "dp"
+                                   ? ""
+                                   : " (median run " + std::to_string(m->run + 1) + ")"),
+           m->result.nodes, m->cost()});
+    }
+    if (configs[i].planner != "dp") {
+      // GA: the best cost per generation. DPGA has no whole-trajectory cost before its last
+      // stage (its history is a partial cost per boundary), so each run is one point: its final
+      // cost against the work it took, on the same axes as the GA's curve.
+      json hs = json::array(), costs = json::array(), evals = json::array();
+      for (const RunRecord* r : rs) {
+        hs.push_back(r->result.history);
+        costs.push_back(finite_or_null(r->cost()));
+        evals.push_back(r->result.evaluations);
+      }
+      conv.push_back({{"planner", configs[i].planner},
+                      {"label", configs[i].label},
+                      {"histories", hs},
+                      {"costs", costs},
+                      {"evaluations", evals}});
+    }
+  }
+  json& sum = ctx.summary("table4");
+  sum = {{"runs", runs}, {"n", problem->n()}, {"q", q}, {"groups", groups}};
+
+  std::string figs;
+  if (ctx.plotting()) {
+    const std::string terrain = ctx.data_path("terrain.json");
+    write_json_file(terrain, terrain_grid_json(*problem));
+    ctx.plot("terrain.py", {terrain, ctx.figure_base("fig1_terrain")},
+             {ctx.figure_base("fig1_terrain")});
+    const std::string traj = ctx.data_path("fig7_trajectories.json");
+    write_json_file(traj, trajectory_plot_json(*problem, trajectories));
+    ctx.plot("trajectories.py", {traj, ctx.figure_base("fig7_trajectories")},
+             {ctx.figure_base("fig7_trajectories")});
+    const std::string cdata = ctx.data_path("convergence.json");
+    write_json_file(cdata, json{{"series", conv}, {"dp_optimum", dp["best"]}});
+    ctx.plot("convergence.py", {cdata, ctx.figure_base("convergence")},
+             {ctx.figure_base("convergence")});
+  }
+
+  const json& ga = groups[1];
+  const json& dpga_fixed = groups[2];
+  std::string md = "## Table 4 and Figure 7 (Experiment 3): DP, GA and DPGA (q = " +
+                   std::to_string(q) + ")\n\n";
+  md += "n = " + std::to_string(problem->n()) + ", " + std::to_string(runs) +
+        " seeded runs per planner (the DP's time is the median of its runs). Values as `best / "
+        "median`; times in s. Lattice build (shared by all): " +
+        fmt(problem->lattice_build_seconds(), 4) + " s.\n\n";
+  md += md_table({"planner", "paper value", "paper gap", "paper time/s", "paper time / DP",
+                  "our value", "our gap median [best, worst]", "P(optimum) [95 % CI]",
+                  "our search time/s", "/ DP", "our time incl. lattice/s", "/ DP"},
+                 rows);
+  md += "\n* Paper: DPGA is 0.35 % above the DP at 0.32x its time, the GA 6.35 % above at "
+        "0.34x. Ours: DPGA (fixed budget) median gap " + pct(num(dpga_fixed, "gap_median_pct")) +
+        " at " + fmt(ratio(num(dpga_fixed, "median_s"), dp_s), 1) +
+        "x the DP's search time; GA median gap " + pct(num(ga, "gap_median_pct")) + " at " +
+        fmt(ratio(num(ga, "median_s"), dp_s), 1) + "x.\n";
+  const bool dpga_better_than_ga =
+      num(dpga_fixed, "gap_median_pct") <= num(ga, "gap_median_pct");
+  md += std::string("* DPGA versus GA: ") +
+        (dpga_better_than_ga ? "DPGA's median gap is no larger than the GA's, as in the paper."
+                             : "DPGA's median gap is larger than the GA's, unlike the paper.") +
+        "\n";
+  const bool faster = num(dpga_fixed, "median_total_s") < dp_total;
+  md += std::string("* DPGA versus DP: ") +
+        (faster ? "DPGA is faster than the DP here, as the paper claims."
+                : "the paper's central claim, DPGA faster than DP, does not hold on this "
+                  "implementation: the exact DP over the shared tables is faster than DPGA "
+                  "both in search time and including the lattice build.") +
+        " The figure shows, per planner, the run with the median cost.\n\n";
+  md += ctx.figure_md(ctx.figure_base("fig7_trajectories"),
+                      "Figure 7: trajectories of DP, GA and DPGA (3-D, x-y, x-z profile)");
+  md += "\n" + ctx.figure_md(ctx.figure_base("fig1_terrain"),
+                             "Figure 1: the digital terrain with the threat peaks");
+  md += "\n" + ctx.figure_md(ctx.figure_base("convergence"),
+                             "Convergence of GA and DPGA over the runs of Table 4");
+  ctx.add_section(md);
+}
+
+}  // namespace uavplan::detail

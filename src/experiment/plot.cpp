@@ -1,0 +1,246 @@
+// Plot data and the bridge to the matplotlib scripts. The C++ side owns every number (terrain
+// heights, sampled profiles) so the scripts only draw; the scripts are found at run time so that
+// a figure can be restyled without rebuilding.
+#include "uavplan/experiment/plot.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/io/scenario_json.hpp"
+#include "uavplan/model/problem.hpp"
+#include "uavplan/terrain/threats.hpp"
+
+namespace uavplan {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Single-quoted for /bin/sh: the only character needing care inside is the quote itself.
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+bool has_matplotlib(const std::string& python) {
+  const std::string cmd =
+      shell_quote(python) + " -c 'import matplotlib' >/dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+std::string executable_dir() {
+  char buf[4096];
+  const ssize_t len = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (len <= 0) return "";
+  buf[len] = '\0';
+  return fs::path(buf).parent_path().string();
+}
+
+bool is_scripts_dir(const fs::path& dir) {
+  std::error_code ec;
+  return fs::exists(dir / "trajectories.py", ec);
+}
+
+json point(const Vec3& p) { return json::array({p.x, p.y, p.z}); }
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+PlotEnvironment find_plot_environment(const std::string& scripts_dir_hint) {
+  PlotEnvironment env;
+  std::vector<fs::path> candidates;
+  if (!scripts_dir_hint.empty()) candidates.emplace_back(scripts_dir_hint);
+  if (const char* e = std::getenv("UAVPLAN_PLOTS_DIR")) candidates.emplace_back(e);
+  const std::string exe = executable_dir();
+  if (!exe.empty()) {
+    // build-*/uavplan and build-*/tests/test_* inside the source tree, or an install prefix.
+    candidates.push_back(fs::path(exe) / ".." / "scripts" / "plots");
+    candidates.push_back(fs::path(exe) / ".." / ".." / "scripts" / "plots");
+    candidates.push_back(fs::path(exe) / ".." / "share" / "uavplan" / "plots");
+  }
+#ifdef UAVPLAN_SOURCE_DIR
+  candidates.push_back(fs::path(UAVPLAN_SOURCE_DIR) / "scripts" / "plots");
+#endif
+  for (const fs::path& c : candidates) {
+    if (is_scripts_dir(c)) {
+      env.scripts_dir = fs::weakly_canonical(c).string();
+      break;
+    }
+  }
+  if (env.scripts_dir.empty()) {
+    std::string tried;
+    for (const fs::path& c : candidates) tried += (tried.empty() ? "" : ", ") + c.string();
+    throw ToolError("plotting: scripts/plots/trajectories.py not found (looked in " + tried +
+                    "); set UAVPLAN_PLOTS_DIR to the repository's scripts/plots");
+  }
+
+  std::vector<std::string> pythons;
+  if (const char* e = std::getenv("UAVPLAN_PYTHON")) pythons.emplace_back(e);
+  // python3 on PATH may be a private interpreter (pyenv, venv) without Debian's matplotlib;
+  // /usr/bin/python3 is the one python3-matplotlib installs into.
+  pythons.emplace_back("python3");
+  pythons.emplace_back("/usr/bin/python3");
+  for (const std::string& p : pythons) {
+    if (has_matplotlib(p)) {
+      env.python = p;
+      return env;
+    }
+  }
+  throw ToolError(
+      "plotting: no python3 with matplotlib found (tried $UAVPLAN_PYTHON, python3 on PATH, "
+      "/usr/bin/python3); install it with `apt-get install python3-matplotlib` (scripts/deps.sh "
+      "does), or pass --no-plots to write the data and report without figures");
+}
+
+void run_plot_script(const PlotEnvironment& env, const std::string& script,
+                     const std::vector<std::string>& args) {
+  std::string cmd = shell_quote(env.python) + " " +
+                    shell_quote((fs::path(env.scripts_dir) / script).string());
+  for (const std::string& a : args) cmd += " " + shell_quote(a);
+  // Agg: no display is needed or wanted, also when DISPLAY happens to be set.
+  cmd = "MPLBACKEND=Agg " + cmd;
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : rc;
+    throw ToolError("plotting: " + script + " failed (exit status " + std::to_string(status) +
+                    "); command: " + cmd);
+  }
+}
+
+nlohmann::json terrain_grid_json(const Problem& problem, int samples) {
+  const Terrain& t = problem.terrain();
+  const Extent e = t.extent();
+  json xs = json::array(), ys = json::array(), z = json::array();
+  for (int i = 0; i < samples; ++i) {
+    xs.push_back(e.x_min_km + (e.x_max_km - e.x_min_km) * i / (samples - 1));
+    ys.push_back(e.y_min_km + (e.y_max_km - e.y_min_km) * i / (samples - 1));
+  }
+  for (int j = 0; j < samples; ++j) {
+    json row = json::array();
+    for (int i = 0; i < samples; ++i) row.push_back(t.height_km(xs[i], ys[j]));
+    z.push_back(std::move(row));
+  }
+  json peaks = json::array();
+  for (const GaussianPeak& p : problem.scenario().threats.gaussian_peaks) {
+    peaks.push_back({{"x0", p.x0_km}, {"y0", p.y0_km}, {"h", p.h_km}, {"x1", p.x1_km},
+                     {"y1", p.y1_km}});
+  }
+  return {{"scenario", problem.scenario().name},
+          {"terrain", t.describe()},
+          {"x", xs},
+          {"y", ys},
+          {"z", z},
+          {"peaks", peaks},
+          {"start", point(problem.start())},
+          {"target", point(problem.target())},
+          {"clearance_km", problem.scenario().constraints.clearance_km}};
+}
+
+nlohmann::json trajectory_plot_json(const Problem& problem,
+                                    const std::vector<NamedTrajectory>& trajectories,
+                                    double step_km) {
+  json out = terrain_grid_json(problem);
+  json list = json::array();
+  for (const NamedTrajectory& tr : trajectories) {
+    json nodes = json::array();
+    for (const Vec3& p : tr.nodes) nodes.push_back(point(p));
+    // The profile follows the path segment by segment, sampled densely enough that the terrain
+    // line between two nodes is the real ground under the path, not a chord.
+    json px = json::array(), py = json::array(), pd = json::array(), pz = json::array(),
+         pt = json::array();
+    double dist = 0.0;
+    for (std::size_t i = 0; i + 1 < tr.nodes.size(); ++i) {
+      const Vec3& a = tr.nodes[i];
+      const Vec3& b = tr.nodes[i + 1];
+      const double h = horizontal_distance(a, b);
+      const int m = std::max(1, static_cast<int>(std::ceil(h / step_km)));
+      for (int s = (i == 0 ? 0 : 1); s <= m; ++s) {
+        const double u = static_cast<double>(s) / m;
+        const Vec3 p = a + (b - a) * u;
+        px.push_back(p.x);
+        py.push_back(p.y);
+        pd.push_back(dist + h * u);
+        pz.push_back(p.z);
+        pt.push_back(problem.terrain().height_km(p.x, p.y));
+      }
+      dist += h;
+    }
+    list.push_back({{"label", tr.label},
+                    {"cost", finite_or_null(tr.cost)},
+                    {"nodes", nodes},
+                    {"profile",
+                     {{"x", px}, {"y", py}, {"distance_km", pd}, {"z_path", pz},
+                      {"z_terrain", pt}}}});
+  }
+  out["trajectories"] = list;
+  return out;
+}
+
+std::vector<std::string> plot_trajectories(const PlotEnvironment& env, const Problem& problem,
+                                           const std::vector<NamedTrajectory>& trajectories,
+                                           const std::string& out_dir, const std::string& stem) {
+  fs::create_directories(out_dir);
+  const std::string data = (fs::path(out_dir) / (stem + "_data.json")).string();
+  write_json_file(data, trajectory_plot_json(problem, trajectories));
+  const std::string base = (fs::path(out_dir) / stem).string();
+  run_plot_script(env, "trajectories.py", {data, base});
+  return {base + ".png", base + ".svg"};
+}
+
+std::vector<std::string> plot_result_file(const std::string& result_json,
+                                          const std::string& out_dir,
+                                          const std::string& scripts_dir_hint) {
+  std::ifstream in(result_json);
+  if (!in) throw InputError(result_json, "", "cannot open result file");
+  const json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) {
+    throw InputError(result_json, "", "not valid JSON (expected a result of `uavplan plan --out`)");
+  }
+  for (const char* key : {"scenario", "nodes", "planner"}) {
+    if (!j.contains(key)) {
+      throw InputError(result_json + ": " + key, "", "missing; not a result of `uavplan plan --out`");
+    }
+  }
+  // Found before the problem is built, so a missing matplotlib fails at once.
+  const PlotEnvironment env = find_plot_environment(scripts_dir_hint);
+  Scenario scenario = scenario_from_json(j.at("scenario"),
+                                         fs::path(result_json).parent_path().string());
+  ProblemOptions po;
+  po.build_lattice = false;  // the terrain and the placed endpoints are all a figure needs
+  const Problem problem = Problem::build(scenario, po);
+
+  NamedTrajectory tr;
+  tr.label = j.value("planner", std::string("result"));
+  const json& cost = j.contains("evaluation") ? j.at("evaluation").at("cost") : j.at("cost");
+  tr.cost = cost.is_number() ? cost.get<double>() : std::nan("");
+  for (const json& p : j.at("nodes")) {
+    if (!p.is_array() || p.size() != 3) {
+      throw InputError(result_json + ": nodes", p.dump(), "expected [x, y, z]");
+    }
+    tr.nodes.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+  }
+  if (tr.nodes.empty()) {
+    throw InputError(result_json + ": nodes", "[]", "the result has no trajectory to plot");
+  }
+  const std::string stem = fs::path(result_json).stem().string();
+  std::vector<std::string> figures = plot_trajectories(env, problem, {tr}, out_dir, stem);
+  const std::string terrain_data = (fs::path(out_dir) / (stem + "_terrain_data.json")).string();
+  write_json_file(terrain_data, terrain_grid_json(problem));
+  const std::string base = (fs::path(out_dir) / (stem + "_terrain")).string();
+  run_plot_script(env, "terrain.py", {terrain_data, base});
+  figures.push_back(base + ".png");
+  figures.push_back(base + ".svg");
+  return figures;
+}
+
+}  // namespace uavplan

@@ -1,0 +1,295 @@
+// The scaling study: the "curse of dimension" the paper invokes but does not measure. Two sweeps
+// over a refinement factor r: (a) finer rows and levels on the same planes, with the perturbation
+// limits scaled so the same physical manoeuvres stay possible; (b) more planes, with the plane
+// spacing, the minimum segment and the row spacing scaled together so the lattice keeps its
+// shape. At each size DP, GA and DPGA run on the same lattice tables until the DP passes the time
+// limit; growth exponents are log-log least-squares slopes of time against the lattice's size.
+#include <algorithm>
+#include <cmath>
+
+#include "experiment/context.hpp"
+#include "uavplan/core/error.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/model/lattice.hpp"
+
+namespace uavplan::detail {
+
+using nlohmann::json;
+
+namespace {
+
+struct Sweep {
+  std::string key;
+  std::string label;
+};
+
+// Planes of a scenario as the problem derives them (spec section 4).
+int derived_n(const Scenario& s) {
+  if (s.lattice.n) return *s.lattice.n;
+  return static_cast<int>(std::lround((s.target.x_km - s.start.x_km) / s.lattice.h_x_km)) + 1;
+}
+
+Scenario refine(const Scenario& base, const std::string& sweep, int r, bool literal_b = false) {
+  Scenario s = base;
+  if (sweep == "a") {
+    s.lattice.h_y_km /= r;
+    s.lattice.h_z_km /= r;
+    s.lattice.lambda_y *= r;
+    s.lattice.lambda_z *= r;
+  } else {
+    // n_r - 1 = (n_1 - 1) r: the planes of r = 1 stay planes and dx = dx_1 / r exactly, so
+    // dx >= L_min / r whenever dx_1 >= L_min. (round((T.x - S.x) / (h_x / r)) + 1 gives
+    // dx = 97 / 39 < 2.5 = L_min / 2 at r = 2 on the paper preset: no straight segment.)
+    s.lattice.n = (derived_n(base) - 1) * r + 1;
+    s.lattice.h_x_km /= r;
+    s.constraints.min_segment_km /= r;
+    // Rows too: with 5 km rows and 2.5 km plane spacing a one-row move turns by 63 deg, past
+    // theta_1 = 50 deg, and no trajectory is left (measured and reported as literal_b).
+    if (!literal_b) s.lattice.h_y_km /= r;
+  }
+  s.validate();
+  return s;
+}
+
+// Least-squares slope of log y against log x over the pairs where both are positive.
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<double> lx, ly;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] > 0 && y[i] > 0) {
+      lx.push_back(std::log(x[i]));
+      ly.push_back(std::log(y[i]));
+    }
+  }
+  if (lx.size() < 2) return kNaN;
+  const double mx = mean(lx), my = mean(ly);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < lx.size(); ++i) {
+    sxy += (lx[i] - mx) * (ly[i] - my);
+    sxx += (lx[i] - mx) * (lx[i] - mx);
+  }
+  return sxx > 0 ? sxy / sxx : kNaN;
+}
+
+double num(const json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
+}
+
+}  // namespace
+
+void scaling(Context& ctx) {
+  const ExperimentOptions& o = ctx.options();
+  const int runs = o.scaling_runs;
+  const std::vector<Sweep> sweeps = {
+      {"a", "(a) finer rows and levels: h_y / r, h_z / r, lambda * r (same planes)"},
+      {"b", "(b) more planes: h_x / r, L_min / r, h_y / r, n - 1 = (n_1 - 1) r"}};
+  const Config dp{"dp", json::object(), "DP"};
+  const Config ga{"ga", json::object(), "GA"};
+  ctx.begin("scaling", static_cast<long>(sweeps.size()) * o.max_r * (1 + 2 * runs) + 1);
+
+  struct Point {
+    std::string sweep;
+    int r;
+    std::string variant;
+    json info;
+  };
+  std::vector<Point> points;
+  json stops = json::object();
+  std::string literal_b_message;
+  for (const Sweep& sw : sweeps) {
+    std::string stop = "reached --max-r = " + std::to_string(o.max_r);
+    for (int r = 1; r <= o.max_r; ++r) {
+      const Scenario s = refine(o.scenario, sw.key, r);
+      // Geometry first (no tables), to refuse a lattice that would not fit in memory.
+      ProblemOptions geo;
+      geo.build_lattice = false;
+      const Problem shape = Problem::build(s, geo);
+      const Extent e = shape.terrain().extent();
+      const double hy = s.lattice.h_y_km, hz = s.lattice.h_z_km;
+      const double rows = std::floor(e.y_max_km / hy + 1e-9) - std::ceil(e.y_min_km / hy - 1e-9) + 1;
+      const double levels = std::floor(s.constraints.z_max_km / hz + 1e-9) + 1;
+      const double decisions = (2.0 * shape.l_y() + 1) * (2.0 * shape.l_z() + 1);
+      const double est_mb = shape.n() * rows * levels * decisions * 13.0 / 1e6;
+      if (est_mb > o.max_lattice_mb) {
+        stop = "r = " + std::to_string(r) + " would need about " + fmt(est_mb, 0) +
+               " MB of lattice tables, over --max-lattice-mb = " + fmt(o.max_lattice_mb, 0);
+        break;
+      }
+      std::unique_ptr<Problem> problem = ctx.build_problem(s);
+      const std::string variant = "sweep " + sw.key + " r=" + std::to_string(r);
+      const int q = std::min(o.table4_q, problem->n() - 1);
+      const Config dpga{"dpga", json{{"q", q}}, "DPGA q=" + std::to_string(q)};
+      const double lattice_s = problem->lattice_build_seconds();
+      std::vector<Job> jobs;
+      // The DP's limit covers build + search, so its search gets what the build left.
+      jobs.push_back({problem.get(), variant, dp, 0, std::max(1e-3, o.dp_time_limit_s - lattice_s)});
+      for (int run = 0; run < runs; ++run) {
+        jobs.push_back({problem.get(), variant, ga, run});
+        jobs.push_back({problem.get(), variant, dpga, run});
+      }
+      const std::vector<std::size_t> idx = ctx.run_jobs(jobs);
+      const RunRecord& dp_rec = ctx.records()[idx.front()];
+      const LatticeStats& st = problem->lattice().stats();
+      points.push_back({sw.key, r, variant,
+                        {{"r", r},
+                         {"n", problem->n()},
+                         {"l_y", problem->l_y()},
+                         {"l_z", problem->l_z()},
+                         {"h_x_km", s.lattice.h_x_km},
+                         {"h_y_km", s.lattice.h_y_km},
+                         {"h_z_km", s.lattice.h_z_km},
+                         {"min_segment_km", s.constraints.min_segment_km},
+                         {"rows", rows},
+                         {"levels", levels},
+                         {"nodes", st.nodes},
+                         {"edges", st.edges},
+                         {"feasible_edges", st.feasible_edges},
+                         {"dp_states", dp_rec.result.details.value("states", 0L)},
+                         {"memory_mb", st.memory_bytes / 1e6},
+                         {"lattice_s", lattice_s},
+                         {"dpga_q", q},
+                         {"dp_status", to_string(dp_rec.result.status)},
+                         {"dp_message", dp_rec.result.message}}});
+      const bool dp_done = dp_rec.result.status != PlanStatus::budget_exhausted;
+      if (!dp_done || dp_rec.total_s() > o.dp_time_limit_s) {
+        stop = "the DP passed --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) + " s at r = " +
+               std::to_string(r) + " (" + fmt(dp_rec.total_s(), 2) + " s incl. lattice" +
+               (dp_done ? ")" : ", stopped unfinished)");
+        break;
+      }
+    }
+    stops[sw.key] = stop;
+  }
+  // The sweep as first stated (rows kept at h_y), at r = 2, to show why (b) refines rows too.
+  {
+    const Scenario s = refine(o.scenario, "b", 2, /*literal_b=*/true);
+    std::unique_ptr<Problem> problem = ctx.build_problem(s);
+    const std::vector<std::size_t> idx = ctx.run_jobs({{problem.get(), "sweep b literal r=2", dp, 0}});
+    const RunRecord& rec = ctx.records()[idx.front()];
+    literal_b_message = std::string(to_string(rec.result.status)) +
+                        (rec.solved() ? ", cost " + fmt(rec.cost(), 4) : ": " + rec.result.message);
+  }
+  ctx.assign_gaps();
+
+  json jsweeps = json::array();
+  std::string md = "## Scaling: how each planner's time grows with the lattice\n\n";
+  md += "The paper's claim is that DPGA avoids the DP's \"curse of dimension\". Here all three "
+        "planners run on the same lattice at growing sizes. At each size: the DP once (it is "
+        "deterministic), GA and DPGA " + std::to_string(runs) +
+        " seeded runs each (median time, median and worst gap to the DP optimum). The DP's "
+        "budget is --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) +
+        " s for lattice build + search; the sweep stops after the first size past it. DPGA uses "
+        "q = " + std::to_string(o.table4_q) + " with its fixed default budget, the GA its "
+        "defaults (100 x 200).\n\n";
+  md += "Sweep (b) also divides h_y by r: as first stated (h_x / r and L_min / r only) it has no "
+        "feasible trajectory already at r = 2, because a one-row move of 5 km over 2.5 km of "
+        "plane spacing turns by 63 deg > theta_1. Measured, DP at r = 2 with h_y kept: " +
+        literal_b_message + ".\n\n";
+  std::string verdict;
+  for (const Sweep& sw : sweeps) {
+    json pts = json::array();
+    std::vector<std::vector<std::string>> rows;
+    std::map<std::string, std::vector<double>> t_search, t_total, edges_of, r_of;
+    int dpga_faster_search = 0, dpga_faster_total = 0, compared = 0;
+    for (const Point& p : points) {
+      if (p.sweep != sw.key) continue;
+      json info = p.info;
+      json pl = json::object();
+      for (const Config& c : {dp, ga}) pl[c.planner] = group_summary(ctx.select(p.variant, c));
+      const int q = info["dpga_q"].get<int>();
+      pl["dpga"] = group_summary(
+          ctx.select(p.variant, Config{"dpga", json{{"q", q}}, ""}));
+      info["planners"] = pl;
+      for (const char* name : {"dp", "ga", "dpga"}) {
+        const json& g = pl[name];
+        const bool ok = num(g, "solved") > 0;
+        t_search[name].push_back(ok ? num(g, "median_s") : kNaN);
+        t_total[name].push_back(ok ? num(g, "median_total_s") : kNaN);
+        edges_of[name].push_back(info["edges"].get<double>());
+        r_of[name].push_back(p.r);
+      }
+      const double dps = num(pl["dp"], "median_s"), dpt = num(pl["dp"], "median_total_s");
+      const double gs = num(pl["dpga"], "median_s"), gt = num(pl["dpga"], "median_total_s");
+      const bool dp_ok = num(pl["dp"], "solved") > 0;
+      if (dp_ok && std::isfinite(gs)) {
+        ++compared;
+        if (gs < dps) ++dpga_faster_search;
+        if (gt < dpt) ++dpga_faster_total;
+      }
+      auto gap = [&](const char* name) {
+        const json& g = pl[name];
+        return pct(num(g, "gap_median_pct"), 1) + " [" + pct(num(g, "gap_worst_pct"), 1) + "]";
+      };
+      rows.push_back(
+          {std::to_string(p.r), std::to_string(info["n"].get<int>()),
+           fmt(info["rows"].get<double>(), 0) + " x " + fmt(info["levels"].get<double>(), 0),
+           std::to_string(info["l_y"].get<int>()) + ", " + std::to_string(info["l_z"].get<int>()),
+           std::to_string(info["nodes"].get<long>()), std::to_string(info["edges"].get<long>()),
+           std::to_string(info["dp_states"].get<long>()), fmt(info["memory_mb"].get<double>(), 1),
+           fmt(info["lattice_s"].get<double>(), 3),
+           dp_ok ? fmt(dps, 4) : info["dp_status"].get<std::string>(), fmt(num(pl["ga"], "median_s"), 4),
+           gap("ga"), fmt(gs, 4), gap("dpga"), fmt(gs / dps, 1), fmt(gt / dpt, 2)});
+      pts.push_back(info);
+    }
+    json exps = json::object();
+    std::vector<std::vector<std::string>> erows;
+    for (const char* name : {"dp", "ga", "dpga"}) {
+      const double se = loglog_slope(edges_of[name], t_search[name]);
+      const double te = loglog_slope(edges_of[name], t_total[name]);
+      const double sr = loglog_slope(r_of[name], t_search[name]);
+      const double tr = loglog_slope(r_of[name], t_total[name]);
+      exps[name] = {{"search_vs_edges", finite_or_null(se)},
+                    {"total_vs_edges", finite_or_null(te)},
+                    {"search_vs_r", finite_or_null(sr)},
+                    {"total_vs_r", finite_or_null(tr)}};
+      std::string upper = name;
+      std::transform(upper.begin(), upper.end(), upper.begin(), ::toupper);
+      erows.push_back({upper, fmt(sr, 2), fmt(tr, 2), fmt(se, 2), fmt(te, 2)});
+    }
+    jsweeps.push_back({{"key", sw.key},
+                       {"label", sw.label},
+                       {"points", pts},
+                       {"exponents", exps},
+                       {"stopped", stops[sw.key]},
+                       {"dpga_faster_than_dp_search", dpga_faster_search},
+                       {"dpga_faster_than_dp_total", dpga_faster_total},
+                       {"sizes_compared", compared}});
+    md += "### Sweep " + sw.label + "\n\n";
+    md += md_table({"r", "n", "rows x levels", "l_y, l_z", "nodes", "edges", "DP states",
+                    "memory/MB", "lattice/s", "DP search/s", "GA/s", "GA gap median [worst]",
+                    "DPGA/s", "DPGA gap median [worst]", "DPGA/DP search", "DPGA/DP incl. lattice"},
+                   rows);
+    md += "\nStopped: " + stops[sw.key].get<std::string>() + ".\n\n";
+    md += "Growth exponents (least-squares slope of log time against log r and against log "
+          "edges):\n\n";
+    md += md_table({"planner", "search vs r", "incl. lattice vs r", "search vs edges",
+                    "incl. lattice vs edges"},
+                   erows);
+    md += "\n";
+    verdict += "* Sweep (" + sw.key + "): DPGA was faster than the DP at " +
+               std::to_string(dpga_faster_search) + " of " + std::to_string(compared) +
+               " sizes in search time and at " + std::to_string(dpga_faster_total) + " of " +
+               std::to_string(compared) + " including the lattice build.\n";
+  }
+  json& sum = ctx.summary("scaling");
+  sum = {{"runs", runs},
+         {"dp_time_limit_s", o.dp_time_limit_s},
+         {"max_r", o.max_r},
+         {"machine", machine_description()},
+         {"sweeps", jsweeps},
+         {"literal_b_r2", literal_b_message}};
+  const std::string data = ctx.data_path("scaling_summary.json");
+  write_json_file(data, sum);
+  ctx.plot("scaling.py", {data, ctx.figure_base("scaling_time")}, {ctx.figure_base("scaling_time")});
+
+  md += "### Verdict on \"DPGA beats DP\"\n\n" + verdict;
+  md += "\nOn this implementation the DP is a table-driven recursion whose work is states x "
+        "decisions; the GA and DPGA read the same tables, and the lattice build (clearance "
+        "sampling) is shared by all, so it cannot be what separates them. Where the exponents "
+        "above show the DP growing faster than DPGA, extrapolating the two fitted lines gives "
+        "the size where they would cross; where the DP stays faster at every size measured, the "
+        "paper's claim is not reproduced here.\n\n";
+  md += ctx.figure_md(ctx.figure_base("scaling_time"), "Scaling: time against lattice size (log axes)");
+  ctx.add_section(md);
+}
+
+}  // namespace uavplan::detail
