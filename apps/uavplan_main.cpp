@@ -34,6 +34,7 @@
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/planner.hpp"
 #include "uavplan/planners/registry.hpp"
+#include "uavplan/refine/refine.hpp"
 
 namespace {
 
@@ -152,6 +153,7 @@ struct PlanArgs {
   std::string out_json;
   std::string out_csv;
   std::string plot_dir;
+  bool refine = false;
   bool quiet = false;
 };
 
@@ -214,13 +216,21 @@ int run_plan(const PlanArgs& args) {
   request.progress = make_progress(args.quiet);
   const PlanResult result = planner->plan(problem, request);
   if (request.progress) request.progress(1.0, "");
+  // --refine: continuous refinement of the planner's trajectory (refine/refine.hpp); the result
+  // file gains a "refinement" object and --csv writes the refined nodes.
+  std::optional<RefineResult> refined;
+  if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes);
 
-  if (!args.out_json.empty()) write_json_file(args.out_json, result_to_json(problem, result));
+  if (!args.out_json.empty()) {
+    json j = result_to_json(problem, result);
+    if (refined) j["refinement"] = refine_result_to_json(*refined);
+    write_json_file(args.out_json, j);
+  }
   if (!args.out_csv.empty()) {
     if (result.nodes.empty()) {
       std::cerr << "note: no trajectory to write to " << args.out_csv << '\n';
     } else {
-      write_trajectory_csv(args.out_csv, result.nodes);
+      write_trajectory_csv(args.out_csv, refined ? refined->nodes : result.nodes);
     }
   }
   std::vector<std::string> figures;
@@ -256,6 +266,19 @@ int run_plan(const PlanArgs& args) {
                   metric(e.max_climb_deg, 2), metric(e.min_clearance_km, 3),
                   std::to_string(result.nodes.size()), fixed(result.wall_seconds, 3)}},
                 "lllrrrrrrr");
+    if (refined) {
+      const RefineResult& r = *refined;
+      std::cout << "\nrefined   cost " << fixed(r.start_cost, 4) << " -> "
+                << fixed(r.refined_cost, 4) << " (" << fixed(r.improvement_percent, 2)
+                << " % lower), feasible " << (r.evaluation.feasible ? "yes" : "no")
+                << " (sampled), " << (r.fine_sampled_feasible ? "yes" : "no")
+                << " (0.01 km), certified " << to_string(r.certified_verdict)
+                << " (min margin >= " << fixed(r.certified_min_margin_km, 6) << " km); "
+                << r.iterations << " iterations, " << fixed(r.wall_seconds, 3) << " s\n";
+      if (!r.evaluation.certified_note.empty()) {
+        std::cout << "          " << r.evaluation.certified_note << '\n';
+      }
+    }
     if (!figures.empty()) {
       std::cout << "\nfigures  ";
       for (std::size_t i = 0; i < figures.size(); ++i) std::cout << (i ? ", " : "") << figures[i];
@@ -507,6 +530,9 @@ int run(int argc, char** argv) {
                    "(as `uavplan plot`; needs python3-matplotlib, exit 4 without it)")
       ->type_name("DIR");
   plan_cmd->add_flag("--quiet", plan.quiet, "Print nothing to stdout (errors still go to stderr)");
+  plan_cmd->add_flag("--refine", plan.refine,
+                     "Refine the planner's trajectory continuously (nodes off the lattice, NLopt "
+                     "SLSQP) under every constraint with certified clearance; prints both costs");
 
   EvalArgs eval;
   auto* eval_cmd = app.add_subcommand(

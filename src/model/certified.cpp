@@ -313,6 +313,8 @@ TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajector
   return out;
 }
 
+double peaks_curvature_bound(const Threats& threats) { return peaks_curvature(threats); }
+
 double line_curvature_bound(const Terrain& terrain, double r_min_km) {
   if (const auto* threat = dynamic_cast<const ThreatTerrain*>(&terrain)) {
     return std::max(line_curvature_bound(threat->base(), r_min_km),

@@ -44,6 +44,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
   const Terrain& terrain = problem.terrain();
   const Extent extent = terrain.extent();
   const double max_turn = deg_to_rad(c.max_turn_deg);
+  const double step = options.sampling_step_km > 0.0 ? options.sampling_step_km : c.sampling_step_km;
   const ClimbLimit climb_limit(c.max_climb_deg);
   bool feasible = true;
   auto add = [&](Violation v) {
@@ -113,7 +114,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
            "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) +
                " deg > " + fmt(c.max_climb_deg)});
     }
-    const int m = sample_intervals(horizontal_distance(a, b), c.sampling_step_km);
+    const int m = sample_intervals(horizontal_distance(a, b), step);
     terrain_profile(terrain, a.x, a.y, b.x, b.y, m, ground);
     // The trajectory's endpoints S and T are placed clear by construction (spec section 2) and
     // are checked by the endpoint rule instead.

@@ -12,6 +12,7 @@
 
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/terrain/terrain.hpp"
+#include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 
@@ -69,5 +70,7 @@ TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajector
 // cell edges). Between samples h apart on such a line, a margin >= H h^2 / 8 at the samples
 // proves the whole stretch clear; the refinement uses this.
 double line_curvature_bound(const Terrain& terrain, double r_min_km);
+// The same for eq. 2 alone: sum of 2 |h| / min(x1, y1)^2.
+double peaks_curvature_bound(const Threats& threats);
 
 }  // namespace uavplan

@@ -58,6 +58,9 @@ struct Evaluation {
 struct EvaluateOptions {
   double endpoint_tolerance_km = 1e-6;
   std::size_t max_violations = 1000;  // stop listing (not checking) past this many
+  // Horizontal step between clearance samples; 0 = the scenario's (spec section 3). A finer step
+  // is a stricter check of the same rule (the refinement validates at 0.01 km with it).
+  double sampling_step_km = 0.0;
   bool certified = false;             // also run the certified clearance check
   CertifyOptions certify;
 };
