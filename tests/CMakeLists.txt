@@ -26,3 +26,8 @@ add_dependencies(test_cli uavplan_cli)
 uavplan_add_test(test_ga)
 uavplan_add_test(test_dpga)
 target_include_directories(test_ga PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# Experiments (issue 4): tiny runs of each experiment; figures only where matplotlib exists.
+uavplan_add_test(test_experiment)
+target_compile_definitions(test_experiment PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
+add_dependencies(test_experiment uavplan_cli)

@@ -100,8 +100,10 @@ void table2(Context& ctx) {
     const json dp = group_summary(ctx.select(e.variant, kDp));
     const json ga = group_summary(ctx.select(e.variant, kGa));
     const LatticeStats& st = e.problem->lattice().stats();
-    const double r_search = ratio(num(ga, "median_s"), num(dp, "median_s"));
-    const double r_total = ratio(num(ga, "median_total_s"), num(dp, "median_total_s"));
+    // Time ratios only where both solved: a planner that fails at once is not "faster".
+    const bool both = num(dp, "solved") > 0 && num(ga, "solved") > 0;
+    const double r_search = both ? ratio(num(ga, "median_s"), num(dp, "median_s")) : kNaN;
+    const double r_total = both ? ratio(num(ga, "median_total_s"), num(dp, "median_total_s")) : kNaN;
     rows.push_back({{"n", e.n},
                     {"l_y", e.problem->l_y()},
                     {"l_z", e.problem->l_z()},
@@ -432,13 +434,13 @@ void table4(Context& ctx) {
         (dpga_better_than_ga ? "DPGA's median gap is no larger than the GA's, as in the paper."
                              : "DPGA's median gap is larger than the GA's, unlike the paper.") +
         "\n";
-  const bool faster = num(dpga_fixed, "median_total_s") < dp_total;
-  md += std::string("* DPGA versus DP: ") +
-        (faster ? "DPGA is faster than the DP here, as the paper claims."
-                : "the paper's central claim, DPGA faster than DP, does not hold on this "
-                  "implementation: the exact DP over the shared tables is faster than DPGA "
-                  "both in search time and including the lattice build.") +
-        " The figure shows, per planner, the run with the median cost.\n\n";
+  const bool faster_search = num(dpga_fixed, "median_s") < dp_s;
+  const bool faster_total = num(dpga_fixed, "median_total_s") < dp_total;
+  md += std::string("* DPGA versus DP (the paper's central claim, DPGA faster): ") +
+        (faster_search ? "holds in search time" : "does not hold in search time") + ", " +
+        (faster_total ? "holds" : "does not hold") +
+        " including the lattice build (medians above). The figure shows, per planner, the run "
+        "with the median cost.\n\n";
   md += ctx.figure_md(ctx.figure_base("fig7_trajectories"),
                       "Figure 7: trajectories of DP, GA and DPGA (3-D, x-y, x-z profile)");
   md += "\n" + ctx.figure_md(ctx.figure_base("fig1_terrain"),

@@ -51,8 +51,8 @@ Scenario refine(const Scenario& base, const std::string& sweep, int r, bool lite
   return s;
 }
 
-// Least-squares slope of log y against log x over the pairs where both are positive.
-double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
+// Least-squares fit log y = a + b log x over the pairs where both are positive; {b, a}.
+std::pair<double, double> loglog_fit(const std::vector<double>& x, const std::vector<double>& y) {
   std::vector<double> lx, ly;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] > 0 && y[i] > 0) {
@@ -60,14 +60,20 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
       ly.push_back(std::log(y[i]));
     }
   }
-  if (lx.size() < 2) return kNaN;
+  if (lx.size() < 2) return {kNaN, kNaN};
   const double mx = mean(lx), my = mean(ly);
   double sxy = 0, sxx = 0;
   for (std::size_t i = 0; i < lx.size(); ++i) {
     sxy += (lx[i] - mx) * (ly[i] - my);
     sxx += (lx[i] - mx) * (lx[i] - mx);
   }
-  return sxx > 0 ? sxy / sxx : kNaN;
+  if (!(sxx > 0)) return {kNaN, kNaN};
+  const double b = sxy / sxx;
+  return {b, my - b * mx};
+}
+
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  return loglog_fit(x, y).first;
 }
 
 double num(const json& j, const char* key) {
@@ -265,10 +271,36 @@ void scaling(Context& ctx) {
                     "incl. lattice vs edges"},
                    erows);
     md += "\n";
+    // Where the DP grows faster, the two fitted lines cross at some size: say where.
+    std::string cross;
+    {
+      std::vector<double> ed, td, eg, tg;
+      for (std::size_t i = 0; i < edges_of["dp"].size(); ++i) {
+        ed.push_back(edges_of["dp"][i]);
+        td.push_back(t_search["dp"][i]);
+        eg.push_back(edges_of["dpga"][i]);
+        tg.push_back(t_search["dpga"][i]);
+      }
+      const auto [bd, ad] = loglog_fit(ed, td);
+      const auto [bg, ag] = loglog_fit(eg, tg);
+      if (std::isfinite(bd) && std::isfinite(bg)) {
+        if (bd > bg) {
+          const double e = std::exp((ag - ad) / (bd - bg));
+          cross = " Fitted search-time lines (DP slope " + fmt(bd, 2) + ", DPGA " + fmt(bg, 2) +
+                  " against edges) would cross at about " + fmt(e, 0) + " candidate edges" +
+                  (e > max_of(ed) ? ", beyond the largest size measured (" + fmt(max_of(ed), 0) +
+                                        "): an extrapolation, not a measurement."
+                                  : ", inside the measured range.");
+        } else {
+          cross = " The DP's fitted exponent (" + fmt(bd, 2) + ") is not larger than DPGA's (" +
+                  fmt(bg, 2) + "): the lines do not cross at larger sizes.";
+        }
+      }
+    }
     verdict += "* Sweep (" + sw.key + "): DPGA was faster than the DP at " +
                std::to_string(dpga_faster_search) + " of " + std::to_string(compared) +
                " sizes in search time and at " + std::to_string(dpga_faster_total) + " of " +
-               std::to_string(compared) + " including the lattice build.\n";
+               std::to_string(compared) + " including the lattice build." + cross + "\n";
   }
   json& sum = ctx.summary("scaling");
   sum = {{"runs", runs},
@@ -284,10 +316,9 @@ void scaling(Context& ctx) {
   md += "### Verdict on \"DPGA beats DP\"\n\n" + verdict;
   md += "\nOn this implementation the DP is a table-driven recursion whose work is states x "
         "decisions; the GA and DPGA read the same tables, and the lattice build (clearance "
-        "sampling) is shared by all, so it cannot be what separates them. Where the exponents "
-        "above show the DP growing faster than DPGA, extrapolating the two fitted lines gives "
-        "the size where they would cross; where the DP stays faster at every size measured, the "
-        "paper's claim is not reproduced here.\n\n";
+        "sampling) is shared by all, so it cannot be what separates them. The paper's claim "
+        "that DPGA beats DP holds here only at the sizes counted above as DPGA faster; at every "
+        "other size measured it does not.\n\n";
   md += ctx.figure_md(ctx.figure_base("scaling_time"), "Scaling: time against lattice size (log axes)");
   ctx.add_section(md);
 }
