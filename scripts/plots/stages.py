@@ -31,15 +31,17 @@ ax.set_title("Figure 5: optimal trajectory probability (n = %d)" % d["n"])
 save(fig, os.path.join(out, "fig5_probability"))
 
 fig, ax = plt.subplots(figsize=(6.4, 4.4))
+colors = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
 for i, b in enumerate(d["budgets"]):
     q = [p["q"] for p in b["points"]]
-    ax.plot(q, [p["median_s"] for p in b["points"]], marker=markers[i % 4],
+    ax.plot(q, [p["median_s"] for p in b["points"]], marker=markers[i % 4], color=colors[i % 4],
             label=b["label"] + ", median")
     ax.plot(q, [p["mean_s"] for p in b["points"]], marker=markers[i % 4], linestyle="--",
-            alpha=0.6, label=b["label"] + ", mean")
+            color=colors[i % 4], alpha=0.5, label=b["label"] + ", mean")
 if d.get("dp_median_s") is not None:
     ax.axhline(d["dp_median_s"], color="k", linewidth=1, label="DP search (median)")
 ax.set_xlabel("number of stages q")
+ax.set_xticks(sorted({p["q"] for b in d["budgets"] for p in b["points"]}))
 ax.set_ylabel("planner wall time (s), lattice build excluded")
 ax.set_yscale("log")
 ax.grid(alpha=0.3, which="both")
