@@ -25,6 +25,9 @@ add_dependencies(test_cli uavplan_cli)
 # GA and DPGA (issue 3). test_ga also tests the segment GA in src/planners/detail directly.
 uavplan_add_test(test_ga)
 uavplan_add_test(test_dpga)
+# Certified clearance and continuous refinement (issue 6).
+uavplan_add_test(test_certified)
+uavplan_add_test(test_refine)
 target_include_directories(test_ga PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Experiments (issue 4): tiny runs of each experiment; figures only where matplotlib exists.
