@@ -557,19 +557,19 @@ int run(int argc, char** argv) {
       "Run the paper's section V experiments and write DIR/report.md (paper numbers beside "
       "ours), DIR/runs.csv (one row per run), DIR/summary.json, DIR/data/ and DIR/figures/ (PNG "
       "+ SVG via python3-matplotlib). NAME: table2 (DP and GA at n = 10, 20, 30, 40; default "
-      "100 runs), stages (DPGA q = 1..8, fixed and eq. 18 budgets; default 40 runs), table4 "
-      "(DP, GA, DPGA q = 4, Figures 1 and 7, convergence; default 100 runs), scaling (two "
-      "refinement sweeps r = 1.. until the DP passes --dp-time-limit; 3 runs per size), all "
-      "(the four; with the defaults about 10 minutes on a 2-core machine, under 15). Progress "
-      "on stderr.");
+      "100 runs), stages (DPGA q = 1..8, fixed and eq. 18 budgets; default 100 runs, as the "
+      "paper), table4 (DP, GA, DPGA q = 4, Figures 1 and 7, convergence; default 100 runs), "
+      "scaling (two refinement sweeps r = 1..8 until the DP passes --dp-time-limit; 3 runs per "
+      "size), all (the four; the defaults are sized to finish in under 15 minutes on a 2-core "
+      "machine, the time is measured and printed). Progress on stderr.");
   exp_cmd->add_option("NAME", exp.name, "table2, stages, table4, scaling or all")
       ->required()
       ->check(CLI::IsMember(experiment_names()));
   add_scenario_options(exp_cmd, exp.scenario);
   exp_cmd
       ->add_option("--runs", exp.options.runs,
-                   "Seeded runs per configuration for table2, stages and table4 (default: "
-                   "100, 40, 100)")
+                   "Seeded runs per configuration for table2, stages and table4 (default "
+                   "100 each)")
       ->type_name("R")
       ->check(at_least(1));
   exp_cmd->add_option("--seed", exp.options.seed, "Base seed; run i uses derive_seed(S, {i})")

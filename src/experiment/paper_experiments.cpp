@@ -197,7 +197,7 @@ void table2(Context& ctx) {
 
 void stages(Context& ctx) {
   const ExperimentOptions& o = ctx.options();
-  const int runs = o.runs_or(40);
+  const int runs = o.runs_or(100);
   const std::string variant = "stages";
   std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
   const int n = problem->n();
@@ -240,7 +240,9 @@ void stages(Context& ctx) {
     for (int q : qs) {
       const std::vector<const RunRecord*> rs = ctx.select(variant, dpga(q, b.equal_effort));
       const json g = group_summary(rs);
-      const json& d = rs.empty() ? json::object() : rs.front()->result.details;
+      const json d = !rs.empty() && rs.front()->result.details.is_object()
+                         ? rs.front()->result.details
+                         : json::object();
       const int m1 = d.value("stage_population", 0);
       const int n1 = d.value("stage_generations", 0);
       points.push_back({{"q", q},

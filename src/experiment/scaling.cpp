@@ -149,7 +149,9 @@ void scaling(Context& ctx) {
                          {"nodes", st.nodes},
                          {"edges", st.edges},
                          {"feasible_edges", st.feasible_edges},
-                         {"dp_states", dp_rec.result.details.value("states", 0L)},
+                         {"dp_states", dp_rec.result.details.is_object()
+                                           ? dp_rec.result.details.value("states", 0L)
+                                           : 0L},
                          {"memory_mb", st.memory_bytes / 1e6},
                          {"lattice_s", lattice_s},
                          {"dpga_q", q},
@@ -230,10 +232,12 @@ void scaling(Context& ctx) {
            fmt(info["rows"].get<double>(), 0) + " x " + fmt(info["levels"].get<double>(), 0),
            std::to_string(info["l_y"].get<int>()) + ", " + std::to_string(info["l_z"].get<int>()),
            std::to_string(info["nodes"].get<long>()), std::to_string(info["edges"].get<long>()),
-           std::to_string(info["dp_states"].get<long>()), fmt(info["memory_mb"].get<double>(), 1),
+           info["dp_states"].get<long>() > 0 ? std::to_string(info["dp_states"].get<long>()) : "-",
+           fmt(info["memory_mb"].get<double>(), 1),
            fmt(info["lattice_s"].get<double>(), 3),
            dp_ok ? fmt(dps, 4) : info["dp_status"].get<std::string>(), fmt(num(pl["ga"], "median_s"), 4),
-           gap("ga"), fmt(gs, 4), gap("dpga"), fmt(gs / dps, 1), fmt(gt / dpt, 2)});
+           gap("ga"), fmt(gs, 4), gap("dpga"), dp_ok ? fmt(gs / dps, 2) : "-",
+           dp_ok ? fmt(gt / dpt, 2) : "-"});
       pts.push_back(info);
     }
     json exps = json::object();

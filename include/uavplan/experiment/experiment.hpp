@@ -33,8 +33,8 @@ struct ExperimentProgress {
 struct ExperimentOptions {
   Scenario scenario = Scenario::paper();
   std::string scenario_label = "paper";  // preset name or file name, copied into the CSV
-  // Runs per configuration; 0 = each experiment's default (table2 100, stages 40, table4 100),
-  // chosen so that `all` finishes in under 15 minutes on a 2-core machine.
+  // Runs per configuration; 0 = each experiment's default (100 for table2, stages and table4,
+  // the paper's count), with which `all` finishes in under 15 minutes on a 2-core machine.
   int runs = 0;
   std::uint64_t seed = 1;  // run i draws from derive_seed(seed, {i}), the same for every planner
   int threads = 1;         // lattice build and planner threads; 1 keeps time ratios fair
@@ -45,10 +45,10 @@ struct ExperimentOptions {
   // Scaling: the refinement factor r runs 1, 2, ... up to max_r, and stops after the first size
   // at which the DP (lattice build + search) takes longer than dp_time_limit_s, or before a
   // lattice whose tables would need more than max_lattice_mb.
-  double dp_time_limit_s = 10.0;
+  double dp_time_limit_s = 30.0;
   int max_r = 8;
   int scaling_runs = 3;  // GA and DPGA runs per size (the DP is deterministic: one run)
-  double max_lattice_mb = 2048.0;
+  double max_lattice_mb = 3072.0;
   bool plots = true;  // false: data and report only (no python3 needed)
   std::string plots_dir;  // scripts/plots; empty = found next to the executable or the source
   std::function<void(const ExperimentProgress&)> progress;
