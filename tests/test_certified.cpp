@@ -111,7 +111,8 @@ TEST(Certified, RasterMinimumMatchesABruteForceDenseCheck) {
     Rng rng(100 + seed);
     auto point = [&] {
       return Vec3{e.x_min_km + (e.x_max_km - e.x_min_km) * rng.uniform(),
-                  e.y_min_km + (e.y_max_km - e.y_min_km) * rng.uniform(), 1.0 + 2.0 * rng.uniform()};
+                  e.y_min_km + (e.y_max_km - e.y_min_km) * rng.uniform(),
+                  1.0 + 2.0 * rng.uniform()};
     };
     for (int k = 0; k < 4; ++k) {
       const Vec3 a = point(), b = point();
@@ -142,9 +143,9 @@ TEST(Certified, AnalyticLowerBoundBracketsTheDenseMinimum) {
   const Problem p = Problem::build(Scenario::paper(), po);
   const Terrain& t = p.terrain();
   // Segments over the peak at (60, 56) and over the sine hills, at heights that nearly touch.
-  const std::vector<std::pair<Vec3, Vec3>> segs = {
-      {{55.0, 50.0, 4.3}, {60.0, 57.0, 4.6}}, {{10.0, 20.0, 1.9}, {15.1, 24.0, 2.3}},
-      {{30.0, 30.0, 1.5}, {35.0, 36.0, 1.2}}};
+  const std::vector<std::pair<Vec3, Vec3>> segs = {{{55.0, 50.0, 4.3}, {60.0, 57.0, 4.6}},
+                                                   {{10.0, 20.0, 1.9}, {15.1, 24.0, 2.3}},
+                                                   {{30.0, 30.0, 1.5}, {35.0, 36.0, 1.2}}};
   for (const auto& [a, b] : segs) {
     CertifyOptions opt;
     opt.tolerance_km = 1e-9;
@@ -230,9 +231,13 @@ TEST(CurvatureBound, HoldsOnThePaperTerrain) {
     const double x = 2.0 + 98.0 * rng.uniform(), y = 2.0 + 98.0 * rng.uniform();
     const double a = 2.0 * kPi * rng.uniform();
     const double ux = std::cos(a) * h, uy = std::sin(a) * h;
-    auto d2 = [&](auto f) { return std::abs(f(x + ux, y + uy) - 2 * f(x, y) + f(x - ux, y - uy)) / (h * h); };
-    seen_sine = std::max(seen_sine, d2([&](double u, double v) { return threat->base().height_km(u, v); }));
-    seen_peaks = std::max(seen_peaks, d2([&](double u, double v) { return threat->peaks_height_km(u, v); }));
+    auto d2 = [&](auto f) {
+      return std::abs(f(x + ux, y + uy) - 2 * f(x, y) + f(x - ux, y - uy)) / (h * h);
+    };
+    seen_sine =
+        std::max(seen_sine, d2([&](double u, double v) { return threat->base().height_km(u, v); }));
+    seen_peaks =
+        std::max(seen_peaks, d2([&](double u, double v) { return threat->peaks_height_km(u, v); }));
   }
   EXPECT_LE(seen_sine, h_sine);
   EXPECT_LE(seen_peaks, h_peaks);

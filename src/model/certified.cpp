@@ -21,9 +21,12 @@ namespace uavplan {
 
 const char* to_string(CertifiedVerdict verdict) {
   switch (verdict) {
-    case CertifiedVerdict::clear: return "clear";
-    case CertifiedVerdict::violated: return "violated";
-    case CertifiedVerdict::undecided: return "undecided";
+    case CertifiedVerdict::clear:
+      return "clear";
+    case CertifiedVerdict::violated:
+      return "violated";
+    case CertifiedVerdict::undecided:
+      return "undecided";
   }
   return "?";
 }
@@ -294,8 +297,8 @@ TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajector
   TrajectoryCertificate out;
   bool undecided = false, violated = false;
   for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-    const SegmentCertificate s = certify_segment(terrain, nodes[i], nodes[i + 1], clearance_km,
-                                                 options);
+    const SegmentCertificate s =
+        certify_segment(terrain, nodes[i], nodes[i + 1], clearance_km, options);
     out.lower_km = std::min(out.lower_km, s.lower_km);
     if (s.upper_km < out.upper_km) {
       out.upper_km = s.upper_km;

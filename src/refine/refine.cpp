@@ -7,7 +7,6 @@
 // points are those satisfying every constraint as modelled; the best is accepted only after the
 // evaluator (two sampling steps) and the certified check agree.
 #include "uavplan/refine/refine.hpp"
-#include "uavplan/refine/refine_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +20,7 @@
 #include "uavplan/model/certified.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
+#include "uavplan/refine/refine_model.hpp"
 #include "uavplan/terrain/raster_terrain.hpp"
 #include "uavplan/terrain/threats.hpp"
 
@@ -28,9 +28,12 @@ namespace uavplan {
 
 const char* to_string(RefineAlgorithm algorithm) {
   switch (algorithm) {
-    case RefineAlgorithm::slsqp: return "slsqp";
-    case RefineAlgorithm::mma: return "mma";
-    case RefineAlgorithm::auglag: return "auglag";
+    case RefineAlgorithm::slsqp:
+      return "slsqp";
+    case RefineAlgorithm::mma:
+      return "mma";
+    case RefineAlgorithm::auglag:
+      return "auglag";
   }
   return "?";
 }
@@ -50,8 +53,7 @@ void RefineOptions::validate() const {
     throw InputError("refine.screen_km", format_number(screen_km), "must be > 0 (inf: keep all)");
   }
   if (!(validation_step_km > 0.0) || !std::isfinite(validation_step_km)) {
-    throw InputError("refine.validation_step_km", format_number(validation_step_km),
-                     "must be > 0");
+    throw InputError("refine.validation_step_km", format_number(validation_step_km), "must be > 0");
   }
   if (!(relative_tolerance >= 0.0) || !std::isfinite(relative_tolerance)) {
     throw InputError("refine.relative_tolerance", format_number(relative_tolerance),
@@ -73,15 +75,14 @@ double margin_curvature(const Terrain& terrain, double r_min) {
     double e = 0.0;
     for (int row = 0; row + 1 < r->rows(); ++row) {
       for (int c = 0; c + 1 < r->cols(); ++c) {
-        e = std::max(e, std::abs(r->value(c, row) - r->value(c + 1, row) -
-                                 r->value(c, row + 1) + r->value(c + 1, row + 1)));
+        e = std::max(e, std::abs(r->value(c, row) - r->value(c + 1, row) - r->value(c, row + 1) +
+                                 r->value(c + 1, row + 1)));
       }
     }
     return e / (r->cell_x_km() * r->cell_y_km());
   }
   return 0.0;
 }
-
 
 namespace {
 
@@ -157,24 +158,36 @@ Verdict verify(const Problem& problem, const Trajectory& t, double validation_st
 
 nlopt::algorithm nlopt_algorithm(RefineAlgorithm a) {
   switch (a) {
-    case RefineAlgorithm::slsqp: return nlopt::LD_SLSQP;
-    case RefineAlgorithm::mma: return nlopt::LD_MMA;
-    case RefineAlgorithm::auglag: return nlopt::AUGLAG;
+    case RefineAlgorithm::slsqp:
+      return nlopt::LD_SLSQP;
+    case RefineAlgorithm::mma:
+      return nlopt::LD_MMA;
+    case RefineAlgorithm::auglag:
+      return nlopt::AUGLAG;
   }
   return nlopt::LD_SLSQP;
 }
 
 const char* result_name(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "max evaluations reached";
-    case nlopt::MAXTIME_REACHED: return "time limit reached";
-    case nlopt::ROUNDOFF_LIMITED: return "roundoff limited";
-    case nlopt::FORCED_STOP: return "forced stop";
-    default: return "failure";
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "max evaluations reached";
+    case nlopt::MAXTIME_REACHED:
+      return "time limit reached";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "roundoff limited";
+    case nlopt::FORCED_STOP:
+      return "forced stop";
+    default:
+      return "failure";
   }
 }
 
@@ -242,8 +255,7 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
       const double remaining = options.time_limit_s - watch.seconds();
       if (remaining <= 0.0) break;
       ++out.rounds;
-      const RefineModel model(problem, current, options.move_x, step, curvature,
-                              options.screen_km);
+      const RefineModel model(problem, current, options.move_x, step, curvature, options.screen_km);
       nlopt::opt opt(nlopt_algorithm(options.algorithm), model.variables());
       if (options.algorithm == RefineAlgorithm::auglag) {
         nlopt::opt local(nlopt::LD_LBFGS, model.variables());
@@ -294,9 +306,9 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
         if (!rejected) rejected = &it->nodes;
         ++out.rejected;
       }
-      msg << (round ? "; " : "") << "round " << round + 1 << " (sample step "
-          << format_number(step) << " km, " << model.constraints() << " constraints): "
-          << result_name(r) << ", " << opt.get_numevals() << " evaluations, "
+      msg << (round ? "; " : "") << "round " << round + 1 << " (sample step " << format_number(step)
+          << " km, " << model.constraints() << " constraints): " << result_name(r) << ", "
+          << opt.get_numevals() << " evaluations, "
           << (accepted ? "verified cost " + format_number(best_cost)
                        : std::string("no verified improvement"));
       if (accepted) {

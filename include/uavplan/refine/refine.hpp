@@ -9,9 +9,8 @@
 #pragma once
 
 #include <limits>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "uavplan/model/evaluator.hpp"
 
@@ -27,10 +26,10 @@ struct RefineOptions {
   // constraints well); mma: method of moving asymptotes; auglag: augmented Lagrangian with
   // L-BFGS inner solves (slower, a fallback).
   RefineAlgorithm algorithm = RefineAlgorithm::slsqp;
-  bool move_x = false;              // also move nodes along track (x)
-  int max_evaluations = 400;        // NLopt objective evaluations per round
-  int rounds = 3;                   // re-linearisations of the sample set (see docs/refinement.md)
-  double sample_step_km = 0.05;     // spacing of the clearance constraint points
+  bool move_x = false;           // also move nodes along track (x)
+  int max_evaluations = 400;     // NLopt objective evaluations per round
+  int rounds = 3;                // re-linearisations of the sample set (see docs/refinement.md)
+  double sample_step_km = 0.05;  // spacing of the clearance constraint points
   // Spacing in the first round (the big move; SLSQP's QP cost grows with the point count); the
   // later rounds use sample_step_km. Equal to it (or smaller): every round at sample_step_km.
   double coarse_step_km = 0.1;
@@ -39,30 +38,30 @@ struct RefineOptions {
   // violating a left-out point is followed by one re-screened at its end. Measured on the paper
   // preset, screening made the rounds longer, not shorter, so it is off by default.
   double screen_km = std::numeric_limits<double>::infinity();
-  double validation_step_km = 0.01; // the finer sampled check every accepted point passes
-  double relative_tolerance = 1e-9; // NLopt ftol_rel
-  double time_limit_s = 5.0;        // wall-time budget of the whole refinement
+  double validation_step_km = 0.01;  // the finer sampled check every accepted point passes
+  double relative_tolerance = 1e-9;  // NLopt ftol_rel
+  double time_limit_s = 5.0;         // wall-time budget of the whole refinement
   // Throws InputError naming the bad field ("refine.<field>").
   void validate() const;
 };
 
 struct RefineResult {
-  Trajectory nodes;           // the refined trajectory (the start when nothing better verified)
-  Evaluation evaluation;      // evaluator at the scenario's step, with the certified check
-  bool start_feasible = false;     // the start passed all three checks
-  double start_cost = 0.0;         // eq. 4 of the start (raw when infeasible)
-  double refined_cost = 0.0;       // eq. 4 of nodes
-  double improvement = 0.0;        // start_cost - refined_cost (0 when nothing better verified)
+  Trajectory nodes;             // the refined trajectory (the start when nothing better verified)
+  Evaluation evaluation;        // evaluator at the scenario's step, with the certified check
+  bool start_feasible = false;  // the start passed all three checks
+  double start_cost = 0.0;      // eq. 4 of the start (raw when infeasible)
+  double refined_cost = 0.0;    // eq. 4 of nodes
+  double improvement = 0.0;     // start_cost - refined_cost (0 when nothing better verified)
   double improvement_percent = 0.0;
-  int iterations = 0;              // NLopt objective evaluations, all rounds
-  long evaluations = 0;            // model evaluations (objective + constraints, cached) + checks
-  int rounds = 0;                  // rounds run
-  int rejected = 0;                // candidate points that failed verification
+  int iterations = 0;    // NLopt objective evaluations, all rounds
+  long evaluations = 0;  // model evaluations (objective + constraints, cached) + checks
+  int rounds = 0;        // rounds run
+  int rejected = 0;      // candidate points that failed verification
   double wall_seconds = 0.0;
   bool fine_sampled_feasible = false;  // evaluator at validation_step_km
   CertifiedVerdict certified_verdict = CertifiedVerdict::undecided;
   double certified_min_margin_km = 0.0;
-  std::string message;             // what NLopt reported, and why a point was kept
+  std::string message;  // what NLopt reported, and why a point was kept
 };
 
 // Refines start (its endpoints are kept). Throws InputError on bad options or a start with fewer

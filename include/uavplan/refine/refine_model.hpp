@@ -51,9 +51,8 @@ class RefineModel {
         curvature_(curvature) {
     const Constraints& c = problem.scenario().constraints;
     min_len_ = c.min_segment_km * (1.0 + kRelSlack);
-    tan_climb_ = c.max_climb_deg < 90.0
-                     ? std::tan(deg_to_rad(c.max_climb_deg)) * (1.0 - kRelSlack)
-                     : kInf;
+    tan_climb_ =
+        c.max_climb_deg < 90.0 ? std::tan(deg_to_rad(c.max_climb_deg)) * (1.0 - kRelSlack) : kInf;
     cos_turn_ = std::cos(deg_to_rad(c.max_turn_deg)) + kRelSlack;
     clearance_ = c.clearance_km + kClearSlack;
     w_ = problem.scenario().cost;
@@ -234,6 +233,5 @@ class RefineModel {
   std::vector<std::pair<int, int>> points_;
   int constraints_ = 0;
 };
-
 
 }  // namespace uavplan
