@@ -4,6 +4,7 @@
 // job; this file only checks shape and types, so the two never disagree about a rule.
 #include "uavplan/io/scenario_json.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -12,94 +13,16 @@
 #include <string_view>
 #include <vector>
 
+#include "io/detail/geo_scenario_json.hpp"
+#include "io/detail/json_reader.hpp"
 #include "uavplan/core/error.hpp"
 
 namespace uavplan {
 namespace {
 
 using nlohmann::json;
-
-// Error messages quote the offending JSON value; a whole sub-object would drown the message.
-std::string quote_value(const json& j) {
-  constexpr std::size_t kMax = 60;
-  std::string s = j.dump();
-  if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
-  return s;
-}
-
-std::string join(std::initializer_list<std::string_view> keys) {
-  std::string out;
-  for (std::string_view k : keys) {
-    if (!out.empty()) out += ", ";
-    out += k;
-  }
-  return out;
-}
-
-// A JSON object together with its path in the file, so that nested readers report
-// "terrain.extent_km.x_min" rather than "x_min".
-class ObjectReader {
- public:
-  ObjectReader(const json& j, std::string path) : j_(j), path_(std::move(path)) {
-    if (!j_.is_object()) {
-      throw InputError(path_.empty() ? "scenario" : path_, quote_value(j_),
-                       std::string("expected a JSON object, got ") + j_.type_name());
-    }
-  }
-
-  std::string child(std::string_view key) const {
-    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-  }
-
-  // Checked before any required key so that a misspelt key is reported as the misspelling,
-  // not as the correctly spelt key being missing.
-  void allow_only(std::initializer_list<std::string_view> keys,
-                  const std::string& qualifier = "") const {
-    for (const auto& [key, value] : j_.items()) {
-      bool known = false;
-      for (std::string_view k : keys) known = known || key == k;
-      if (!known) {
-        throw InputError(child(key), quote_value(value),
-                         "unknown key" + qualifier + "; allowed: " + join(keys));
-      }
-    }
-  }
-
-  const json* find(std::string_view key) const {
-    auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-
-  const json& require(std::string_view key) const {
-    const json* v = find(key);
-    if (v == nullptr) throw InputError(child(key), "", "required key missing");
-    return *v;
-  }
-
-  double number(std::string_view key) const {
-    const json& v = require(key);
-    if (!v.is_number()) {
-      throw InputError(child(key), quote_value(v),
-                       std::string("expected a number, got ") + v.type_name());
-    }
-    return v.get<double>();
-  }
-
-  std::string string(std::string_view key) const {
-    const json& v = require(key);
-    if (!v.is_string()) {
-      throw InputError(child(key), quote_value(v),
-                       std::string("expected a string, got ") + v.type_name());
-    }
-    return v.get<std::string>();
-  }
-
-  ObjectReader object(std::string_view key) const { return {require(key), child(key)}; }
-
- private:
-  const json& j_;
-  std::string path_;
-};
+using detail::ObjectReader;
+using detail::quote_value;
 
 Extent read_extent(const ObjectReader& r) {
   r.allow_only({"x_min", "x_max", "y_min", "y_max"});
@@ -110,7 +33,8 @@ TerrainSpec read_terrain(const ObjectReader& r, const std::string& base_dir) {
   TerrainSpec t;
   const json& kind = r.require("kind");
   if (!kind.is_string() || (kind != "sine" && kind != "raster")) {
-    throw InputError(r.child("kind"), quote_value(kind), "expected \"sine\" or \"raster\"");
+    throw InputError(r.child("kind"), quote_value(kind),
+                     "expected \"sine\", \"raster\" or \"geo_raster\"");
   }
   if (kind == "sine") {
     r.allow_only({"kind", "a", "b", "c", "d", "e", "f", "g", "extent_km"}, " for kind \"sine\"");
@@ -138,7 +62,7 @@ TerrainSpec read_terrain(const ObjectReader& r, const std::string& base_dir) {
 }
 
 Threats read_threats(const ObjectReader& r) {
-  r.allow_only({"gaussian_peaks"});
+  r.allow_only({"gaussian_peaks", "no_fly_cylinders"});
   const json& peaks = r.require("gaussian_peaks");
   const std::string path = r.child("gaussian_peaks");
   if (!peaks.is_array()) {
@@ -151,6 +75,25 @@ Threats read_threats(const ObjectReader& r) {
     p.allow_only({"h", "x0", "y0", "x1", "y1"});
     threats.gaussian_peaks.push_back(
         {p.number("h"), p.number("x0"), p.number("y0"), p.number("x1"), p.number("y1")});
+  }
+  // Optional (files written before no-fly zones existed stay valid); floor and ceiling optional.
+  if (const json* cyl = r.find("no_fly_cylinders"); cyl != nullptr) {
+    const std::string cpath = r.child("no_fly_cylinders");
+    if (!cyl->is_array()) {
+      throw InputError(cpath, quote_value(*cyl),
+                       std::string("expected an array, got ") + cyl->type_name());
+    }
+    for (std::size_t i = 0; i < cyl->size(); ++i) {
+      ObjectReader c((*cyl)[i], cpath + "[" + std::to_string(i) + "]");
+      c.allow_only({"x_km", "y_km", "radius_km", "floor_km", "ceiling_km"});
+      NoFlyCylinder z;
+      z.x_km = c.number("x_km");
+      z.y_km = c.number("y_km");
+      z.radius_km = c.number("radius_km");
+      if (c.find("floor_km") != nullptr) z.floor_km = c.number("floor_km");
+      if (c.find("ceiling_km") != nullptr) z.ceiling_km = c.number("ceiling_km");
+      threats.no_fly_cylinders.push_back(z);
+    }
   }
   return threats;
 }
@@ -185,12 +128,14 @@ LatticeSpec read_lattice(const ObjectReader& r) {
 }
 
 Constraints read_constraints(const ObjectReader& r) {
-  r.allow_only({"min_segment_km", "max_turn_deg", "max_climb_deg", "clearance_km", "z_max_km",
-                "sampling_step_km"});
+  r.allow_only({"min_segment_km", "max_turn_deg", "max_climb_deg", "max_dive_deg", "clearance_km",
+                "z_max_km", "sampling_step_km"});
   Constraints c;
   c.min_segment_km = r.number("min_segment_km");
   c.max_turn_deg = r.number("max_turn_deg");
   c.max_climb_deg = r.number("max_climb_deg");
+  // Optional: absent means the paper's single theta_2 (dive limit = climb limit).
+  if (r.find("max_dive_deg") != nullptr) c.max_dive_deg = r.number("max_dive_deg");
   c.clearance_km = r.number("clearance_km");
   c.z_max_km = r.number("z_max_km");
   c.sampling_step_km = r.number("sampling_step_km");
@@ -225,6 +170,7 @@ json parse_rejecting_duplicates(std::istream& in) {
 }  // namespace
 
 nlohmann::json scenario_to_json(const Scenario& s) {
+  if (s.geo) return detail::geo_scenario_to_json(s);
   json terrain;
   if (s.terrain.kind == TerrainKind::sine) {
     const SineTerrainParams& p = s.terrain.sine;
@@ -256,11 +202,29 @@ nlohmann::json scenario_to_json(const Scenario& s) {
   auto endpoint = [](const Endpoint& e) {
     return json{{"x_km", e.x_km}, {"y_km", e.y_km}, {"agl_km", e.agl_km}};
   };
+  json threats = {{"gaussian_peaks", peaks}};
+  if (!s.threats.no_fly_cylinders.empty()) {
+    json cylinders = json::array();
+    for (const NoFlyCylinder& z : s.threats.no_fly_cylinders) {
+      json c = {{"x_km", z.x_km}, {"y_km", z.y_km}, {"radius_km", z.radius_km}};
+      if (std::isfinite(z.floor_km)) c["floor_km"] = z.floor_km;
+      if (std::isfinite(z.ceiling_km)) c["ceiling_km"] = z.ceiling_km;
+      cylinders.push_back(c);
+    }
+    threats["no_fly_cylinders"] = cylinders;
+  }
   const LatticeSpec& l = s.lattice;
   const Constraints& c = s.constraints;
+  json constraints = {{"min_segment_km", c.min_segment_km},
+                      {"max_turn_deg", c.max_turn_deg},
+                      {"max_climb_deg", c.max_climb_deg},
+                      {"clearance_km", c.clearance_km},
+                      {"z_max_km", c.z_max_km},
+                      {"sampling_step_km", c.sampling_step_km}};
+  if (c.max_dive_deg) constraints["max_dive_deg"] = *c.max_dive_deg;
   return {{"name", s.name},
           {"terrain", terrain},
-          {"threats", {{"gaussian_peaks", peaks}}},
+          {"threats", threats},
           {"start", endpoint(s.start)},
           {"target", endpoint(s.target)},
           {"lattice",
@@ -270,17 +234,16 @@ nlohmann::json scenario_to_json(const Scenario& s) {
             {"h_z_km", l.h_z_km},
             {"lambda_y", l.lambda_y},
             {"lambda_z", l.lambda_z}}},
-          {"constraints",
-           {{"min_segment_km", c.min_segment_km},
-            {"max_turn_deg", c.max_turn_deg},
-            {"max_climb_deg", c.max_climb_deg},
-            {"clearance_km", c.clearance_km},
-            {"z_max_km", c.z_max_km},
-            {"sampling_step_km", c.sampling_step_km}}},
+          {"constraints", constraints},
           {"cost", {{"w1", s.cost.w1}, {"w2", s.cost.w2}}}};
 }
 
 Scenario scenario_from_json(const nlohmann::json& j, const std::string& base_dir) {
+  if (detail::is_geo_scenario_json(j)) {
+    Scenario g = detail::geo_scenario_from_json(j, base_dir);
+    g.validate();
+    return g;
+  }
   const ObjectReader root(j, "");
   root.allow_only(
       {"name", "terrain", "threats", "start", "target", "lattice", "constraints", "cost"});

@@ -21,6 +21,8 @@ const char* to_string(ConstraintKind kind) {
     case ConstraintKind::max_climb: return "max_climb";
     case ConstraintKind::clearance: return "clearance";
     case ConstraintKind::altitude: return "altitude";
+    case ConstraintKind::max_dive: return "max_dive";
+    case ConstraintKind::no_fly: return "no_fly";
   }
   return "?";
 }
@@ -45,7 +47,8 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
   const Extent extent = terrain.extent();
   const double max_turn = deg_to_rad(c.max_turn_deg);
   const double step = options.sampling_step_km > 0.0 ? options.sampling_step_km : c.sampling_step_km;
-  const ClimbLimit climb_limit(c.max_climb_deg);
+  const ClimbLimit climb_limit(c);
+  const std::vector<NoFlyCylinder>& cylinders = sc.threats.no_fly_cylinders;
   bool feasible = true;
   auto add = [&](Violation v) {
     feasible = false;
@@ -110,9 +113,25 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
     const double climb = climb_angle_rad(a, b);
     ev.max_climb_deg = std::max(ev.max_climb_deg, rad_to_deg(climb));
     if (!climb_limit.allows(a, b)) {
-      add({ConstraintKind::max_climb, i, -1, rad_to_deg(climb), c.max_climb_deg,
-           "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) +
-               " deg > " + fmt(c.max_climb_deg)});
+      if (c.max_dive_deg && b.z < a.z) {
+        add({ConstraintKind::max_dive, i, -1, rad_to_deg(climb), *c.max_dive_deg,
+             "segment " + std::to_string(i) + " dive " + fmt(rad_to_deg(climb)) + " deg > " +
+                 fmt(*c.max_dive_deg)});
+      } else {
+        add({ConstraintKind::max_climb, i, -1, rad_to_deg(climb), c.max_climb_deg,
+             "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) +
+                 " deg > " + fmt(c.max_climb_deg)});
+      }
+    }
+    // No-fly cylinders: the exact segment-circle interval, not samples (model/segment.hpp).
+    for (std::size_t z = 0; z < cylinders.size(); ++z) {
+      double t0, t1;
+      if (segment_hits_cylinder(a, b, cylinders[z]) &&
+          cylinder_interval(a, b, cylinders[z], t0, t1)) {
+        add({ConstraintKind::no_fly, i, static_cast<int>(z), t1 - t0, 0.0,
+             "segment " + std::to_string(i) + " enters no-fly cylinder " + std::to_string(z) +
+                 " over t in [" + fmt(t0) + ", " + fmt(t1) + "]"});
+      }
     }
     const int m = sample_intervals(horizontal_distance(a, b), step);
     terrain_profile(terrain, a.x, a.y, b.x, b.y, m, ground);

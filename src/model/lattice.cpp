@@ -76,7 +76,9 @@ struct LatticeBuilder {
   long build_plane(int k) {
     const int n = problem.n();
     const Constraints& c = problem.scenario().constraints;
-    const ClimbLimit climb(c.max_climb_deg);
+    const ClimbLimit climb(c);
+    const bool separate_dive = c.max_dive_deg.has_value();
+    const std::vector<NoFlyCylinder>& cylinders = problem.scenario().threats.no_fly_cylinders;
     const double max_turn = deg_to_rad(c.max_turn_deg);
     const int ly = lat.l_y_, lz = lat.l_z_;
     const int dcount = lat.decisions();
@@ -164,7 +166,12 @@ struct LatticeBuilder {
               continue;
             }
             if (!climb.allows(a, b)) {
-              pl.edge_status[e] = EdgeStatus::max_climb;
+              pl.edge_status[e] =
+                  separate_dive && b.z < a.z ? EdgeStatus::max_dive : EdgeStatus::max_climb;
+              continue;
+            }
+            if (!cylinders.empty() && first_cylinder_hit(a, b, cylinders) >= 0) {
+              pl.edge_status[e] = EdgeStatus::threat;
               continue;
             }
             if (lev + dj < lowest) {

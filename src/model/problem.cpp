@@ -5,12 +5,14 @@
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/model/geo_resolve.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 
 namespace uavplan {
 
 std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario) {
+  if (scenario.geo) return resolve_geo_scenario(scenario).terrain;
   if (scenario.terrain.kind == TerrainKind::sine) {
     // Eq. 3 always: with no peaks z2 is the empty sum 0, so the paper's map is max(z1, 0).
     return std::make_shared<ThreatTerrain>(
@@ -70,11 +72,21 @@ Vec3 place(const Terrain& t, const Endpoint& e, const Scenario& s, const std::st
 
 }  // namespace
 
-Problem Problem::build(const Scenario& scenario, const ProblemOptions& options) {
-  scenario.validate();
+Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
+  input.validate();
   Problem p;
-  p.scenario_ = scenario;
-  p.terrain_ = make_terrain(scenario);
+  if (input.geo) {
+    // The one conversion from degrees and metres into the km model (docs/real-terrain.md).
+    GeoResolution geo = resolve_geo_scenario(input);
+    p.scenario_ = std::move(geo.scenario);
+    p.terrain_ = std::move(geo.terrain);
+    p.geo_frame_ = std::move(geo.frame);
+    p.geo_raster_info_ = std::move(geo.raster);
+  } else {
+    p.scenario_ = input;
+    p.terrain_ = make_terrain(input);
+  }
+  const Scenario& scenario = p.scenario_;
   const Extent extent = p.terrain_->extent();
   check_on_map(extent, scenario.start, "start");
   check_on_map(extent, scenario.target, "target");

@@ -50,6 +50,11 @@ void angle(const std::string& field, double v) {
 }  // namespace
 
 void Scenario::validate() const {
+  // A geo scenario's km fields are derived from its geo fields (Problem::build); check those.
+  if (geo) {
+    validate_geo_scenario(*this);
+    return;
+  }
   if (terrain.kind == TerrainKind::sine) {
     const SineTerrainParams& p = terrain.sine;
     finite("terrain.a", p.a);

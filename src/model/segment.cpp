@@ -16,17 +16,64 @@ double climb_angle_rad(const Vec3& a, const Vec3& b) {
   return std::atan2(std::abs(b.z - a.z), horizontal_distance(a, b));
 }
 
-ClimbLimit::ClimbLimit(double max_climb_deg)
-    : max_rad_(deg_to_rad(max_climb_deg)), tan_max_(std::tan(max_rad_)) {}
+ClimbLimit::ClimbLimit(double max_climb_deg, double max_dive_deg)
+    : max_rad_(deg_to_rad(max_climb_deg)),
+      tan_max_(std::tan(max_rad_)),
+      max_dive_rad_(deg_to_rad(max_dive_deg)),
+      tan_max_dive_(std::tan(max_dive_rad_)) {}
 
 bool ClimbLimit::allows(const Vec3& a, const Vec3& b) const {
-  if (max_rad_ < 0.5 * kPi) {
+  // A level segment is a (zero) climb.
+  const bool dive = b.z < a.z;
+  const double max_rad = dive ? max_dive_rad_ : max_rad_;
+  if (max_rad < 0.5 * kPi) {
     const double dz = std::abs(b.z - a.z);
-    const double limit = tan_max_ * horizontal_distance(a, b);
+    const double limit = (dive ? tan_max_dive_ : tan_max_) * horizontal_distance(a, b);
     if (dz < limit * (1.0 - 1e-9)) return true;
     if (dz > limit * (1.0 + 1e-9)) return false;
   }
-  return climb_angle_rad(a, b) <= max_rad_;
+  return climb_angle_rad(a, b) <= max_rad;
+}
+
+bool cylinder_interval(const Vec3& a, const Vec3& b, const NoFlyCylinder& c, double& t0,
+                       double& t1) {
+  // |f + t d|^2 < r^2 with f = a - centre, d = b - a (horizontal): A t^2 + 2 B t + C < 0.
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double fx = a.x - c.x_km, fy = a.y - c.y_km;
+  const double A = dx * dx + dy * dy;
+  const double B = fx * dx + fy * dy;
+  const double C = fx * fx + fy * fy - c.radius_km * c.radius_km;
+  if (A == 0.0) {  // vertical segment: inside or not, all along
+    if (!(C < 0.0)) return false;
+    t0 = 0.0;
+    t1 = 1.0;
+    return true;
+  }
+  const double disc = B * B - A * C;
+  if (!(disc > 0.0)) return false;  // misses or only touches the circle
+  const double root = std::sqrt(disc);
+  // The numerically stable pair of roots (no cancellation between -B and root).
+  const double q = B >= 0.0 ? -(B + root) : -(B - root);
+  double r0 = q / A, r1 = q != 0.0 ? C / q : -r0;
+  if (r0 > r1) std::swap(r0, r1);
+  t0 = std::max(0.0, r0);
+  t1 = std::min(1.0, r1);
+  return t0 < t1;
+}
+
+bool segment_hits_cylinder(const Vec3& a, const Vec3& b, const NoFlyCylinder& c) {
+  double t0, t1;
+  if (!cylinder_interval(a, b, c, t0, t1)) return false;
+  // The altitude is linear in t, so over [t0, t1] it spans the values at the two ends.
+  const double z0 = a.z + (b.z - a.z) * t0, z1 = a.z + (b.z - a.z) * t1;
+  return std::min(z0, z1) < c.ceiling_km && std::max(z0, z1) > c.floor_km;
+}
+
+int first_cylinder_hit(const Vec3& a, const Vec3& b, const std::vector<NoFlyCylinder>& cylinders) {
+  for (std::size_t i = 0; i < cylinders.size(); ++i) {
+    if (segment_hits_cylinder(a, b, cylinders[i])) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c) {

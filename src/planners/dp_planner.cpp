@@ -4,31 +4,53 @@
 // keep the first candidate in node/decision order, so the result is deterministic.
 #include "uavplan/planners/dp_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
+#include "uavplan/model/segment.hpp"
 
 namespace uavplan {
 
 namespace {
 
-// Why plane `k` has no reachable state, counted over the edges leaving reachable states of
-// plane k - 1 (spec: "no feasible trajectory: ..." with the reason).
+// Why plane `k` has no reachable state, in terms a pilot can act on: per constraint, how many
+// nodes of the plane and how many candidate edges from the reachable states of plane k - 1 it
+// removes, and the smallest change of clearance or z_max that would make the plane passable where
+// one can be read off the tables (spec: "no feasible trajectory: ..." with the reason). Lengths
+// are printed in km, and also in metres for a geo-referenced scenario.
 std::string diagnose(const Problem& problem, const Lattice& lat, int k,
                      const std::vector<double>& f_prev, int dy) {
-  long clearance = 0, min_seg = 0, climb = 0, no_node = 0, turn = 0;
+  const Scenario& sc = problem.scenario();
+  const Constraints& c = sc.constraints;
+  const Terrain& terrain = problem.terrain();
+  const bool geo = sc.geo.has_value();
+  auto len = [geo](double km) {
+    std::ostringstream os;
+    os << km << " km";
+    if (geo) os << " (" << std::lround(km * 1000.0) << " m)";
+    return os.str();
+  };
+  long clearance = 0, min_seg = 0, climb = 0, dive = 0, threat = 0, no_node = 0, turn = 0;
+  // Largest clearance that some candidate edge failing only clearance would still meet.
+  double best_edge_clearance = -Lattice::kInfinity;
+  std::vector<double> ground;
   const int ly = lat.l_y();
   for (int u = 0; u < lat.plane_size(k - 1); ++u) {
+    bool reachable = false;
     for (int a = 0; a < dy; ++a) {
       if (!std::isfinite(f_prev[u * dy + a])) continue;
+      reachable = true;
       for (int d = 0; d < lat.decisions(); ++d) {
         switch (lat.edge_status(k - 1, u, d)) {
           case EdgeStatus::no_node: ++no_node; break;
           case EdgeStatus::min_segment: ++min_seg; break;
           case EdgeStatus::max_climb: ++climb; break;
+          case EdgeStatus::max_dive: ++dive; break;
+          case EdgeStatus::threat: ++threat; break;
           case EdgeStatus::clearance: ++clearance; break;
           case EdgeStatus::ok: {
             const int row = lat.row(k - 1, u);
@@ -41,22 +63,70 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
         }
       }
     }
+    if (!reachable) continue;
+    // Once per reachable node: the clearance each of its clearance-failed edges actually has.
+    for (int d = 0; d < lat.decisions(); ++d) {
+      if (lat.edge_status(k - 1, u, d) != EdgeStatus::clearance) continue;
+      const Vec3& p = lat.node(k - 1, u);
+      const Vec3& q = lat.node(k, lat.edge_target(k - 1, u, d));
+      const int m = sample_intervals(horizontal_distance(p, q), c.sampling_step_km);
+      terrain_profile(terrain, p.x, p.y, q.x, q.y, m, ground);
+      double worst = Lattice::kInfinity;
+      const int s0 = k - 1 == 0 ? 1 : 0, s1 = k == lat.planes() - 1 ? m - 1 : m;
+      for (int s = s0; s <= s1; ++s) worst = std::min(worst, sample_altitude(p.z, q.z, s, m) - ground[s]);
+      best_edge_clearance = std::max(best_edge_clearance, worst);
+    }
   }
-  int below = 0;
-  for (int v = 0; v < lat.plane_size(k); ++v) below += lat.node_clear(k, v) ? 0 : 1;
-  std::ostringstream os;
   const bool is_target = k == lat.planes() - 1;
+  const double h_z = sc.lattice.h_z_km;
+  const double top = lat.level_max() * h_z;  // highest lattice level
+  int below = 0, in_zone = 0;
+  // Over the rows of the plane: the lowest level that clears the terrain, and the most
+  // clearance the top level has.
+  double zmax_needed = Lattice::kInfinity, clearance_possible = -Lattice::kInfinity;
+  for (int v = 0; v < lat.plane_size(k); ++v) {
+    const Vec3& p = lat.node(k, v);
+    below += lat.node_clear(k, v) ? 0 : 1;
+    for (const NoFlyCylinder& z : sc.threats.no_fly_cylinders) {
+      const double dx = p.x - z.x_km, dy_ = p.y - z.y_km;
+      if (dx * dx + dy_ * dy_ < z.radius_km * z.radius_km && p.z > z.floor_km &&
+          p.z < z.ceiling_km) {
+        ++in_zone;
+        break;
+      }
+    }
+    if (lat.level(k, v) == 0) {
+      const double g = terrain.height_km(p.x, p.y);
+      zmax_needed = std::min(zmax_needed, std::ceil((g + c.clearance_km) / h_z - 1e-9) * h_z);
+      clearance_possible = std::max(clearance_possible, top - g);
+    }
+  }
+  std::ostringstream os;
   os << "no feasible trajectory: " << (is_target ? "the target T" : "plane " + std::to_string(k))
      << " (x = " << problem.plane_x(k) << " km) cannot be reached. ";
   if (!is_target) {
-    os << below << " of " << lat.plane_size(k) << " nodes lie below terrain + clearance ("
-       << problem.scenario().constraints.clearance_km << " km) or z_max; ";
+    os << "Nodes of the plane: " << lat.plane_size(k) << "; terrain (below terrain + clearance "
+       << len(c.clearance_km) << "): " << below << "; threats (inside a no-fly cylinder): "
+       << in_zone << ". ";
   }
-  os << "Of the candidate segments from the reachable nodes of plane " << (k - 1) << ": "
-     << clearance << " fail clearance along the segment, " << min_seg
-     << " are shorter than L_min, " << climb << " exceed the climb/dive angle, " << turn
-     << " exceed the turning angle";
-  if (no_node > 0) os << ", " << no_node << " leave the lattice (map edge or altitude band)";
+  os << "Candidate segments from the reachable nodes of plane " << (k - 1) << ": terrain "
+     << clearance << ", threats " << threat << ", climb " << climb << ", dive " << dive
+     << ", turn " << turn << ", min segment " << min_seg << ", altitude band or map edge "
+     << no_node << ".";
+  // Smallest changes, where the tables give them.
+  if (!is_target && below == lat.plane_size(k) && std::isfinite(zmax_needed)) {
+    os << " Every node of the plane is below terrain + clearance: z_max >= " << len(zmax_needed)
+       << " (now " << len(c.z_max_km) << ")";
+    if (clearance_possible >= 0.0) os << " or clearance <= " << len(clearance_possible);
+    os << " would give it a clear node.";
+  }
+  if (std::isfinite(best_edge_clearance) && best_edge_clearance >= 0.0 &&
+      best_edge_clearance < c.clearance_km) {
+    os << " A clearance of " << len(best_edge_clearance)
+       << " (now " << len(c.clearance_km)
+       << ") would let a candidate segment pass the terrain check (its turning angle not "
+          "considered).";
+  }
   return os.str();
 }
 

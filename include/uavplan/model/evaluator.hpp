@@ -16,7 +16,10 @@ class Problem;
 
 using Trajectory = std::vector<Vec3>;
 
-enum class ConstraintKind { endpoint, min_segment, max_turn, max_climb, clearance, altitude };
+// max_dive is reported only when constraints.max_dive_deg is given (else dives are max_climb,
+// the paper's single theta_2); no_fly: a segment enters a no-fly cylinder.
+enum class ConstraintKind {
+  endpoint, min_segment, max_turn, max_climb, clearance, altitude, max_dive, no_fly };
 
 const char* to_string(ConstraintKind kind);
 

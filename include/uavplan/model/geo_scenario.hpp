@@ -61,4 +61,9 @@ struct GeoSpec {
 const char* to_string(StageAxis axis);
 const char* to_string(AltitudeRef ref);
 
+struct Scenario;
+// Per-field rules of a geo scenario (the geo fields and the unit-free ones: angles, lambda, n,
+// cost); InputError naming the field by its JSON path. Called by Scenario::validate.
+void validate_geo_scenario(const Scenario& s);
+
 }  // namespace uavplan

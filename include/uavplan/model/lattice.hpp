@@ -17,7 +17,10 @@ namespace uavplan {
 class Problem;
 
 // Why an edge is absent; kept per edge so that "no feasible trajectory" can say why.
-enum class EdgeStatus : std::uint8_t { ok, no_node, min_segment, max_climb, clearance };
+// max_climb covers dives too unless constraints.max_dive_deg is given; then a descending edge
+// over the dive limit is max_dive. threat: the segment enters a no-fly cylinder.
+enum class EdgeStatus : std::uint8_t {
+  ok, no_node, min_segment, max_climb, clearance, threat, max_dive };
 
 struct LatticeStats {
   long nodes = 0;           // all nodes, S and T included

@@ -13,6 +13,7 @@
 namespace uavplan {
 
 class Lattice;
+class GeoFrame;
 
 struct ProblemOptions {
   int threads = 1;            // threads used to build the lattice tables (results do not depend on it)
@@ -36,6 +37,11 @@ class Problem {
   int l_y() const { return l_y_; }        // perturbation limits in rows / levels per plane
   int l_z() const { return l_z_; }
   double lattice_build_seconds() const { return lattice_build_seconds_; }
+  // Geo-referenced scenarios only (nullptr otherwise): the local frame the km model lives in,
+  // and what the raster loader did (driver, CRS, grid step, no-data cells filled).
+  const GeoFrame* geo_frame() const { return geo_frame_.get(); }
+  std::shared_ptr<const GeoFrame> geo_frame_ptr() const { return geo_frame_; }
+  const GeoRasterInfo& geo_raster_info() const { return geo_raster_info_; }
 
  private:
   Problem() = default;
@@ -48,13 +54,16 @@ class Problem {
   int l_y_ = 1;
   int l_z_ = 1;
   double lattice_build_seconds_ = 0.0;
+  std::shared_ptr<const GeoFrame> geo_frame_;
+  GeoRasterInfo geo_raster_info_;
 };
 
 // Altitude of an endpoint: terrain + max(agl, clearance), raised to the next multiple of h_z.
 double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constraints& c,
                         double h_z_km);
 
-// Loads the terrain of a scenario (sine or raster) with its threats folded in (eq. 3).
+// Loads the terrain of a scenario (sine, raster, or a geo raster warped into its frame) with its
+// threats folded in (eq. 3).
 std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario);
 
 }  // namespace uavplan

@@ -28,9 +28,6 @@ struct Endpoint {
   double x_km = 0.0;
   double y_km = 0.0;
   double agl_km = 0.0;  // requested altitude above ground (spec section 2 placement rule)
-  // Geo scenarios may give the altitude above mean sea level instead; it must then be at or
-  // above terrain + clearance and is raised to the next lattice level.
-  std::optional<double> amsl_km;
 };
 
 struct LatticeSpec {
@@ -46,12 +43,13 @@ struct Constraints {
   double min_segment_km = 5.0;
   double max_turn_deg = 50.0;
   double max_climb_deg = 50.0;
-  // Maximum dive angle; absent: max_climb_deg (the paper's single theta_2).
-  std::optional<double> max_dive_deg;
-  double dive_deg() const { return max_dive_deg.value_or(max_climb_deg); }
   double clearance_km = 0.2;
   double z_max_km = 6.0;
   double sampling_step_km = 0.05;  // horizontal step between clearance samples
+  // Maximum dive angle; absent: max_climb_deg (the paper's single theta_2). Last, so that
+  // aggregate initialisers written before it existed keep their meaning.
+  std::optional<double> max_dive_deg = std::nullopt;
+  double dive_deg() const { return max_dive_deg.value_or(max_climb_deg); }
 };
 
 struct CostWeights {

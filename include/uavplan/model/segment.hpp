@@ -7,6 +7,7 @@
 
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/model/scenario.hpp"
+#include "uavplan/terrain/no_fly.hpp"
 #include "uavplan/terrain/terrain.hpp"
 
 namespace uavplan {
@@ -17,19 +18,38 @@ double segment_cost(const Vec3& a, const Vec3& b, const CostWeights& w);
 // atan(|dz| / horizontal length), radians.
 double climb_angle_rad(const Vec3& a, const Vec3& b);
 
-// The climb/dive rule climb_angle_rad(a, b) <= max. allows() decides without atan2 when |dz| is
-// clearly on one side of tan(max) * horizontal length (relative margin 1e-9, far above atan2's
-// error), so its verdict is always the angle comparison's. Evaluator and lattice both use it.
+// The climb/dive rule climb_angle_rad(a, b) <= max, with max the climb limit for a segment that
+// rises (or is level) and the dive limit for one that descends; equal limits are the paper's
+// single theta_2. allows() decides without atan2 when |dz| is clearly on one side of
+// tan(max) * horizontal length (relative margin 1e-9, far above atan2's error), so its verdict is
+// always the angle comparison's. Evaluator and lattice both use it.
 class ClimbLimit {
  public:
-  explicit ClimbLimit(double max_climb_deg);
+  explicit ClimbLimit(double max_climb_deg) : ClimbLimit(max_climb_deg, max_climb_deg) {}
+  ClimbLimit(double max_climb_deg, double max_dive_deg);
+  explicit ClimbLimit(const Constraints& c) : ClimbLimit(c.max_climb_deg, c.dive_deg()) {}
   bool allows(const Vec3& a, const Vec3& b) const;
   double max_rad() const { return max_rad_; }
+  double max_dive_rad() const { return max_dive_rad_; }
 
  private:
   double max_rad_;
   double tan_max_;
+  double max_dive_rad_;
+  double tan_max_dive_;
 };
+
+// Horizontal parameter interval [t0, t1] of the segment a -> b (point a + (b - a) t) that lies
+// inside the open disc of the cylinder, computed exactly from the segment-circle quadratic (not
+// by sampling). False when the segment's horizontal projection does not enter the open disc.
+bool cylinder_interval(const Vec3& a, const Vec3& b, const NoFlyCylinder& c, double& t0,
+                       double& t1);
+// True when the segment enters the cylinder: it crosses the open disc, and over that interval
+// its (linear) altitude range overlaps the open band (floor, ceiling). Evaluator and lattice both
+// use it, so a lattice edge and the evaluator agree about threats as about terrain.
+bool segment_hits_cylinder(const Vec3& a, const Vec3& b, const NoFlyCylinder& c);
+// Index of the first cylinder the segment enters, -1 when none.
+int first_cylinder_hit(const Vec3& a, const Vec3& b, const std::vector<NoFlyCylinder>& cylinders);
 
 // Angle between the horizontal projections of a->b and b->c, radians in [0, pi].
 double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c);

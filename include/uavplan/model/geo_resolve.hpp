@@ -1,0 +1,25 @@
+// From a geo scenario (degrees, metres, a raster in any CRS) to the km scenario of the model:
+// the one conversion at the edge. Problem::build calls it; nothing after it sees geo units.
+#pragma once
+
+#include <memory>
+
+#include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/geo/geo_raster.hpp"
+#include "uavplan/model/scenario.hpp"
+#include "uavplan/terrain/terrain.hpp"
+
+namespace uavplan {
+
+struct GeoResolution {
+  Scenario scenario;  // km fields filled in the frame; geo kept for the result files
+  std::shared_ptr<const GeoFrame> frame;
+  std::shared_ptr<const Terrain> terrain;  // the warped raster, Gaussian peaks folded in (eq. 3)
+  GeoRasterInfo raster;
+};
+
+// Throws InputError naming the field (an endpoint below terrain + clearance for alt_ref amsl,
+// T not east of S for stage_axis east, a raster problem as terrain.path).
+GeoResolution resolve_geo_scenario(const Scenario& scenario);
+
+}  // namespace uavplan

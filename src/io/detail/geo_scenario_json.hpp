@@ -1,0 +1,19 @@
+// The geo-referenced scenario layout (terrain.kind "geo_raster"): lon/lat, metres, a raster in
+// any CRS. Read as strictly as the km layout; see README, "Geo-referenced scenarios".
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "uavplan/model/scenario.hpp"
+
+namespace uavplan::detail {
+
+// True when j is an object whose terrain.kind is "geo_raster".
+bool is_geo_scenario_json(const nlohmann::json& j);
+// Parses the geo layout (not yet validated; the caller validates).
+Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base_dir);
+nlohmann::json geo_scenario_to_json(const Scenario& s);
+
+}  // namespace uavplan::detail

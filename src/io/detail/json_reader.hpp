@@ -1,0 +1,100 @@
+// The strict JSON object reader of the scenario files, shared by the km layout
+// (scenario_json.cpp) and the geo layout (geo_scenario_json.cpp): every error names the key by
+// its dotted path so that a user can find it in the file.
+#pragma once
+
+#include <initializer_list>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "uavplan/core/error.hpp"
+
+namespace uavplan::detail {
+
+using nlohmann::json;
+
+// Error messages quote the offending JSON value; a whole sub-object would drown the message.
+inline std::string quote_value(const json& j) {
+  constexpr std::size_t kMax = 60;
+  std::string s = j.dump();
+  if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
+  return s;
+}
+
+inline std::string join(std::initializer_list<std::string_view> keys) {
+  std::string out;
+  for (std::string_view k : keys) {
+    if (!out.empty()) out += ", ";
+    out += k;
+  }
+  return out;
+}
+
+// A JSON object together with its path in the file, so that nested readers report
+// "terrain.extent_km.x_min" rather than "x_min".
+class ObjectReader {
+ public:
+  ObjectReader(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j_.is_object()) {
+      throw InputError(path_.empty() ? "scenario" : path_, quote_value(j_),
+                       std::string("expected a JSON object, got ") + j_.type_name());
+    }
+  }
+
+  std::string child(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+
+  // Checked before any required key so that a misspelt key is reported as the misspelling,
+  // not as the correctly spelt key being missing.
+  void allow_only(std::initializer_list<std::string_view> keys,
+                  const std::string& qualifier = "") const {
+    for (const auto& [key, value] : j_.items()) {
+      bool known = false;
+      for (std::string_view k : keys) known = known || key == k;
+      if (!known) {
+        throw InputError(child(key), quote_value(value),
+                         "unknown key" + qualifier + "; allowed: " + join(keys));
+      }
+    }
+  }
+
+  const json* find(std::string_view key) const {
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+
+  const json& require(std::string_view key) const {
+    const json* v = find(key);
+    if (v == nullptr) throw InputError(child(key), "", "required key missing");
+    return *v;
+  }
+
+  double number(std::string_view key) const {
+    const json& v = require(key);
+    if (!v.is_number()) {
+      throw InputError(child(key), quote_value(v),
+                       std::string("expected a number, got ") + v.type_name());
+    }
+    return v.get<double>();
+  }
+
+  std::string string(std::string_view key) const {
+    const json& v = require(key);
+    if (!v.is_string()) {
+      throw InputError(child(key), quote_value(v),
+                       std::string("expected a string, got ") + v.type_name());
+    }
+    return v.get<std::string>();
+  }
+
+  ObjectReader object(std::string_view key) const { return {require(key), child(key)}; }
+
+ private:
+  const json& j_;
+  std::string path_;
+};
+
+}  // namespace uavplan::detail
