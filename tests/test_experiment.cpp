@@ -9,11 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/experiment/experiment.hpp"
@@ -25,10 +24,10 @@ using uavplan::ExperimentOptions;
 
 namespace {
 
-const std::vector<std::string> kColumns = {
-    "experiment", "scenario", "variant",     "n",         "planner", "options",
-    "run",        "seed",     "status",      "cost",      "gap_pct", "optimal",
-    "evaluations", "lattice_s", "wall_s",    "total_s"};
+const std::vector<std::string> kColumns = {"experiment",  "scenario",  "variant", "n",
+                                           "planner",     "options",   "run",     "seed",
+                                           "status",      "cost",      "gap_pct", "optimal",
+                                           "evaluations", "lattice_s", "wall_s",  "total_s"};
 
 // RFC 4180 fields: quoted fields may hold commas and doubled quotes.
 std::vector<std::string> split_csv(const std::string& line) {
@@ -99,7 +98,8 @@ void expect_dp_minimum(const std::vector<Row>& rows) {
     const auto it = dp.find(r.at("experiment") + "|" + r.at("variant"));
     if (it == dp.end() || r.at("status") != "solved" || r.at("cost").empty()) continue;
     const double c = std::stod(r.at("cost"));
-    EXPECT_GE(c, it->second - 1e-9 * std::abs(it->second)) << r.at("planner") << " " << r.at("variant");
+    EXPECT_GE(c, it->second - 1e-9 * std::abs(it->second))
+        << r.at("planner") << " " << r.at("variant");
     EXPECT_FALSE(r.at("gap_pct").empty());
     EXPECT_GE(std::stod(r.at("gap_pct")), -1e-7);
     if (r.at("planner") == "dp") {

@@ -17,8 +17,9 @@ fig, ax = plt.subplots(figsize=(6.4, 4.4))
 for i, b in enumerate(d["budgets"]):
     q = [p["q"] for p in b["points"]]
     pr = [p["p_optimal"] for p in b["points"]]
-    lo = [p["p_optimal"] - p["p_low"] for p in b["points"]]
-    hi = [p["p_high"] - p["p_optimal"] for p in b["points"]]
+    # max(0, .): the interval ends are rounded separately and may cross p by one ulp.
+    lo = [max(0.0, p["p_optimal"] - p["p_low"]) for p in b["points"]]
+    hi = [max(0.0, p["p_high"] - p["p_optimal"]) for p in b["points"]]
     ax.errorbar(q, pr, yerr=[lo, hi], marker=markers[i % 4], capsize=3, label=b["label"])
 ax.set_xlabel("number of stages q")
 ax.set_ylabel("probability of the lattice optimum")

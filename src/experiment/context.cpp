@@ -163,26 +163,27 @@ json group_summary(const std::vector<const RunRecord*>& runs) {
   const long n = static_cast<long>(runs.size());
   const bool have_gap = !finite(gap).empty();
   const auto [lo, hi] = wilson(optimal, n);
-  json j = {{"runs", n},
-            {"solved", solved},
-            {"best", finite_or_null(min_of(cost))},
-            {"mean", finite_or_null(mean(cost))},
-            {"median", finite_or_null(median(cost))},
-            {"worst", finite_or_null(max_of(cost))},
-            {"gap_best_pct", finite_or_null(min_of(gap))},
-            {"gap_mean_pct", finite_or_null(mean(gap))},
-            {"gap_median_pct", finite_or_null(median(gap))},
-            {"gap_worst_pct", finite_or_null(max_of(gap))},
-            {"optimal_runs", have_gap ? json(optimal) : json(nullptr)},
-            {"p_optimal", have_gap && n > 0 ? json(static_cast<double>(optimal) / n) : json(nullptr)},
-            {"p_optimal_low", have_gap ? finite_or_null(lo) : json(nullptr)},
-            {"p_optimal_high", have_gap ? finite_or_null(hi) : json(nullptr)},
-            {"median_s", finite_or_null(median(wall))},
-            {"mean_s", finite_or_null(mean(wall))},
-            {"min_s", finite_or_null(min_of(wall))},
-            {"max_s", finite_or_null(max_of(wall))},
-            {"median_total_s", finite_or_null(median(total))},
-            {"median_evaluations", finite_or_null(median(evals))}};
+  json j = {
+      {"runs", n},
+      {"solved", solved},
+      {"best", finite_or_null(min_of(cost))},
+      {"mean", finite_or_null(mean(cost))},
+      {"median", finite_or_null(median(cost))},
+      {"worst", finite_or_null(max_of(cost))},
+      {"gap_best_pct", finite_or_null(min_of(gap))},
+      {"gap_mean_pct", finite_or_null(mean(gap))},
+      {"gap_median_pct", finite_or_null(median(gap))},
+      {"gap_worst_pct", finite_or_null(max_of(gap))},
+      {"optimal_runs", have_gap ? json(optimal) : json(nullptr)},
+      {"p_optimal", have_gap && n > 0 ? json(static_cast<double>(optimal) / n) : json(nullptr)},
+      {"p_optimal_low", have_gap ? finite_or_null(lo) : json(nullptr)},
+      {"p_optimal_high", have_gap ? finite_or_null(hi) : json(nullptr)},
+      {"median_s", finite_or_null(median(wall))},
+      {"mean_s", finite_or_null(mean(wall))},
+      {"min_s", finite_or_null(min_of(wall))},
+      {"max_s", finite_or_null(max_of(wall))},
+      {"median_total_s", finite_or_null(median(total))},
+      {"median_evaluations", finite_or_null(median(evals))}};
   if (!runs.empty()) {
     j["planner"] = runs.front()->config.planner;
     j["label"] = runs.front()->config.label;
@@ -351,8 +352,8 @@ std::vector<const RunRecord*> Context::select(const std::string& variant,
                                               const Config& config) const {
   std::vector<const RunRecord*> out;
   for (const RunRecord& r : records_) {
-    if (r.experiment == experiment_ && r.variant == variant &&
-        r.config.planner == config.planner && r.config.options == config.options) {
+    if (r.experiment == experiment_ && r.variant == variant && r.config.planner == config.planner &&
+        r.config.options == config.options) {
       out.push_back(&r);
     }
   }
@@ -415,13 +416,14 @@ ExperimentOutput Context::finish() {
     csv << "experiment,scenario,variant,n,planner,options,run,seed,status,cost,gap_pct,optimal,"
            "evaluations,lattice_s,wall_s,total_s\n";
     for (const RunRecord& r : records_) {
-      csv << csv_field(r.experiment) << ',' << csv_field(r.scenario) << ','
-          << csv_field(r.variant) << ',' << r.n << ',' << csv_field(r.config.planner) << ','
+      csv << csv_field(r.experiment) << ',' << csv_field(r.scenario) << ',' << csv_field(r.variant)
+          << ',' << r.n << ',' << csv_field(r.config.planner) << ','
           << csv_field(r.config.options.dump()) << ',' << r.run << ',' << r.seed << ','
           << to_string(r.result.status) << ',' << csv_number(r.cost()) << ','
-          << csv_number(r.gap_pct) << ',' << (std::isfinite(r.gap_pct) ? (r.optimal ? "1" : "0") : "")
-          << ',' << r.result.evaluations << ',' << csv_number(r.lattice_s) << ','
-          << csv_number(r.wall_s()) << ',' << csv_number(r.total_s()) << '\n';
+          << csv_number(r.gap_pct) << ','
+          << (std::isfinite(r.gap_pct) ? (r.optimal ? "1" : "0") : "") << ','
+          << r.result.evaluations << ',' << csv_number(r.lattice_s) << ',' << csv_number(r.wall_s())
+          << ',' << csv_number(r.total_s()) << '\n';
     }
   }
 
@@ -444,7 +446,8 @@ ExperimentOutput Context::finish() {
   for (const std::string& e : experiments_) names += (names.empty() ? "" : ", ") + e;
   md << "# uavplan experiments: " << names << "\n\n"
      << "Reproduction of section V of \"3D Trajectory Planning of UAV Based on DPGA\" with "
-        "uavplan " << uavplan_version() << ".\n\n"
+        "uavplan "
+     << uavplan_version() << ".\n\n"
      << "* Our machine: " << machine_description() << "; " << options_.threads
      << (options_.threads == 1 ? " thread" : " threads") << " per run, runs one at a time.\n"
      << "* Paper's machine: " << PaperNumbers::machine << ".\n"

@@ -7,11 +7,10 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/core/timer.hpp"
 #include "uavplan/experiment/experiment.hpp"
@@ -24,9 +23,9 @@ namespace uavplan::detail {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Config {
-  std::string planner;    // registry name
+  std::string planner;     // registry name
   nlohmann::json options;  // as passed to make_planner (only the keys set)
-  std::string label;      // for tables and legends, e.g. "DPGA q=4 (eq. 18)"
+  std::string label;       // for tables and legends, e.g. "DPGA q=4 (eq. 18)"
 };
 
 struct RunRecord {

@@ -29,7 +29,9 @@ Config dpga(int q, bool equal_effort) {
           "DPGA q=" + std::to_string(q) + (equal_effort ? " (eq. 18 budget)" : " (fixed budget)")};
 }
 
-double ratio(double a, double b) { return std::isfinite(a) && std::isfinite(b) && b > 0 ? a / b : kNaN; }
+double ratio(double a, double b) {
+  return std::isfinite(a) && std::isfinite(b) && b > 0 ? a / b : kNaN;
+}
 
 double num(const json& j, const char* key) {
   return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
@@ -103,7 +105,8 @@ void table2(Context& ctx) {
     // Time ratios only where both solved: a planner that fails at once is not "faster".
     const bool both = num(dp, "solved") > 0 && num(ga, "solved") > 0;
     const double r_search = both ? ratio(num(ga, "median_s"), num(dp, "median_s")) : kNaN;
-    const double r_total = both ? ratio(num(ga, "median_total_s"), num(dp, "median_total_s")) : kNaN;
+    const double r_total =
+        both ? ratio(num(ga, "median_total_s"), num(dp, "median_total_s")) : kNaN;
     rows.push_back({{"n", e.n},
                     {"l_y", e.problem->l_y()},
                     {"l_z", e.problem->l_z()},
@@ -123,19 +126,21 @@ void table2(Context& ctx) {
                     fmt(num(dp, "median_s"), 4) + " / " + fmt(num(dp, "median_total_s"), 4),
                     fmt(num(ga, "best"), 4) + " / " + fmt(num(ga, "median"), 4) + " / " +
                         fmt(num(ga, "worst"), 4),
-                    pct(num(ga, "gap_best_pct")) + " / " + pct(num(ga, "gap_median_pct")) +
-                        " / " + pct(num(ga, "gap_worst_pct")),
+                    pct(num(ga, "gap_best_pct")) + " / " + pct(num(ga, "gap_median_pct")) + " / " +
+                        pct(num(ga, "gap_worst_pct")),
                     with_ci(ga),
                     fmt(num(ga, "median_s"), 4) + " / " + fmt(num(ga, "median_total_s"), 4)});
     std::string paper_gaps = "-", paper_ratio = "-";
     if (e.n == 10) {
       paper_gaps = pct(100 * (PaperNumbers::ga_value_n10[0] / PaperNumbers::dp_value_n10 - 1)) +
-                   ", " + pct(100 * (PaperNumbers::ga_value_n10[1] / PaperNumbers::dp_value_n10 - 1));
+                   ", " +
+                   pct(100 * (PaperNumbers::ga_value_n10[1] / PaperNumbers::dp_value_n10 - 1));
       paper_ratio = fmt(PaperNumbers::ga_time_n10[0] / PaperNumbers::dp_time_n10[0], 2) + ", " +
                     fmt(PaperNumbers::ga_time_n10[1] / PaperNumbers::dp_time_n10[1], 2);
     } else if (e.n == 20) {
       paper_gaps = pct(100 * (PaperNumbers::ga_value_n20[0] / PaperNumbers::dp_value_n20 - 1)) +
-                   ", " + pct(100 * (PaperNumbers::ga_value_n20[1] / PaperNumbers::dp_value_n20 - 1));
+                   ", " +
+                   pct(100 * (PaperNumbers::ga_value_n20[1] / PaperNumbers::dp_value_n20 - 1));
       paper_ratio = fmt(PaperNumbers::ga_time_n20[0] / PaperNumbers::dp_time_n20[0], 2) + ", " +
                     fmt(PaperNumbers::ga_time_n20[1] / PaperNumbers::dp_time_n20[1], 2);
     }
@@ -176,19 +181,20 @@ void table2(Context& ctx) {
           "sharper than the turn limit; the scaling sweep (b) below refines L_min and h_y with "
           "h_x so that larger n stay feasible.\n";
   }
-  const double paper_growth =
-      (PaperNumbers::dp_time_n20[0] + PaperNumbers::dp_time_n20[1]) /
-      (PaperNumbers::dp_time_n10[0] + PaperNumbers::dp_time_n10[1]);
+  const double paper_growth = (PaperNumbers::dp_time_n20[0] + PaperNumbers::dp_time_n20[1]) /
+                              (PaperNumbers::dp_time_n10[0] + PaperNumbers::dp_time_n10[1]);
   md += "\n* DP time from n = 10 to n = 20: paper x" + fmt(paper_growth, 2) + "; ours x" +
         fmt(ratio(dp20, dp10), 2) + " (search), x" + fmt(ratio(dp20_total, dp10_total), 2) +
         " (incl. lattice). The paper's n = 10 lattice is not the spec's: the spec scales the "
         "perturbation limits with the plane spacing (l = 4 at n = 10, 2 at n = 20), so the "
         "n = 10 lattice has more decisions per node.\n";
-  md += "* The paper's GA is 0.93-0.97x the DP's time at n = 10 and 0.34x at n = 20. Here the "
-        "ratio is in the third table: our DP is an exact table-driven recursion that finishes "
-        "in milliseconds, so the GA (20,000 individuals scored) is the slower one.\n";
-  md += "* The paper's GA reaches the DP value at n = 10 in one run of two and misses it at "
-        "n = 20 (gaps 22 % and 6.4 %); compare our P(GA = optimum) and gaps above.\n";
+  md +=
+      "* The paper's GA is 0.93-0.97x the DP's time at n = 10 and 0.34x at n = 20. Here the "
+      "ratio is in the third table: our DP is an exact table-driven recursion that finishes "
+      "in milliseconds, so the GA (20,000 individuals scored) is the slower one.\n";
+  md +=
+      "* The paper's GA reaches the DP value at n = 10 in one run of two and misses it at "
+      "n = 20 (gaps 22 % and 6.4 %); compare our P(GA = optimum) and gaps above.\n";
   ctx.add_section(md);
 }
 
@@ -215,9 +221,8 @@ void stages(Context& ctx) {
     std::string label;
     bool equal_effort;
   };
-  const std::vector<Budget> budgets = {
-      {"fixed", "fixed per-stage budget", false},
-      {"eq18", "eq. 18 equal-effort budget", true}};
+  const std::vector<Budget> budgets = {{"fixed", "fixed per-stage budget", false},
+                                       {"eq18", "eq. 18 equal-effort budget", true}};
   std::vector<Config> configs = {kDp};
   for (const Budget& b : budgets) {
     for (int q : qs) configs.push_back(dpga(q, b.equal_effort));
@@ -279,20 +284,21 @@ void stages(Context& ctx) {
     for (std::size_t i = 1; i < p_by_q.size(); ++i) {
       if (p_by_q[i] > p_by_q[pbest] + 1e-12) pbest = i;
     }
-    findings += "* " + b.label + ": P(optimum) over q = 1..5 is " +
-                (rising ? "non-decreasing, as in Figure 5" : "not monotone (Figure 5 has it rising)") +
-                "; it first reaches its maximum " + fmt(p_by_q.empty() ? kNaN : p_by_q[pbest], 2) +
-                " at q = " + (qs.empty() ? "-" : std::to_string(qs[pbest])) +
-                ". Median time is lowest at q = " + (qs.empty() ? "-" : std::to_string(qs[tmin])) +
-                (tmin > 0 && tmin + 1 < qs.size()
-                     ? " (falls, then rises: the shape of Figure 6)"
-                     : (tmin == 0 ? " (the smallest q: time only rises with q, unlike Figure 6)"
-                                  : " (the largest q tried: time only falls)")) +
-                ".\n";
+    findings +=
+        "* " + b.label + ": P(optimum) over q = 1..5 is " +
+        (rising ? "non-decreasing, as in Figure 5" : "not monotone (Figure 5 has it rising)") +
+        "; it first reaches its maximum " + fmt(p_by_q.empty() ? kNaN : p_by_q[pbest], 2) +
+        " at q = " + (qs.empty() ? "-" : std::to_string(qs[pbest])) +
+        ". Median time is lowest at q = " + (qs.empty() ? "-" : std::to_string(qs[tmin])) +
+        (tmin > 0 && tmin + 1 < qs.size()
+             ? " (falls, then rises: the shape of Figure 6)"
+             : (tmin == 0 ? " (the smallest q: time only rises with q, unlike Figure 6)"
+                          : " (the largest q tried: time only falls)")) +
+        ".\n";
   }
   json& sum = ctx.summary("stages");
-  sum = {{"runs", runs}, {"n", n}, {"qs", qs}, {"dp", dp},
-         {"dp_median_s", dp["median_s"]}, {"budgets", jb}};
+  sum = {{"runs", runs}, {"n", n}, {"qs", qs}, {"dp", dp}, {"dp_median_s", dp["median_s"]},
+         {"budgets", jb}};
   const std::string data = ctx.data_path("stages_summary.json");
   write_json_file(data, sum);
   const std::string figdir = std::filesystem::path(ctx.figure_base("x")).parent_path().string();
@@ -300,21 +306,24 @@ void stages(Context& ctx) {
            {ctx.figure_base("fig5_probability"), ctx.figure_base("fig6_time")});
 
   std::string md = "## Figures 5 and 6 (Experiment 2): DPGA against the number of stages q\n\n";
-  md += "Paper: 100 runs per q = 1..5; the probability of the optimal trajectory rises with q "
-        "(Figure 5), the running time first falls then rises (Figure 6), and q = 4 is chosen. "
-        "The paper prints these only as figures, so its values are not tabulated here.\n\n";
+  md +=
+      "Paper: 100 runs per q = 1..5; the probability of the optimal trajectory rises with q "
+      "(Figure 5), the running time first falls then rises (Figure 6), and q = 4 is chosen. "
+      "The paper prints these only as figures, so its values are not tabulated here.\n\n";
   md += "Ours: n = " + std::to_string(n) + ", " + std::to_string(runs) +
         " seeded runs per q and budget. Budgets: *fixed* = the same GA (population x "
         "generations) in every stage; *eq. 18* = M1 x N1 = M N / q^2 with the GA's M = 100, "
-        "N = 200. DP optimum " + fmt(num(dp, "best"), 4) + ", DP search time " +
-        fmt(num(dp, "median_s"), 4) + " s (median). Times exclude the shared lattice build (" +
+        "N = 200. DP optimum " +
+        fmt(num(dp, "best"), 4) + ", DP search time " + fmt(num(dp, "median_s"), 4) +
+        " s (median). Times exclude the shared lattice build (" +
         fmt(problem->lattice_build_seconds(), 4) + " s).\n\n";
   if (!dropped.empty()) md += "q = " + dropped + " dropped: more stages than n - 1.\n\n";
   md += md_table({"budget", "q", "stage GA M1 x N1", "P(optimum) [95 % CI]", "mean gap",
                   "worst gap", "median time/s", "mean time/s", "median time / DP"},
                  rows);
   md += "\n" + findings + "\n";
-  md += ctx.figure_md(ctx.figure_base("fig5_probability"), "Figure 5: probability of the optimum against q");
+  md += ctx.figure_md(ctx.figure_base("fig5_probability"),
+                      "Figure 5: probability of the optimum against q");
   md += "\n" + ctx.figure_md(ctx.figure_base("fig6_time"), "Figure 6: time against q");
   ctx.add_section(md);
 }
@@ -366,9 +375,8 @@ void table4(Context& ctx) {
                     fmt(num(g, "median_total_s"), 4),
                     fmt(ratio(num(g, "median_total_s"), dp_total), 2)});
     if (const RunRecord* m = median_run(rs)) {
-      const std::string tag = configs[i].planner + (configs[i].options.value("equal_effort", false)
-                                                        ? "_eq18"
-                                                        : "");
+      const std::string tag =
+          configs[i].planner + (configs[i].options.value("equal_effort", false) ? "_eq18" : "");
       write_json_file(ctx.data_path("table4_" + tag + "_result.json"),
                       result_to_json(*problem, m->result));
       trajectories.push_back(
@@ -415,8 +423,8 @@ void table4(Context& ctx) {
 
   const json& ga = groups[1];
   const json& dpga_fixed = groups[2];
-  std::string md = "## Table 4 and Figure 7 (Experiment 3): DP, GA and DPGA (q = " +
-                   std::to_string(q) + ")\n\n";
+  std::string md =
+      "## Table 4 and Figure 7 (Experiment 3): DP, GA and DPGA (q = " + std::to_string(q) + ")\n\n";
   md += "n = " + std::to_string(problem->n()) + ", " + std::to_string(runs) +
         " seeded runs per planner (the DP's time is the median of its runs). Values as `best / "
         "median`; times in s. Lattice build (shared by all): " +
@@ -425,13 +433,13 @@ void table4(Context& ctx) {
                   "our value", "our gap median [best, worst]", "P(optimum) [95 % CI]",
                   "our search time/s", "/ DP", "our time incl. lattice/s", "/ DP"},
                  rows);
-  md += "\n* Paper: DPGA is 0.35 % above the DP at 0.32x its time, the GA 6.35 % above at "
-        "0.34x. Ours: DPGA (fixed budget) median gap " + pct(num(dpga_fixed, "gap_median_pct")) +
-        " at " + fmt(ratio(num(dpga_fixed, "median_s"), dp_s), 1) +
-        "x the DP's search time; GA median gap " + pct(num(ga, "gap_median_pct")) + " at " +
-        fmt(ratio(num(ga, "median_s"), dp_s), 1) + "x.\n";
-  const bool dpga_better_than_ga =
-      num(dpga_fixed, "gap_median_pct") <= num(ga, "gap_median_pct");
+  md +=
+      "\n* Paper: DPGA is 0.35 % above the DP at 0.32x its time, the GA 6.35 % above at "
+      "0.34x. Ours: DPGA (fixed budget) median gap " +
+      pct(num(dpga_fixed, "gap_median_pct")) + " at " +
+      fmt(ratio(num(dpga_fixed, "median_s"), dp_s), 1) + "x the DP's search time; GA median gap " +
+      pct(num(ga, "gap_median_pct")) + " at " + fmt(ratio(num(ga, "median_s"), dp_s), 1) + "x.\n";
+  const bool dpga_better_than_ga = num(dpga_fixed, "gap_median_pct") <= num(ga, "gap_median_pct");
   md += std::string("* DPGA versus GA: ") +
         (dpga_better_than_ga ? "DPGA's median gap is no larger than the GA's, as in the paper."
                              : "DPGA's median gap is larger than the GA's, unlike the paper.") +

@@ -32,8 +32,7 @@ std::string shell_quote(const std::string& s) {
 }
 
 bool has_matplotlib(const std::string& python) {
-  const std::string cmd =
-      shell_quote(python) + " -c 'import matplotlib' >/dev/null 2>&1";
+  const std::string cmd = shell_quote(python) + " -c 'import matplotlib' >/dev/null 2>&1";
   return std::system(cmd.c_str()) == 0;
 }
 
@@ -104,8 +103,8 @@ PlotEnvironment find_plot_environment(const std::string& scripts_dir_hint) {
 
 void run_plot_script(const PlotEnvironment& env, const std::string& script,
                      const std::vector<std::string>& args) {
-  std::string cmd = shell_quote(env.python) + " " +
-                    shell_quote((fs::path(env.scripts_dir) / script).string());
+  std::string cmd =
+      shell_quote(env.python) + " " + shell_quote((fs::path(env.scripts_dir) / script).string());
   for (const std::string& a : args) cmd += " " + shell_quote(a);
   // Agg: no display is needed or wanted, also when DISPLAY happens to be set.
   cmd = "MPLBACKEND=Agg " + cmd;
@@ -132,8 +131,8 @@ nlohmann::json terrain_grid_json(const Problem& problem, int samples) {
   }
   json peaks = json::array();
   for (const GaussianPeak& p : problem.scenario().threats.gaussian_peaks) {
-    peaks.push_back({{"x0", p.x0_km}, {"y0", p.y0_km}, {"h", p.h_km}, {"x1", p.x1_km},
-                     {"y1", p.y1_km}});
+    peaks.push_back(
+        {{"x0", p.x0_km}, {"y0", p.y0_km}, {"h", p.h_km}, {"x1", p.x1_km}, {"y1", p.y1_km}});
   }
   return {{"scenario", problem.scenario().name},
           {"terrain", t.describe()},
@@ -175,12 +174,12 @@ nlohmann::json trajectory_plot_json(const Problem& problem,
       }
       dist += h;
     }
-    list.push_back({{"label", tr.label},
-                    {"cost", finite_or_null(tr.cost)},
-                    {"nodes", nodes},
-                    {"profile",
-                     {{"x", px}, {"y", py}, {"distance_km", pd}, {"z_path", pz},
-                      {"z_terrain", pt}}}});
+    list.push_back(
+        {{"label", tr.label},
+         {"cost", finite_or_null(tr.cost)},
+         {"nodes", nodes},
+         {"profile",
+          {{"x", px}, {"y", py}, {"distance_km", pd}, {"z_path", pz}, {"z_terrain", pt}}}});
   }
   out["trajectories"] = list;
   return out;
@@ -208,13 +207,14 @@ std::vector<std::string> plot_result_file(const std::string& result_json,
   }
   for (const char* key : {"scenario", "nodes", "planner"}) {
     if (!j.contains(key)) {
-      throw InputError(result_json + ": " + key, "", "missing; not a result of `uavplan plan --out`");
+      throw InputError(result_json + ": " + key, "",
+                       "missing; not a result of `uavplan plan --out`");
     }
   }
   // Found before the problem is built, so a missing matplotlib fails at once.
   const PlotEnvironment env = find_plot_environment(scripts_dir_hint);
-  Scenario scenario = scenario_from_json(j.at("scenario"),
-                                         fs::path(result_json).parent_path().string());
+  Scenario scenario =
+      scenario_from_json(j.at("scenario"), fs::path(result_json).parent_path().string());
   ProblemOptions po;
   po.build_lattice = false;  // the terrain and the placed endpoints are all a figure needs
   const Problem problem = Problem::build(scenario, po);

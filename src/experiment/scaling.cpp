@@ -111,7 +111,8 @@ void scaling(Context& ctx) {
       const Problem shape = Problem::build(s, geo);
       const Extent e = shape.terrain().extent();
       const double hy = s.lattice.h_y_km, hz = s.lattice.h_z_km;
-      const double rows = std::floor(e.y_max_km / hy + 1e-9) - std::ceil(e.y_min_km / hy - 1e-9) + 1;
+      const double rows =
+          std::floor(e.y_max_km / hy + 1e-9) - std::ceil(e.y_min_km / hy - 1e-9) + 1;
       const double levels = std::floor(s.constraints.z_max_km / hz + 1e-9) + 1;
       const double decisions = (2.0 * shape.l_y() + 1) * (2.0 * shape.l_z() + 1);
       const double est_mb = shape.n() * rows * levels * decisions * 13.0 / 1e6;
@@ -127,7 +128,8 @@ void scaling(Context& ctx) {
       const double lattice_s = problem->lattice_build_seconds();
       std::vector<Job> jobs;
       // The DP's limit covers build + search, so its search gets what the build left.
-      jobs.push_back({problem.get(), variant, dp, 0, std::max(1e-3, o.dp_time_limit_s - lattice_s)});
+      jobs.push_back(
+          {problem.get(), variant, dp, 0, std::max(1e-3, o.dp_time_limit_s - lattice_s)});
       for (int run = 0; run < runs; ++run) {
         jobs.push_back({problem.get(), variant, ga, run});
         jobs.push_back({problem.get(), variant, dpga, run});
@@ -135,33 +137,35 @@ void scaling(Context& ctx) {
       const std::vector<std::size_t> idx = ctx.run_jobs(jobs);
       const RunRecord& dp_rec = ctx.records()[idx.front()];
       const LatticeStats& st = problem->lattice().stats();
-      points.push_back({sw.key, r, variant,
-                        {{"r", r},
-                         {"n", problem->n()},
-                         {"l_y", problem->l_y()},
-                         {"l_z", problem->l_z()},
-                         {"h_x_km", s.lattice.h_x_km},
-                         {"h_y_km", s.lattice.h_y_km},
-                         {"h_z_km", s.lattice.h_z_km},
-                         {"min_segment_km", s.constraints.min_segment_km},
-                         {"rows", rows},
-                         {"levels", levels},
-                         {"nodes", st.nodes},
-                         {"edges", st.edges},
-                         {"feasible_edges", st.feasible_edges},
-                         {"dp_states", dp_rec.result.details.is_object()
-                                           ? dp_rec.result.details.value("states", 0L)
-                                           : 0L},
-                         {"memory_mb", st.memory_bytes / 1e6},
-                         {"lattice_s", lattice_s},
-                         {"dpga_q", q},
-                         {"dp_status", to_string(dp_rec.result.status)},
-                         {"dp_message", dp_rec.result.message}}});
+      points.push_back(
+          {sw.key,
+           r,
+           variant,
+           {{"r", r},
+            {"n", problem->n()},
+            {"l_y", problem->l_y()},
+            {"l_z", problem->l_z()},
+            {"h_x_km", s.lattice.h_x_km},
+            {"h_y_km", s.lattice.h_y_km},
+            {"h_z_km", s.lattice.h_z_km},
+            {"min_segment_km", s.constraints.min_segment_km},
+            {"rows", rows},
+            {"levels", levels},
+            {"nodes", st.nodes},
+            {"edges", st.edges},
+            {"feasible_edges", st.feasible_edges},
+            {"dp_states",
+             dp_rec.result.details.is_object() ? dp_rec.result.details.value("states", 0L) : 0L},
+            {"memory_mb", st.memory_bytes / 1e6},
+            {"lattice_s", lattice_s},
+            {"dpga_q", q},
+            {"dp_status", to_string(dp_rec.result.status)},
+            {"dp_message", dp_rec.result.message}}});
       const bool dp_done = dp_rec.result.status != PlanStatus::budget_exhausted;
       if (!dp_done || dp_rec.total_s() > o.dp_time_limit_s) {
-        stop = "the DP passed --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) + " s at r = " +
-               std::to_string(r) + " (" + fmt(dp_rec.total_s(), 2) + " s incl. lattice" +
-               (dp_done ? ")" : ", stopped unfinished)");
+        stop = "the DP passed --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) +
+               " s at r = " + std::to_string(r) + " (" + fmt(dp_rec.total_s(), 2) +
+               " s incl. lattice" + (dp_done ? ")" : ", stopped unfinished)");
         break;
       }
     }
@@ -171,7 +175,8 @@ void scaling(Context& ctx) {
   {
     const Scenario s = refine(o.scenario, "b", 2, /*literal_b=*/true);
     std::unique_ptr<Problem> problem = ctx.build_problem(s);
-    const std::vector<std::size_t> idx = ctx.run_jobs({{problem.get(), "sweep b literal r=2", dp, 0}});
+    const std::vector<std::size_t> idx =
+        ctx.run_jobs({{problem.get(), "sweep b literal r=2", dp, 0}});
     const RunRecord& rec = ctx.records()[idx.front()];
     literal_b_message = std::string(to_string(rec.result.status)) +
                         (rec.solved() ? ", cost " + fmt(rec.cost(), 4) : ": " + rec.result.message);
@@ -180,18 +185,24 @@ void scaling(Context& ctx) {
 
   json jsweeps = json::array();
   std::string md = "## Scaling: how each planner's time grows with the lattice\n\n";
-  md += "The paper's claim is that DPGA avoids the DP's \"curse of dimension\". Here all three "
-        "planners run on the same lattice at growing sizes. At each size: the DP once (it is "
-        "deterministic), GA and DPGA " + std::to_string(runs) +
-        " seeded runs each (median time, median and worst gap to the DP optimum). The DP's "
-        "budget is --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) +
-        " s for lattice build + search; the sweep stops after the first size past it. DPGA uses "
-        "q = " + std::to_string(o.table4_q) + " with its fixed default budget, the GA its "
-        "defaults (100 x 200).\n\n";
-  md += "Sweep (b) also divides h_y by r: as first stated (h_x / r and L_min / r only) it has no "
-        "feasible trajectory already at r = 2, because a one-row move of 5 km over 2.5 km of "
-        "plane spacing turns by 63 deg > theta_1. Measured, DP at r = 2 with h_y kept: " +
-        literal_b_message + ".\n\n";
+  md +=
+      "The paper's claim is that DPGA avoids the DP's \"curse of dimension\". Here all three "
+      "planners run on the same lattice at growing sizes. At each size: the DP once (it is "
+      "deterministic), GA and DPGA " +
+      std::to_string(runs) +
+      " seeded runs each (median time, median and worst gap to the DP optimum). The DP's "
+      "budget is --dp-time-limit = " +
+      fmt(o.dp_time_limit_s, 1) +
+      " s for lattice build + search; the sweep stops after the first size past it. DPGA uses "
+      "q = " +
+      std::to_string(o.table4_q) +
+      " with its fixed default budget, the GA its "
+      "defaults (100 x 200).\n\n";
+  md +=
+      "Sweep (b) also divides h_y by r: as first stated (h_x / r and L_min / r only) it has no "
+      "feasible trajectory already at r = 2, because a one-row move of 5 km over 2.5 km of "
+      "plane spacing turns by 63 deg > theta_1. Measured, DP at r = 2 with h_y kept: " +
+      literal_b_message + ".\n\n";
   std::string verdict;
   for (const Sweep& sw : sweeps) {
     json pts = json::array();
@@ -204,8 +215,7 @@ void scaling(Context& ctx) {
       json pl = json::object();
       for (const Config& c : {dp, ga}) pl[c.planner] = group_summary(ctx.select(p.variant, c));
       const int q = info["dpga_q"].get<int>();
-      pl["dpga"] = group_summary(
-          ctx.select(p.variant, Config{"dpga", json{{"q", q}}, ""}));
+      pl["dpga"] = group_summary(ctx.select(p.variant, Config{"dpga", json{{"q", q}}, ""}));
       info["planners"] = pl;
       for (const char* name : {"dp", "ga", "dpga"}) {
         const json& g = pl[name];
@@ -233,11 +243,10 @@ void scaling(Context& ctx) {
            std::to_string(info["l_y"].get<int>()) + ", " + std::to_string(info["l_z"].get<int>()),
            std::to_string(info["nodes"].get<long>()), std::to_string(info["edges"].get<long>()),
            info["dp_states"].get<long>() > 0 ? std::to_string(info["dp_states"].get<long>()) : "-",
-           fmt(info["memory_mb"].get<double>(), 1),
-           fmt(info["lattice_s"].get<double>(), 3),
-           dp_ok ? fmt(dps, 4) : info["dp_status"].get<std::string>(), fmt(num(pl["ga"], "median_s"), 4),
-           gap("ga"), fmt(gs, 4), gap("dpga"), dp_ok ? fmt(gs / dps, 2) : "-",
-           dp_ok ? fmt(gt / dpt, 2) : "-"});
+           fmt(info["memory_mb"].get<double>(), 1), fmt(info["lattice_s"].get<double>(), 3),
+           dp_ok ? fmt(dps, 4) : info["dp_status"].get<std::string>(),
+           fmt(num(pl["ga"], "median_s"), 4), gap("ga"), fmt(gs, 4), gap("dpga"),
+           dp_ok ? fmt(gs / dps, 2) : "-", dp_ok ? fmt(gt / dpt, 2) : "-"});
       pts.push_back(info);
     }
     json exps = json::object();
@@ -269,8 +278,9 @@ void scaling(Context& ctx) {
                     "DPGA/s", "DPGA gap median [worst]", "DPGA/DP search", "DPGA/DP incl. lattice"},
                    rows);
     md += "\nStopped: " + stops[sw.key].get<std::string>() + ".\n\n";
-    md += "Growth exponents (least-squares slope of log time against log r and against log "
-          "edges):\n\n";
+    md +=
+        "Growth exponents (least-squares slope of log time against log r and against log "
+        "edges):\n\n";
     md += md_table({"planner", "search vs r", "incl. lattice vs r", "search vs edges",
                     "incl. lattice vs edges"},
                    erows);
@@ -307,23 +317,23 @@ void scaling(Context& ctx) {
                std::to_string(compared) + " including the lattice build." + cross + "\n";
   }
   json& sum = ctx.summary("scaling");
-  sum = {{"runs", runs},
-         {"dp_time_limit_s", o.dp_time_limit_s},
-         {"max_r", o.max_r},
-         {"machine", machine_description()},
-         {"sweeps", jsweeps},
-         {"literal_b_r2", literal_b_message}};
+  sum = {{"runs", runs},      {"dp_time_limit_s", o.dp_time_limit_s},
+         {"max_r", o.max_r},  {"machine", machine_description()},
+         {"sweeps", jsweeps}, {"literal_b_r2", literal_b_message}};
   const std::string data = ctx.data_path("scaling_summary.json");
   write_json_file(data, sum);
-  ctx.plot("scaling.py", {data, ctx.figure_base("scaling_time")}, {ctx.figure_base("scaling_time")});
+  ctx.plot("scaling.py", {data, ctx.figure_base("scaling_time")},
+           {ctx.figure_base("scaling_time")});
 
   md += "### Verdict on \"DPGA beats DP\"\n\n" + verdict;
-  md += "\nOn this implementation the DP is a table-driven recursion whose work is states x "
-        "decisions; the GA and DPGA read the same tables, and the lattice build (clearance "
-        "sampling) is shared by all, so it cannot be what separates them. The paper's claim "
-        "that DPGA beats DP holds here only at the sizes counted above as DPGA faster; at every "
-        "other size measured it does not.\n\n";
-  md += ctx.figure_md(ctx.figure_base("scaling_time"), "Scaling: time against lattice size (log axes)");
+  md +=
+      "\nOn this implementation the DP is a table-driven recursion whose work is states x "
+      "decisions; the GA and DPGA read the same tables, and the lattice build (clearance "
+      "sampling) is shared by all, so it cannot be what separates them. The paper's claim "
+      "that DPGA beats DP holds here only at the sizes counted above as DPGA faster; at every "
+      "other size measured it does not.\n\n";
+  md += ctx.figure_md(ctx.figure_base("scaling_time"),
+                      "Scaling: time against lattice size (log axes)");
   ctx.add_section(md);
 }
 

@@ -8,11 +8,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/model/scenario.hpp"
 
@@ -20,10 +19,10 @@ namespace uavplan {
 
 // One progress report: which experiment, how far, how long so far and how long still to go.
 struct ExperimentProgress {
-  std::string experiment;  // "table2", "stages", ...
+  std::string experiment;    // "table2", "stages", ...
   int experiment_index = 1;  // 1-based position within `all` (1 of 1 otherwise)
   int experiment_count = 1;
-  long done = 0;  // runs finished in this experiment
+  long done = 0;   // runs finished in this experiment
   long total = 0;  // runs planned in this experiment (scaling: an estimate, it stops adaptively)
   double elapsed_s = 0.0;  // since the experiment (or `all`) started
   double eta_s = -1.0;     // estimated seconds left in this experiment; < 0 when unknown
@@ -49,7 +48,7 @@ struct ExperimentOptions {
   int max_r = 8;
   int scaling_runs = 3;  // GA and DPGA runs per size (the DP is deterministic: one run)
   double max_lattice_mb = 3072.0;
-  bool plots = true;  // false: data and report only (no python3 needed)
+  bool plots = true;      // false: data and report only (no python3 needed)
   std::string plots_dir;  // scripts/plots; empty = found next to the executable or the source
   std::function<void(const ExperimentProgress&)> progress;
 
@@ -60,11 +59,11 @@ struct ExperimentOptions {
 
 // What a run of one or more experiments wrote.
 struct ExperimentOutput {
-  std::string report_md;              // path of report.md
-  std::string runs_csv;               // path of runs.csv
-  std::string summary_json;           // path of summary.json
-  std::vector<std::string> figures;   // PNG and SVG paths written
-  nlohmann::json summary;             // the summary.json content
+  std::string report_md;             // path of report.md
+  std::string runs_csv;              // path of runs.csv
+  std::string summary_json;          // path of summary.json
+  std::vector<std::string> figures;  // PNG and SVG paths written
+  nlohmann::json summary;            // the summary.json content
   // Figures that could not be drawn (a plot script failed); the data and report are written
   // regardless, and the command line exits 4 when this is not empty.
   std::vector<std::string> warnings;

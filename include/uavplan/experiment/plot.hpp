@@ -3,11 +3,10 @@
 // scripts of scripts/plots, which draw PNG and SVG. Nothing here draws pixels itself.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/model/evaluator.hpp"
 
