@@ -199,6 +199,8 @@ nlohmann::json refine_result_to_json(const RefineResult& r) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   return {{"start_feasible", r.start_feasible},
           {"start_cost", num(r.start_cost)},
+          {"start_certified_verdict", to_string(r.start_certified_verdict)},
+          {"start_certified_note", r.start_certified_note},
           {"refined_cost", num(r.refined_cost)},
           {"improvement", num(r.improvement)},
           {"improvement_percent", num(r.improvement_percent)},
@@ -232,6 +234,8 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
   const Verdict v0 = verify(problem, start, options.validation_step_km);
   out.evaluations += 3;
   out.start_feasible = v0.ok;
+  out.start_certified_verdict = v0.evaluation.certified_verdict;
+  out.start_certified_note = v0.evaluation.certified_note;
   out.start_cost = v0.evaluation.raw_cost;
   out.nodes = start;
   // Never above the start: a start the spec accepts caps the cost even when the certified check

@@ -49,9 +49,13 @@ struct RefineResult {
   Trajectory nodes;             // the refined trajectory (the start when nothing better verified)
   Evaluation evaluation;        // evaluator at the scenario's step, with the certified check
   bool start_feasible = false;  // the start passed all three checks
-  double start_cost = 0.0;      // eq. 4 of the start (raw when infeasible)
-  double refined_cost = 0.0;    // eq. 4 of nodes
-  double improvement = 0.0;     // start_cost - refined_cost (0 when nothing better verified)
+  // The start's certified verdict, and the evaluator's note when it disagrees with the sampled
+  // check (a planner's result that dips between samples says so here).
+  CertifiedVerdict start_certified_verdict = CertifiedVerdict::undecided;
+  std::string start_certified_note;
+  double start_cost = 0.0;    // eq. 4 of the start (raw when infeasible)
+  double refined_cost = 0.0;  // eq. 4 of nodes
+  double improvement = 0.0;   // start_cost - refined_cost (0 when nothing better verified)
   double improvement_percent = 0.0;
   int iterations = 0;    // NLopt objective evaluations, all rounds
   long evaluations = 0;  // model evaluations (objective + constraints, cached) + checks
