@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
@@ -26,6 +27,8 @@
 #include "uavplan/core/timer.hpp"
 #include "uavplan/experiment/experiment.hpp"
 #include "uavplan/experiment/plot.hpp"
+#include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/geo/mission_export.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"
@@ -248,6 +251,8 @@ int run_plan(const PlanArgs& args) {
   if (!args.quiet) {
     const LatticeStats& st = problem.lattice().stats();
     std::cout << "scenario  " << scenario.name << " (" << problem.terrain().describe() << ")\n"
+              << (problem.geo_frame() ? "frame     " + problem.geo_frame()->describe() + "\n"
+                                      : std::string())
               << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
               << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, " << st.feasible_edges
               << " feasible edges of " << st.edges << "; built in "
@@ -447,6 +452,24 @@ int run_plot_cmd(const std::string& result, const std::string& out_dir) {
 }
 
 // --------------------------------------------------------------------------------------------
+// uavplan export
+
+int run_export(const std::string& result_path, const std::string& format, const std::string& out,
+               const std::string& altitude) {
+  std::ifstream in(result_path, std::ios::binary);
+  if (!in) throw InputError(result_path, "", "cannot open result file (missing or unreadable)");
+  json result = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (result.is_discarded()) throw InputError(result_path, "", "not valid JSON");
+  if (altitude != "amsl" && altitude != "relative") {
+    throw InputError("--altitude", altitude, "expected amsl or relative");
+  }
+  export_mission(result, result_path, parse_mission_format(format), out,
+                 altitude == "relative" ? MissionAltitude::relative : MissionAltitude::amsl);
+  std::cout << out << '\n';
+  return kExitOk;
+}
+
+// --------------------------------------------------------------------------------------------
 // uavplan planners
 
 int run_planners() {
@@ -638,6 +661,26 @@ int run(int argc, char** argv) {
                    "Directory for the figures (default: the result file's directory)")
       ->type_name("DIR");
 
+  std::string export_result, export_format, export_out, export_altitude = "amsl";
+  auto* export_cmd = app.add_subcommand(
+      "export",
+      "Write the trajectory of a geo-referenced result (`uavplan plan --out` of a geo scenario) "
+      "as a mission: qgc (QGroundControl .plan), wpl (MAVLink QGC WPL 110), kml (3-D "
+      "LineString, absolute altitudes), geojson (LineString with altitude), csv (lon, lat, "
+      "altitude AMSL, height above ground, heading, leg length).");
+  export_cmd->add_option("RESULT.json", export_result, "Result file of `uavplan plan --out`")
+      ->required();
+  export_cmd->add_option("--format", export_format, "qgc, wpl, kml, geojson or csv")
+      ->required()
+      ->check(CLI::IsMember({"qgc", "wpl", "kml", "geojson", "csv"}));
+  export_cmd->add_option("--out", export_out, "Output file")->required()->type_name("FILE");
+  export_cmd
+      ->add_option("--altitude", export_altitude,
+                   "qgc and wpl: amsl (MAV_FRAME_GLOBAL) or relative (MAV_FRAME_GLOBAL_"
+                   "RELATIVE_ALT, above home = the ground under S)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"amsl", "relative"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -663,6 +706,9 @@ int run(int argc, char** argv) {
   if (planners_cmd->parsed()) return run_planners();
   if (exp_cmd->parsed()) return run_experiment_cmd(exp);
   if (plot_cmd->parsed()) return run_plot_cmd(plot_result, plot_out);
+  if (export_cmd->parsed()) {
+    return run_export(export_result, export_format, export_out, export_altitude);
+  }
   return kExitInternal;
 }
 

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/geo/mission_export.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/lattice.hpp"
 
@@ -81,7 +82,7 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) 
   for (const Vec3& p : result.nodes) nodes.push_back(point(p));
   json history = json::array();
   for (double v : result.history) history.push_back(finite_or_null(v));
-  return {
+  json out = {
       {"uavplan_version", uavplan_version()},
       {"scenario", scenario_to_json(problem.scenario())},
       {"problem",
@@ -105,6 +106,10 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) 
       {"history", history},
       {"details", result.details.is_null() ? json::object() : result.details},
   };
+  // Geo-referenced scenarios: the frame (so that `uavplan export` can invert it) and the nodes
+  // in lon/lat/metres.
+  if (problem.geo_frame() != nullptr) out["geo"] = geo_result_json(problem, result.nodes);
+  return out;
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) {
