@@ -258,6 +258,7 @@ int run_plan(const PlanArgs& args) {
               << " feasible edges of " << st.edges << "; built in "
               << fixed(problem.lattice_build_seconds(), 3) << " s on " << threads
               << (threads == 1 ? " thread\n" : " threads\n") << "seed      " << result.seed
+              << "\nbudget    " << result.evaluations << " evaluations; " << result.message
               << "\n\n";
     const Evaluation& e = result.evaluation;
     // With no trajectory the evaluator's zeros are not measurements; show them as absent.

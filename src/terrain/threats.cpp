@@ -44,7 +44,6 @@ double ThreatTerrain::slope_bound() const {
 double ThreatTerrain::height_km(double x, double y) const {
   const double z1 = base_->height_km(x, y);
   const std::vector<GaussianPeak>& peaks = threats_.gaussian_peaks;
-  if (peaks.empty()) return z1;
   // Shortcut that cannot change the result: with every h >= 0, exp(-q) <= 1 / (1 + q + q^2 / 2)
   // bounds z2 from above; when that bound is below z1 by more than any rounding, max(z1, z2) is
   // z1 whatever the exact z2, so the exponentials are skipped. About half the map qualifies.
