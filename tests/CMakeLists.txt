@@ -30,6 +30,17 @@ uavplan_add_test(test_certified)
 uavplan_add_test(test_refine)
 target_include_directories(test_ga PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+# Real terrain in, missions out (issue 5). The data folder is ../shared/data beside the clone;
+# the tests skip with a message when it is missing.
+uavplan_add_test(test_geo)
+uavplan_add_test(test_export)
+uavplan_add_test(test_threats)
+foreach(t test_geo test_export test_threats)
+  target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+                                          UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
+  add_dependencies(${t} uavplan_cli)
+endforeach()
+
 # Experiments (issue 4): tiny runs of each experiment; figures only where matplotlib exists.
 uavplan_add_test(test_experiment)
 target_compile_definitions(test_experiment PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")

@@ -23,10 +23,13 @@ std::string number17(double v) {
 
 }  // namespace
 
-GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg)
+GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg,
+                   double false_easting_m, double false_northing_m)
     : lon0_(lon0_deg),
       lat0_(lat0_deg),
       rotation_deg_(rotation_deg),
+      false_easting_m_(false_easting_m),
+      false_northing_m_(false_northing_m),
       cos_(std::cos(deg_to_rad(rotation_deg))),
       sin_(std::sin(deg_to_rad(rotation_deg))),
       projected_(std::make_unique<OGRSpatialReference>()),
@@ -38,7 +41,8 @@ GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg)
                      "(-90, 90) degrees");
   }
   proj_ = "+proj=tmerc +lat_0=" + number17(lat0_deg) + " +lon_0=" + number17(lon0_deg) +
-          " +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
+          " +k=1 +x_0=" + number17(false_easting_m) +
+          " +y_0=" + number17(false_northing_m) + " +datum=WGS84 +units=m +no_defs";
   projected_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   wgs84_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   if (projected_->importFromProj4(proj_.c_str()) != OGRERR_NONE ||
@@ -58,13 +62,16 @@ std::unique_ptr<GeoFrame> GeoFrame::through(double lon_a, double lat_a, double l
                                             double lat_b, bool align_x) {
   // The midpoint in degrees is as good a centre as any for a few hundred km: the projection is
   // exact in angle and its scale error grows with the square of the distance from lon_0.
-  auto frame = std::make_unique<GeoFrame>(0.5 * (lon_a + lon_b), 0.5 * (lat_a + lat_b), 0.0);
-  if (!align_x) return frame;
+  const double lon0 = 0.5 * (lon_a + lon_b), lat0 = 0.5 * (lat_a + lat_b);
+  GeoFrame plain(lon0, lat0, 0.0);
   double xa, ya, xb, yb;
-  frame->to_local_km(lon_a, lat_a, xa, ya);
-  frame->to_local_km(lon_b, lat_b, xb, yb);
-  const double rot = rad_to_deg(std::atan2(yb - ya, xb - xa));
-  return std::make_unique<GeoFrame>(frame->lon0_, frame->lat0_, rot);
+  plain.to_local_km(lon_a, lat_a, xa, ya);
+  plain.to_local_km(lon_b, lat_b, xb, yb);
+  // Shift the origin to the projected midpoint: S and T then sit at -x and +x exactly (after
+  // the rotation), on row 0 of the lattice.
+  const double fe = -500.0 * (xa + xb), fn = -500.0 * (ya + yb);
+  const double rot = align_x ? rad_to_deg(std::atan2(yb - ya, xb - xa)) : 0.0;
+  return std::make_unique<GeoFrame>(lon0, lat0, rot, fe, fn);
 }
 
 std::unique_ptr<GeoFrame> GeoFrame::from_json(const nlohmann::json& j, const std::string& field) {
@@ -74,7 +81,8 @@ std::unique_ptr<GeoFrame> GeoFrame::from_json(const nlohmann::json& j, const std
     }
     return j[key].get<double>();
   };
-  auto frame = std::make_unique<GeoFrame>(num("lon0_deg"), num("lat0_deg"), num("rotation_deg"));
+  auto frame = std::make_unique<GeoFrame>(num("lon0_deg"), num("lat0_deg"), num("rotation_deg"),
+                                          num("false_easting_m"), num("false_northing_m"));
   if (j.contains("proj") && j["proj"].is_string() && j["proj"] != frame->proj()) {
     throw InputError(field + ".proj", j["proj"].get<std::string>(),
                      "does not match the frame centre (expected " + frame->proj() + ")");
@@ -88,6 +96,8 @@ nlohmann::json GeoFrame::to_json() const {
           {"lon0_deg", lon0_},
           {"lat0_deg", lat0_},
           {"rotation_deg", rotation_deg_},
+          {"false_easting_m", false_easting_m_},
+          {"false_northing_m", false_northing_m_},
           {"units", "km (x, y, z); z above mean sea level"},
           {"axes",
            "x = rotation_deg counter-clockwise from projected east, y = 90 deg further; "

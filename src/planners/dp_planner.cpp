@@ -111,7 +111,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
   }
   os << "Candidate segments from the reachable nodes of plane " << (k - 1) << ": terrain "
      << clearance << ", threats " << threat << ", climb " << climb << ", dive " << dive
-     << ", turn " << turn << ", min segment " << min_seg << ", altitude band or map edge "
+     << ", turn " << turn << ", min segment " << min_seg << ", outside the perturbation limits, altitude band or map edge "
      << no_node << ".";
   // Smallest changes, where the tables give them.
   if (!is_target && below == lat.plane_size(k) && std::isfinite(zmax_needed)) {

@@ -17,14 +17,17 @@ namespace uavplan {
 class GeoFrame {
  public:
   // Centre (lon0, lat0) in degrees; rotation_deg is the angle from projected east to the local
-  // x axis, counter-clockwise (0: x = east, y = north).
-  GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg);
+  // x axis, counter-clockwise (0: x = east, y = north). false_easting_m / false_northing_m shift
+  // the projected origin (PROJ +x_0 / +y_0), so that the local origin need not be (lon0, lat0).
+  GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg, double false_easting_m = 0.0,
+           double false_northing_m = 0.0);
   ~GeoFrame();
   GeoFrame(const GeoFrame&) = delete;
   GeoFrame& operator=(const GeoFrame&) = delete;
 
-  // A frame centred on the midpoint of two lon/lat points; with align_x, rotated so that local x
-  // runs from a to b (their local y is then 0).
+  // A frame centred on the midpoint of two lon/lat points (projection centre at their mean
+  // lon/lat, origin shifted to the midpoint of their projections, so that they sit at +-x); with
+  // align_x, rotated so that local x runs from a to b (their local y is then 0).
   static std::unique_ptr<GeoFrame> through(double lon_a, double lat_a, double lon_b, double lat_b,
                                            bool align_x);
   // Inverse of to_json; InputError (field = `field`) when a key is missing or wrong.
@@ -51,6 +54,8 @@ class GeoFrame {
   double lon0_;
   double lat0_;
   double rotation_deg_;
+  double false_easting_m_;
+  double false_northing_m_;
   double cos_;
   double sin_;
   std::string proj_;
