@@ -157,6 +157,7 @@ struct PlanArgs {
   std::string out_csv;
   std::string plot_dir;
   bool refine = false;
+  bool certified_edges = false;
   bool quiet = false;
 };
 
@@ -210,7 +211,10 @@ int run_plan(const PlanArgs& args) {
   // A missing matplotlib should fail before the planning, not after it.
   if (!args.plot_dir.empty()) find_plot_environment();
   const int threads = resolve_threads(args.threads);
-  const Problem problem = Problem::build(scenario, ProblemOptions{threads});
+  ProblemOptions problem_options;
+  problem_options.threads = threads;
+  problem_options.certified_edges = args.certified_edges;
+  const Problem problem = Problem::build(scenario, problem_options);
 
   PlanRequest request;
   request.seed = args.seed;
@@ -554,6 +558,9 @@ int run(int argc, char** argv) {
                    "(as `uavplan plot`; needs python3-matplotlib, exit 4 without it)")
       ->type_name("DIR");
   plan_cmd->add_flag("--quiet", plan.quiet, "Print nothing to stdout (errors still go to stderr)");
+  plan_cmd->add_flag("--certified-edges", plan.certified_edges,
+                     "Also require every lattice edge to be proven clear along its whole length "
+                     "(certified check), not only at the spec's sample points");
   plan_cmd->add_flag("--refine", plan.refine,
                      "Refine the planner's trajectory continuously (nodes off the lattice, NLopt "
                      "SLSQP) under every constraint with certified clearance; prints both costs");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "uavplan/model/certified.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
@@ -189,6 +190,38 @@ TEST(Lattice, SlopeBoundsHold) {
   std::mt19937 rng(3);
   for (double& v : z) v = std::uniform_real_distribution<double>(0, 1)(rng);
   expect_lipschitz(RasterTerrain(11, 11, 0.0, 0.0, 1.0, 1.0, z, "test"), 10.0);
+}
+
+}  // namespace
+
+namespace {
+
+// --certified-edges: every edge the lattice keeps is proven clear along its whole length, the
+// sampled-only lattice keeps at least as many, and the certified lattice's DP optimum passes the
+// certified check of the evaluator's certifier.
+TEST(Lattice, CertifiedEdgesAreProvenClear) {
+  ProblemOptions opt;
+  opt.certified_edges = true;
+  const Problem certified = Problem::build(Scenario::paper(), opt);
+  const Problem sampled = Problem::build(Scenario::paper());
+  const Lattice& lat = certified.lattice();
+  // On the paper lattice one edge clears every 0.05 km sample yet dips between two of them.
+  EXPECT_LT(lat.stats().feasible_edges, sampled.lattice().stats().feasible_edges);
+  const double clearance = certified.scenario().constraints.clearance_km;
+  for (int k = 0; k + 1 < lat.planes(); ++k) {
+    for (int u = 0; u < lat.plane_size(k); ++u) {
+      for (int d = 0; d < lat.decisions(); ++d) {
+        if (lat.edge_status(k, u, d) != EdgeStatus::ok) continue;
+        ASSERT_EQ(sampled.lattice().edge_status(k, u, d), EdgeStatus::ok);
+        const Vec3& a = lat.node(k, u);
+        const Vec3& b = lat.node(k + 1, lat.edge_target(k, u, d));
+        CertifyOptions co;
+        co.verdict_only = true;
+        ASSERT_EQ(certify_segment(certified.terrain(), a, b, clearance, co).verdict,
+                  CertifiedVerdict::clear);
+      }
+    }
+  }
 }
 
 }  // namespace

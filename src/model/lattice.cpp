@@ -9,6 +9,7 @@
 
 #include "model/detail/clearance_walk.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/model/certified.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
@@ -36,6 +37,12 @@ struct LatticeBuilder {
   const Problem& problem;
   Lattice& lat;
   double h_y, h_z;
+  bool certified;
+  CertifyOptions certify = [] {
+    CertifyOptions o;
+    o.verdict_only = true;  // only the sign matters for an edge
+    return o;
+  }();
 
   void make_nodes() {
     const int n = problem.n();
@@ -178,6 +185,11 @@ struct LatticeBuilder {
               pl.edge_status[e] = EdgeStatus::clearance;
               continue;
             }
+            if (certified && certify_segment(problem.terrain(), a, b, c.clearance_km, certify)
+                                     .verdict != CertifiedVerdict::clear) {
+              pl.edge_status[e] = EdgeStatus::clearance;
+              continue;
+            }
             pl.edge_status[e] = EdgeStatus::ok;
             pl.edge_cost[e] = segment_cost(a, b, problem.scenario().cost);
           }
@@ -189,7 +201,8 @@ struct LatticeBuilder {
   }
 };
 
-std::shared_ptr<const Lattice> Lattice::build(const Problem& problem, int threads) {
+std::shared_ptr<const Lattice> Lattice::build(const Problem& problem, int threads,
+                                              bool certified) {
   Stopwatch watch;
   auto lat = std::make_shared<Lattice>();
   const Scenario& sc = problem.scenario();
@@ -201,7 +214,7 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem, int thread
   lat->row_max_ = static_cast<int>(std::floor(ext.y_max_km / h_y + 1e-9));
   lat->level_max_ = static_cast<int>(std::floor(sc.constraints.z_max_km / h_z + 1e-9));
 
-  LatticeBuilder b{problem, *lat, h_y, h_z};
+  LatticeBuilder b{problem, *lat, h_y, h_z, certified};
   b.make_nodes();
   const int n = problem.n();
   std::vector<long> samples(n, 0);

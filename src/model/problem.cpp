@@ -116,7 +116,7 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
 
   if (options.build_lattice) {
     Stopwatch watch;
-    p.lattice_ = Lattice::build(p, options.threads);
+    p.lattice_ = Lattice::build(p, options.threads, options.certified_edges);
     p.lattice_build_seconds_ = watch.seconds();
   }
   return p;

@@ -36,7 +36,10 @@ class Lattice {
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
   // threads: worker threads for building the edge tables; the tables do not depend on it.
-  static std::shared_ptr<const Lattice> build(const Problem& problem, int threads = 1);
+  // certified: an edge must also be proven clear along its whole length (certify_segment);
+  // an undecided certificate counts as a clearance failure.
+  static std::shared_ptr<const Lattice> build(const Problem& problem, int threads = 1,
+                                              bool certified = false);
 
   int planes() const { return static_cast<int>(planes_.size()); }
   int plane_size(int k) const { return static_cast<int>(planes_[k].nodes.size()); }

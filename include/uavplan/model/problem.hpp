@@ -18,6 +18,9 @@ class GeoFrame;
 struct ProblemOptions {
   int threads = 1;            // threads used to build the lattice tables (results do not depend on it)
   bool build_lattice = true;  // false: evaluation only (lattice() must not be called)
+  // Also require every lattice edge to pass the certified clearance check (model/certified.hpp)
+  // over the whole segment, not only the spec's samples: the lattice optimum is then certified.
+  bool certified_edges = false;
 };
 
 class Problem {
