@@ -134,10 +134,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
 
 PlanResult DpPlanner::plan(const Problem& problem, const PlanRequest& request) const {
   Stopwatch watch;
-  PlanResult result;
-  result.planner = name();
-  result.options = options_json();
-  result.seed = request.seed;
+  PlanResult result = make_result(*this, request);
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
   const int ly = lat.l_y();

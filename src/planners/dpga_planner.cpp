@@ -184,10 +184,7 @@ DpgaOptions DpgaOptions::from_json(const nlohmann::json& j) {
 
 PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request) const {
   Stopwatch watch;
-  PlanResult result;
-  result.planner = name();
-  result.options = options_json();
-  result.seed = request.seed;
+  PlanResult result = make_result(*this, request);
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
   const int q = options_.q;

@@ -60,10 +60,7 @@ GaOptions GaOptions::from_json(const nlohmann::json& j) {
 
 PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) const {
   Stopwatch watch;
-  PlanResult result;
-  result.planner = name();
-  result.options = options_json();
-  result.seed = request.seed;
+  PlanResult result = make_result(*this, request);
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
   const detail::ReachMask mask(lat, 0, n - 1, {0}, nullptr);

@@ -16,6 +16,14 @@ const char* to_string(PlanStatus status) {
   return "?";
 }
 
+PlanResult make_result(const Planner& planner, const PlanRequest& request) {
+  PlanResult result;
+  result.planner = planner.name();
+  result.options = planner.options_json();
+  result.seed = request.seed;
+  return result;
+}
+
 void finalize_result(const Problem& problem, PlanResult& result) {
   if (result.nodes.empty()) return;
   result.evaluation = evaluate(problem, result.nodes);

@@ -52,6 +52,10 @@ class Planner {
   virtual PlanResult plan(const Problem& problem, const PlanRequest& request) const = 0;
 };
 
+// Shared head of every plan(): a result carrying the planner's name, its options as used and the
+// request's seed.
+PlanResult make_result(const Planner& planner, const PlanRequest& request);
+
 // Shared tail of every plan(): runs the evaluator on result.nodes, and downgrades a "solved"
 // result whose trajectory the evaluator rejects (which would be a planner bug) to infeasible
 // with the evaluator's first violation as the message.
