@@ -102,15 +102,6 @@ int resolve_threads(int threads) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
-
 // Column widths follow the content so that the table stays aligned for any planner name or
 // cost magnitude. align holds one letter per column: 'l' for text, 'r' for numbers.
 void print_table(std::ostream& out, const std::vector<std::string>& header,
@@ -260,31 +251,31 @@ int run_plan(const PlanArgs& args) {
               << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
               << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, " << st.feasible_edges
               << " feasible edges of " << st.edges << "; built in "
-              << fixed(problem.lattice_build_seconds(), 3) << " s on " << threads
+              << format_fixed(problem.lattice_build_seconds(), 3) << " s on " << threads
               << (threads == 1 ? " thread\n" : " threads\n") << "seed      " << result.seed
               << "\nbudget    " << result.evaluations << " evaluations; " << result.message
               << "\n\n";
     const Evaluation& e = result.evaluation;
     // With no trajectory the evaluator's zeros are not measurements; show them as absent.
     const bool have = !result.nodes.empty();
-    auto metric = [have](double v, int digits) { return have ? fixed(v, digits) : "-"; };
+    auto metric = [have](double v, int digits) { return have ? format_fixed(v, digits) : "-"; };
     print_table(std::cout,
                 {"planner", "status", "feasible", "cost", "length_km", "max_turn_deg",
                  "max_climb_deg", "min_clearance_km", "nodes", "time_s"},
                 {{result.planner, to_string(result.status), e.feasible ? "yes" : "no",
                   metric(e.cost, 4), metric(e.length_km, 3), metric(e.max_turn_deg, 2),
                   metric(e.max_climb_deg, 2), metric(e.min_clearance_km, 3),
-                  std::to_string(result.nodes.size()), fixed(result.wall_seconds, 3)}},
+                  std::to_string(result.nodes.size()), format_fixed(result.wall_seconds, 3)}},
                 "lllrrrrrrr");
     if (refined) {
       const RefineResult& r = *refined;
-      std::cout << "\nrefined   cost " << fixed(r.start_cost, 4) << " -> "
-                << fixed(r.refined_cost, 4) << " (" << fixed(r.improvement_percent, 2)
+      std::cout << "\nrefined   cost " << format_fixed(r.start_cost, 4) << " -> "
+                << format_fixed(r.refined_cost, 4) << " (" << format_fixed(r.improvement_percent, 2)
                 << " % lower), feasible " << (r.evaluation.feasible ? "yes" : "no")
                 << " (sampled), " << (r.fine_sampled_feasible ? "yes" : "no")
                 << " (0.01 km), certified " << to_string(r.certified_verdict)
-                << " (min margin >= " << fixed(r.certified_min_margin_km, 6) << " km); "
-                << r.iterations << " iterations, " << fixed(r.wall_seconds, 3) << " s\n";
+                << " (min margin >= " << format_fixed(r.certified_min_margin_km, 6) << " km); "
+                << r.iterations << " iterations, " << format_fixed(r.wall_seconds, 3) << " s\n";
       if (!r.evaluation.certified_note.empty()) {
         std::cout << "          " << r.evaluation.certified_note << '\n';
       }
@@ -341,17 +332,17 @@ int run_eval(const EvalArgs& args) {
             << ", " << format_number(t.z) << ")\n"
             << "trajectory        " << args.csv << ", " << nodes.size() << " nodes\n"
             << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
-            << "cost              " << fixed(e.cost, 4)
+            << "cost              " << format_fixed(e.cost, 4)
             << (e.feasible ? ""
-                           : " (eq. 4 sum ignoring the violations: " + fixed(e.raw_cost, 4) + ")")
+                           : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
             << '\n'
-            << "length_km         " << fixed(e.length_km, 3) << '\n'
-            << "min_segment_km    " << fixed(e.min_segment_km, 3) << '\n'
-            << "max_turn_deg      " << fixed(e.max_turn_deg, 2) << '\n'
-            << "max_climb_deg     " << fixed(e.max_climb_deg, 2) << '\n'
-            << "min_clearance_km  " << fixed(e.min_clearance_km, 3) << '\n'
-            << "altitude_km       " << fixed(e.min_altitude_km, 3) << " .. "
-            << fixed(e.max_altitude_km, 3) << '\n'
+            << "length_km         " << format_fixed(e.length_km, 3) << '\n'
+            << "min_segment_km    " << format_fixed(e.min_segment_km, 3) << '\n'
+            << "max_turn_deg      " << format_fixed(e.max_turn_deg, 2) << '\n'
+            << "max_climb_deg     " << format_fixed(e.max_climb_deg, 2) << '\n'
+            << "min_clearance_km  " << format_fixed(e.min_clearance_km, 3) << '\n'
+            << "altitude_km       " << format_fixed(e.min_altitude_km, 3) << " .. "
+            << format_fixed(e.max_altitude_km, 3) << '\n'
             << "samples_checked   " << e.samples_checked << '\n'
             << "violations        " << e.violations.size() << '\n';
   if (e.certified_checked) {
@@ -360,7 +351,7 @@ int run_eval(const EvalArgs& args) {
     std::cout << "certified         " << to_string(e.certified_verdict) << ": min margin >= "
               << format_number(e.certified_min_margin_km) << " km (attained "
               << format_number(e.certified_attained_margin_km) << " km on segment "
-              << e.certified_worst_segment << " at t = " << fixed(e.certified_worst_t, 6)
+              << e.certified_worst_segment << " at t = " << format_fixed(e.certified_worst_t, 6)
               << "; " << e.certified_evaluations << " terrain evaluations)\n";
     if (!e.certified_note.empty()) std::cout << "certified_note    " << e.certified_note << '\n';
   }
@@ -438,7 +429,7 @@ int run_experiment_cmd(ExperimentArgs& args) {
   const ExperimentOutput out = run_experiment(args.name, o);
   if (o.progress && isatty(STDERR_FILENO) != 0) std::fprintf(stderr, "\r\033[K");
   if (!args.quiet) {
-    std::cout << "experiment " << args.name << " done in " << fixed(out.wall_seconds, 1)
+    std::cout << "experiment " << args.name << " done in " << format_fixed(out.wall_seconds, 1)
               << " s\nreport     " << out.report_md << "\nruns       " << out.runs_csv
               << "\nsummary    " << out.summary_json << '\n';
     for (const std::string& f : out.figures) std::cout << "figure     " << f << '\n';

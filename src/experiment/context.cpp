@@ -120,14 +120,7 @@ std::pair<double, double> wilson(long k, long n) {
   return {std::max(0.0, c - h), std::min(1.0, c + h)};
 }
 
-std::string fmt(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
+std::string fmt(double v, int digits) { return format_fixed(v, digits); }
 
 std::string pct(double v, int digits) { return std::isfinite(v) ? fmt(v, digits) + " %" : "-"; }
 

@@ -114,14 +114,19 @@ Extent RasterTerrain::extent() const {
   return {x0_km_, x0_km_ + (cols_ - 1) * cell_x_km_, y0_km_, y0_km_ + (rows_ - 1) * cell_y_km_};
 }
 
-double RasterTerrain::height_km(double x, double y) const {
+RasterTerrain::Cell RasterTerrain::locate(double x, double y) const {
+  // Clamped onto the extent (cell centres), so border points use the border cell.
   const double fx = std::clamp((x - x0_km_) / cell_x_km_, 0.0, static_cast<double>(cols_ - 1));
   const double fy = std::clamp((y - y0_km_) / cell_y_km_, 0.0, static_cast<double>(rows_ - 1));
   const int c = std::min(static_cast<int>(fx), cols_ - 2);
   const int r = std::min(static_cast<int>(fy), rows_ - 2);
-  const double tx = fx - c;
-  const double ty = fy - r;
-  const double* row0 = &z_km_[static_cast<std::size_t>(r) * cols_ + c];
+  return {&z_km_[static_cast<std::size_t>(r) * cols_ + c], fx - c, fy - r};
+}
+
+double RasterTerrain::height_km(double x, double y) const {
+  const Cell cell = locate(x, y);
+  const double tx = cell.tx, ty = cell.ty;
+  const double* row0 = cell.row0;
   const double* row1 = row0 + cols_;
   const double south = row0[0] + (row0[1] - row0[0]) * tx;
   const double north = row1[0] + (row1[1] - row1[0]) * tx;
@@ -131,13 +136,9 @@ double RasterTerrain::height_km(double x, double y) const {
 bool RasterTerrain::gradient(double x, double y, double& gx, double& gy) const {
   // z = south + (north - south) ty with south/north linear in tx: differentiate the bilinear
   // form of the cell height_km uses.
-  const double fx = std::clamp((x - x0_km_) / cell_x_km_, 0.0, static_cast<double>(cols_ - 1));
-  const double fy = std::clamp((y - y0_km_) / cell_y_km_, 0.0, static_cast<double>(rows_ - 1));
-  const int c = std::min(static_cast<int>(fx), cols_ - 2);
-  const int r = std::min(static_cast<int>(fy), rows_ - 2);
-  const double tx = fx - c;
-  const double ty = fy - r;
-  const double* row0 = &z_km_[static_cast<std::size_t>(r) * cols_ + c];
+  const Cell cell = locate(x, y);
+  const double tx = cell.tx, ty = cell.ty;
+  const double* row0 = cell.row0;
   const double* row1 = row0 + cols_;
   const double south = row0[0] + (row0[1] - row0[0]) * tx;
   const double north = row1[0] + (row1[1] - row1[0]) * tx;

@@ -27,4 +27,7 @@ class InputError : public std::runtime_error {
 // Formats a double the way error messages and tables print it (shortest round-trip form).
 std::string format_number(double v);
 
+// Fixed-point with `digits` decimals for tables and reports; "-" for NaN and infinities.
+std::string format_fixed(double v, int digits);
+
 }  // namespace uavplan

@@ -43,6 +43,14 @@ class RasterTerrain final : public Terrain {
   double value(int c, int r) const { return z_km_[static_cast<std::size_t>(r) * cols_ + c]; }
 
  private:
+  // The cell holding (x, y): its south-west height and the fractions across it.
+  struct Cell {
+    const double* row0;
+    double tx;
+    double ty;
+  };
+  Cell locate(double x, double y) const;
+
   int cols_;
   int rows_;
   double x0_km_;  // centre of cell (0, 0)
