@@ -149,6 +149,7 @@ struct PlanArgs {
   std::string plot_dir;
   bool refine = false;
   bool certified_edges = false;
+  bool no_prune = false;
   bool quiet = false;
 };
 
@@ -205,6 +206,7 @@ int run_plan(const PlanArgs& args) {
   ProblemOptions problem_options;
   problem_options.threads = threads;
   problem_options.certified_edges = args.certified_edges;
+  problem_options.prune_unreachable = !args.no_prune;
   const Problem problem = Problem::build(scenario, problem_options);
 
   PlanRequest request;
@@ -250,7 +252,8 @@ int run_plan(const PlanArgs& args) {
                                       : std::string())
               << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
               << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, " << st.feasible_edges
-              << " feasible edges of " << st.edges << "; built in "
+              << " feasible edges of " << st.edges << " (" << st.pruned_edges
+              << " off every S-T path, not evaluated); built in "
               << format_fixed(problem.lattice_build_seconds(), 3) << " s on " << threads
               << (threads == 1 ? " thread\n" : " threads\n") << "seed      " << result.seed
               << "\nbudget    " << result.evaluations << " evaluations; " << result.message
@@ -552,6 +555,10 @@ int run(int argc, char** argv) {
   plan_cmd->add_flag("--certified-edges", plan.certified_edges,
                      "Also require every lattice edge to be proven clear along its whole length "
                      "(certified check), not only at the spec's sample points");
+  plan_cmd->add_flag("--no-prune", plan.no_prune,
+                     "Evaluate every lattice edge, also those of nodes no S-T path can visit "
+                     "within the perturbation limits (same result, about twice the lattice work "
+                     "on the paper preset; the infeasibility report then counts every edge)");
   plan_cmd->add_flag("--refine", plan.refine,
                      "Refine the planner's trajectory continuously (nodes off the lattice, NLopt "
                      "SLSQP) under every constraint with certified clearance; prints both costs");

@@ -1,7 +1,9 @@
 // The lattice tables against a dense, independent re-derivation: every edge's verdict (length,
 // climb, clearance at every sample, endpoints exempt) and every turn-table entry must equal what
 // spec section 3 says, computed here sample by sample without the lattice's slope-bound skipping
-// or monotonicity shortcuts. Also checks that the slope bounds those shortcuts rely on hold.
+// or monotonicity shortcuts; an edge is pruned exactly when no S-T path of the lattice can use it.
+// Also checks that the slope bounds those shortcuts rely on hold, and that pruning changes no
+// planner's result.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
+#include "uavplan/planners/registry.hpp"
 #include "uavplan/terrain/raster_terrain.hpp"
 
 namespace {
@@ -36,9 +39,21 @@ EdgeStatus dense_status(const Problem& p, int k, const Vec3& a, const Vec3& b) {
   return EdgeStatus::ok;
 }
 
-void expect_tables_match_dense_check(const Problem& p) {
+// Whether an S-T path of the lattice can use the edge u (plane k) -> v (plane k + 1): S reaches u
+// and v reaches T, each move changing the row by at most l_y and the level by at most l_z.
+bool edge_on_some_path(const Lattice& lat, int k, int u, int v) {
+  const int last = lat.planes() - 1;
+  const int steps_to_t = last - (k + 1);
+  return std::abs(lat.row(k, u) - lat.row(0, 0)) <= lat.l_y() * k &&
+         std::abs(lat.level(k, u) - lat.level(0, 0)) <= lat.l_z() * k &&
+         std::abs(lat.row(k + 1, v) - lat.row(last, 0)) <= lat.l_y() * steps_to_t &&
+         std::abs(lat.level(k + 1, v) - lat.level(last, 0)) <= lat.l_z() * steps_to_t;
+}
+
+// pruned: the lattice was built with prune_unreachable (the default).
+void expect_tables_match_dense_check(const Problem& p, bool pruned = true) {
   const Lattice& lat = p.lattice();
-  long checked = 0, feasible = 0;
+  long checked = 0, feasible = 0, dead = 0;
   for (int k = 0; k + 1 < lat.planes(); ++k) {
     for (int u = 0; u < lat.plane_size(k); ++u) {
       for (int d = 0; d < lat.decisions(); ++d) {
@@ -51,10 +66,17 @@ void expect_tables_match_dense_check(const Problem& p) {
         const Vec3& b = lat.node(k + 1, v);
         EXPECT_EQ(lat.row(k + 1, v) - lat.row(k, u), lat.decision_di(d));
         EXPECT_EQ(lat.level(k + 1, v) - lat.level(k, u), lat.decision_dj(d));
+        ++checked;
+        if (pruned && !edge_on_some_path(lat, k, u, v)) {
+          ASSERT_EQ(lat.edge_status(k, u, d), EdgeStatus::pruned)
+              << "plane " << k << " node " << u << " decision " << d;
+          EXPECT_TRUE(std::isinf(lat.edge_cost(k, u, d)));
+          ++dead;
+          continue;
+        }
         const EdgeStatus want = dense_status(p, k, a, b);
         ASSERT_EQ(lat.edge_status(k, u, d), want)
             << "plane " << k << " node " << u << " decision " << d;
-        ++checked;
         if (want == EdgeStatus::ok) {
           ++feasible;
           const double len2 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) +
@@ -69,6 +91,8 @@ void expect_tables_match_dense_check(const Problem& p) {
   }
   EXPECT_EQ(checked, lat.stats().edges);
   EXPECT_EQ(feasible, lat.stats().feasible_edges);
+  EXPECT_EQ(dead, lat.stats().pruned_edges);
+  if (pruned) EXPECT_GT(dead, 0);  // every case here has nodes no S-T path can visit
   EXPECT_GT(feasible, 0);
   EXPECT_LT(feasible, checked);  // the clearance rule must actually bite somewhere
 }
@@ -109,6 +133,9 @@ TEST(Lattice, PaperTablesEqualDenseCheckAtN20) {
   const Problem p = Problem::build(s);
   expect_tables_match_dense_check(p);
   expect_turn_table_matches(p);
+  ProblemOptions all;
+  all.prune_unreachable = false;
+  expect_tables_match_dense_check(Problem::build(s, all), false);
 }
 
 TEST(Lattice, PaperTablesEqualDenseCheckAtN10) {
@@ -146,6 +173,51 @@ TEST(Lattice, RoughRasterTablesEqualDenseCheck) {
   s.constraints.z_max_km = 4.0;
   const Problem p = Problem::build(s);
   expect_tables_match_dense_check(p);
+  ProblemOptions all;
+  all.prune_unreachable = false;
+  expect_tables_match_dense_check(Problem::build(s, all), false);
+}
+
+// Pruning removes only edges no S-T path can use, so every planner returns the same trajectory,
+// cost and evaluation count with and without it; the live edges are identical.
+TEST(Lattice, PruningChangesNoPlannerResult) {
+  ProblemOptions all;
+  all.prune_unreachable = false;
+  const Problem pruned = Problem::build(Scenario::paper());
+  const Problem full = Problem::build(Scenario::paper(), all);
+  const Lattice& a = pruned.lattice();
+  const Lattice& b = full.lattice();
+  EXPECT_EQ(b.stats().pruned_edges, 0);
+  EXPECT_GT(a.stats().pruned_edges, a.stats().edges / 3);
+  EXPECT_LT(a.stats().terrain_samples, b.stats().terrain_samples);
+  for (int k = 0; k + 1 < a.planes(); ++k) {
+    for (int u = 0; u < a.plane_size(k); ++u) {
+      for (int d = 0; d < a.decisions(); ++d) {
+        ASSERT_EQ(a.edge_target(k, u, d), b.edge_target(k, u, d));
+        if (a.edge_status(k, u, d) == EdgeStatus::pruned) continue;
+        ASSERT_EQ(a.edge_status(k, u, d), b.edge_status(k, u, d));
+        ASSERT_EQ(a.edge_cost(k, u, d), b.edge_cost(k, u, d));
+      }
+    }
+  }
+  const nlohmann::json small_ga = {{"population", 20}, {"generations", 30}};
+  const std::vector<std::pair<std::string, nlohmann::json>> planners = {
+      {"dp", nlohmann::json::object()}, {"ga", small_ga}, {"dpga", small_ga}};
+  for (const auto& [name, options] : planners) {
+    const auto planner = make_planner(name, options);
+    PlanRequest request;
+    request.seed = 5;
+    const PlanResult x = planner->plan(pruned, request);
+    const PlanResult y = planner->plan(full, request);
+    ASSERT_EQ(x.status, PlanStatus::solved) << name;
+    EXPECT_EQ(x.cost, y.cost) << name;
+    EXPECT_EQ(x.nodes.size(), y.nodes.size()) << name;
+    for (std::size_t i = 0; i < x.nodes.size() && i < y.nodes.size(); ++i) {
+      EXPECT_EQ(x.nodes[i].y, y.nodes[i].y) << name << " node " << i;
+      EXPECT_EQ(x.nodes[i].z, y.nodes[i].z) << name << " node " << i;
+    }
+    if (name != "dp") EXPECT_EQ(x.evaluations, y.evaluations) << name;
+  }
 }
 
 TEST(Lattice, TablesDoNotDependOnThreads) {

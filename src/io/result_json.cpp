@@ -34,6 +34,7 @@ json lattice_stats_to_json(const LatticeStats& s) {
   return {{"nodes", s.nodes},
           {"edges", s.edges},
           {"feasible_edges", s.feasible_edges},
+          {"pruned_edges", s.pruned_edges},
           {"terrain_samples", s.terrain_samples},
           {"memory_bytes", s.memory_bytes},
           {"build_seconds", s.build_seconds}};

@@ -1,8 +1,10 @@
 // Builds the shared lattice tables. The expensive part is clearance: for every horizontal line
 // between a source column of plane k and a row of plane k + 1, the terrain samples (spec
 // section 3) are shared by every altitude pair over that line and evaluated lazily, skipping
-// those the terrain's slope bound proves clear (detail/clearance_walk.hpp). Planes are independent, so they are built in
-// parallel; each plane's tables depend only on the plane, never on the thread count.
+// those the terrain's slope bound proves clear (detail/clearance_walk.hpp). Only edges between
+// live nodes (Lattice::live) are evaluated; on the paper preset that is half of them. Planes are
+// independent, so they are built in parallel; each plane's tables depend only on the plane, never
+// on the thread count.
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -25,6 +27,12 @@ int Lattice::node_at(int k, int row, int level) const {
   return (row - row_min_) * (level_max_ + 1) + level;
 }
 
+bool Lattice::live(int k, int u) const {
+  const Plane& p = planes_[k];
+  return p.rows[u] >= p.live_row_lo && p.rows[u] <= p.live_row_hi &&
+         p.levels[u] >= p.live_level_lo && p.levels[u] <= p.live_level_hi;
+}
+
 bool Lattice::turn_ok(int k, int u, int prev_row, int next_row) const {
   const Plane& p = planes_[k];
   const int dy = 2 * l_y_ + 1;
@@ -38,6 +46,7 @@ struct LatticeBuilder {
   Lattice& lat;
   double h_y, h_z;
   bool certified;
+  bool prune;
   CertifyOptions certify = [] {
     CertifyOptions o;
     o.verdict_only = true;  // only the sign matters for an edge
@@ -74,6 +83,34 @@ struct LatticeBuilder {
           pl.clear.push_back(z >= ground ? 1 : 0);
         }
       }
+    }
+    set_live_ranges();
+  }
+
+  // Each lattice move changes the row by at most l_y and the level by at most l_z, and every row
+  // and level between the bounds exists on an interior plane, so node (k, row, level) lies on some
+  // S-T path of the lattice (constraints aside) exactly when it is within those steps of both
+  // endpoints. Without pruning every node is live.
+  void set_live_ranges() {
+    const int n = problem.n();
+    const Lattice::Plane& s = lat.planes_[0];
+    const Lattice::Plane& t = lat.planes_[n - 1];
+    for (int k = 0; k < n; ++k) {
+      Lattice::Plane& pl = lat.planes_[k];
+      const bool endpoint = k == 0 || k == n - 1;
+      int row_lo = endpoint ? pl.rows[0] : lat.row_min_, row_hi = endpoint ? pl.rows[0] : lat.row_max_;
+      int lev_lo = endpoint ? pl.levels[0] : 0, lev_hi = endpoint ? pl.levels[0] : lat.level_max_;
+      if (prune) {
+        const int to_s = k, to_t = n - 1 - k;
+        row_lo = std::max({row_lo, s.rows[0] - lat.l_y_ * to_s, t.rows[0] - lat.l_y_ * to_t});
+        row_hi = std::min({row_hi, s.rows[0] + lat.l_y_ * to_s, t.rows[0] + lat.l_y_ * to_t});
+        lev_lo = std::max({lev_lo, s.levels[0] - lat.l_z_ * to_s, t.levels[0] - lat.l_z_ * to_t});
+        lev_hi = std::min({lev_hi, s.levels[0] + lat.l_z_ * to_s, t.levels[0] + lat.l_z_ * to_t});
+      }
+      pl.live_row_lo = row_lo;
+      pl.live_row_hi = row_hi;
+      pl.live_level_lo = lev_lo;
+      pl.live_level_hi = lev_hi;
     }
   }
 
@@ -127,6 +164,17 @@ struct LatticeBuilder {
     // Nodes of plane k are grouped by row ("columns" of equal x, y); all share one line per di.
     const int levels_here = first ? 1 : lat.level_max_ + 1;
     const int columns = static_cast<int>(pl.nodes.size()) / levels_here;
+    const Lattice::Plane& next = lat.planes_[k + 1];
+    // Records the edges from u on the line to row trow as pruned (not evaluated).
+    auto prune_edges = [&](int u, int di, int trow) {
+      for (int dj = -lz; dj <= lz; ++dj) {
+        const int v = lat.node_at(k + 1, trow, pl.levels[u] + dj);
+        if (v < 0) continue;
+        const int e = u * dcount + lat.decision(di, dj);
+        pl.edge_target[e] = v;
+        pl.edge_status[e] = EdgeStatus::pruned;
+      }
+    };
     for (int col = 0; col < columns; ++col) {
       const int u0 = col * levels_here;
       const Vec3& a0 = pl.nodes[u0];
@@ -137,6 +185,11 @@ struct LatticeBuilder {
         int v0 = -1;
         for (int j = 0; j <= lat.level_max_ && v0 < 0; ++j) v0 = lat.node_at(k + 1, trow, j);
         if (v0 < 0) continue;
+        if (row < pl.live_row_lo || row > pl.live_row_hi || trow < next.live_row_lo ||
+            trow > next.live_row_hi) {
+          for (int lu = 0; lu < levels_here; ++lu) prune_edges(u0 + lu, di, trow);
+          continue;
+        }
         const Vec3& b0 = lat.planes_[k + 1].nodes[v0];
         const int m = sample_intervals(horizontal_distance(a0, b0), c.sampling_step_km);
         // The trajectory's own endpoints are governed by the placement rule, not sampled.
@@ -152,11 +205,18 @@ struct LatticeBuilder {
           const int u = u0 + lu;
           const Vec3& a = pl.nodes[u];
           const int lev = pl.levels[u];
+          if (lev < pl.live_level_lo || lev > pl.live_level_hi) {
+            prune_edges(u, di, trow);
+            continue;
+          }
           int lowest;
           if (last) {
             lowest = line.clear(a.z, b0.z) ? lattice_level_of(k + 1) : none;
           } else {
-            const int lo = std::max(0, lev - lz), hi = std::min(lat.level_max_, lev + lz);
+            // Only live target levels are searched; known_clear stays valid whatever the range,
+            // since every level at or above it is clear.
+            const int lo = std::max({0, lev - lz, next.live_level_lo});
+            const int hi = std::min({lat.level_max_, lev + lz, next.live_level_hi});
             lowest = std::max(lo, std::min(known_clear, hi + 1));
             while (lowest - 1 >= lo && line.clear(a.z, (lowest - 1) * h_z)) --lowest;
             if (lowest <= hi) known_clear = lowest;
@@ -168,6 +228,10 @@ struct LatticeBuilder {
             const int e = u * dcount + lat.decision(di, dj);
             const Vec3& b = lat.planes_[k + 1].nodes[v];
             pl.edge_target[e] = v;
+            if (lev + dj < next.live_level_lo || lev + dj > next.live_level_hi) {
+              pl.edge_status[e] = EdgeStatus::pruned;
+              continue;
+            }
             if (distance(a, b) < c.min_segment_km) {
               pl.edge_status[e] = EdgeStatus::min_segment;
               continue;
@@ -201,8 +265,8 @@ struct LatticeBuilder {
   }
 };
 
-std::shared_ptr<const Lattice> Lattice::build(const Problem& problem, int threads,
-                                              bool certified) {
+std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
+                                              const LatticeOptions& options) {
   Stopwatch watch;
   auto lat = std::make_shared<Lattice>();
   const Scenario& sc = problem.scenario();
@@ -214,11 +278,11 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem, int thread
   lat->row_max_ = static_cast<int>(std::floor(ext.y_max_km / h_y + 1e-9));
   lat->level_max_ = static_cast<int>(std::floor(sc.constraints.z_max_km / h_z + 1e-9));
 
-  LatticeBuilder b{problem, *lat, h_y, h_z, certified};
+  LatticeBuilder b{problem, *lat, h_y, h_z, options.certified_edges, options.prune_unreachable};
   b.make_nodes();
   const int n = problem.n();
   std::vector<long> samples(n, 0);
-  const int workers = std::clamp(threads, 1, n);
+  const int workers = std::clamp(options.threads, 1, n);
   if (workers == 1) {
     for (int k = 0; k < n; ++k) samples[k] = b.build_plane(k);
   } else {
@@ -239,6 +303,7 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem, int thread
     for (std::size_t e = 0; e < p.edge_status.size(); ++e) {
       if (p.edge_target[e] >= 0) ++st.edges;
       if (p.edge_status[e] == EdgeStatus::ok) ++st.feasible_edges;
+      if (p.edge_status[e] == EdgeStatus::pruned) ++st.pruned_edges;
     }
     st.memory_bytes += p.nodes.size() * (sizeof(Vec3) + 2 * sizeof(int) + 1) +
                        p.edge_target.size() * (sizeof(int) + sizeof(double) + 1) + p.turn.size();

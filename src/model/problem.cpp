@@ -116,7 +116,11 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
 
   if (options.build_lattice) {
     Stopwatch watch;
-    p.lattice_ = Lattice::build(p, options.threads, options.certified_edges);
+    LatticeOptions lo;
+    lo.threads = options.threads;
+    lo.certified_edges = options.certified_edges;
+    lo.prune_unreachable = options.prune_unreachable;
+    p.lattice_ = Lattice::build(p, lo);
     p.lattice_build_seconds_ = watch.seconds();
   }
   return p;

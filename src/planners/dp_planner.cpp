@@ -34,7 +34,8 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
     if (geo) os << " (" << std::lround(km * 1000.0) << " m)";
     return os.str();
   };
-  long clearance = 0, min_seg = 0, climb = 0, dive = 0, threat = 0, no_node = 0, turn = 0;
+  long clearance = 0, min_seg = 0, climb = 0, dive = 0, threat = 0, no_node = 0, turn = 0,
+       pruned = 0;
   // Largest clearance that some candidate edge failing only clearance would still meet.
   double best_edge_clearance = -Lattice::kInfinity;
   std::vector<double> ground;
@@ -47,6 +48,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
       for (int d = 0; d < lat.decisions(); ++d) {
         switch (lat.edge_status(k - 1, u, d)) {
           case EdgeStatus::no_node: ++no_node; break;
+          case EdgeStatus::pruned: ++pruned; break;
           case EdgeStatus::min_segment: ++min_seg; break;
           case EdgeStatus::max_climb: ++climb; break;
           case EdgeStatus::max_dive: ++dive; break;
@@ -111,8 +113,10 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
   }
   os << "Candidate segments from the reachable nodes of plane " << (k - 1) << ": terrain "
      << clearance << ", threats " << threat << ", climb " << climb << ", dive " << dive
-     << ", turn " << turn << ", min segment " << min_seg << ", outside the perturbation limits, altitude band or map edge "
-     << no_node << ".";
+     << ", turn " << turn << ", min segment " << min_seg
+     << ", outside the perturbation limits, altitude band or map edge " << no_node
+     << ", into nodes from which T is out of reach within the perturbation limits " << pruned
+     << ".";
   // Smallest changes, where the tables give them.
   if (!is_target && below == lat.plane_size(k) && std::isfinite(zmax_needed)) {
     os << " Every node of the plane is below terrain + clearance: z_max >= " << len(zmax_needed)

@@ -18,14 +18,28 @@ class Problem;
 
 // Why an edge is absent; kept per edge so that "no feasible trajectory" can say why.
 // max_climb covers dives too unless constraints.max_dive_deg is given; then a descending edge
-// over the dive limit is max_dive. threat: the segment enters a no-fly cylinder.
+// over the dive limit is max_dive. threat: the segment enters a no-fly cylinder. pruned: the
+// edge cannot lie on any S-T path of the lattice because of the perturbation limits alone (its
+// source is out of reach of S, or its target cannot reach T, in l_y rows and l_z levels per
+// plane), so it was not evaluated (LatticeOptions::prune_unreachable).
 enum class EdgeStatus : std::uint8_t {
-  ok, no_node, min_segment, max_climb, clearance, threat, max_dive };
+  ok, no_node, min_segment, max_climb, clearance, threat, max_dive, pruned };
+
+struct LatticeOptions {
+  int threads = 1;  // worker threads for the edge tables; the tables do not depend on it
+  // An edge must also be proven clear along its whole length (certify_segment); an undecided
+  // certificate counts as a clearance failure.
+  bool certified_edges = false;
+  // Skip the edges of nodes no S-T path can visit (EdgeStatus::pruned). No planner's result can
+  // change: every S-T path uses live nodes only. It halves the tables on the paper preset.
+  bool prune_unreachable = true;
+};
 
 struct LatticeStats {
   long nodes = 0;           // all nodes, S and T included
   long edges = 0;           // node pairs within the perturbation limits
   long feasible_edges = 0;
+  long pruned_edges = 0;     // counted in edges, not evaluated (EdgeStatus::pruned)
   long terrain_samples = 0;  // terrain evaluations made to build the clearance tables
   std::size_t memory_bytes = 0;
   double build_seconds = 0.0;
@@ -35,11 +49,8 @@ class Lattice {
  public:
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-  // threads: worker threads for building the edge tables; the tables do not depend on it.
-  // certified: an edge must also be proven clear along its whole length (certify_segment);
-  // an undecided certificate counts as a clearance failure.
-  static std::shared_ptr<const Lattice> build(const Problem& problem, int threads = 1,
-                                              bool certified = false);
+  static std::shared_ptr<const Lattice> build(const Problem& problem,
+                                              const LatticeOptions& options = {});
 
   int planes() const { return static_cast<int>(planes_.size()); }
   int plane_size(int k) const { return static_cast<int>(planes_[k].nodes.size()); }
@@ -66,6 +77,9 @@ class Lattice {
   bool turn_ok(int k, int u, int prev_row, int next_row) const;
   // Node clearance: z >= terrain + clearance (interior planes; endpoints are placed clear).
   bool node_clear(int k, int u) const { return planes_[k].clear[u] != 0; }
+  // Whether some S-T path of the lattice can visit node u of plane k, by the perturbation limits
+  // alone: |row - row(S)| <= l_y k, |row - row(T)| <= l_y (planes() - 1 - k), likewise levels.
+  bool live(int k, int u) const;
 
   const LatticeStats& stats() const { return stats_; }
   int row_min() const { return row_min_; }
@@ -83,6 +97,8 @@ class Lattice {
     std::vector<EdgeStatus> edge_status;
     std::vector<std::uint8_t> turn;      // [row - row_base][di_in][di_out], interior planes
     int turn_row_base = 0;
+    // Live rows and levels (see live()); an empty range when the plane has no live node.
+    int live_row_lo = 0, live_row_hi = -1, live_level_lo = 0, live_level_hi = -1;
   };
   friend struct LatticeBuilder;
   std::vector<Plane> planes_;

@@ -21,6 +21,8 @@ struct ProblemOptions {
   // Also require every lattice edge to pass the certified clearance check (model/certified.hpp)
   // over the whole segment, not only the spec's samples: the lattice optimum is then certified.
   bool certified_edges = false;
+  // Leave out the edges of nodes no S-T path can visit (LatticeOptions::prune_unreachable).
+  bool prune_unreachable = true;
 };
 
 class Problem {
