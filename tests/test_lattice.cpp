@@ -254,6 +254,43 @@ void expect_lipschitz(const Terrain& t, double box) {
   EXPECT_GT(worst, 0.5 * bound) << "bound " << bound << " is valid but very loose";
 }
 
+// The same along fixed directions, for slope_bound_along: steps along u only.
+void expect_lipschitz_along(const Terrain& t, double box, double ux, double uy) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> pos(0.0, box), step(-0.05, 0.05);
+  const double norm = std::hypot(ux, uy);
+  ux /= norm;
+  uy /= norm;
+  const double bound = t.slope_bound_along(ux, uy);
+  EXPECT_LE(bound, t.slope_bound() * (1 + 1e-12));
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = pos(rng), y = pos(rng), h = step(rng);
+    const double x2 = x + h * ux, y2 = y + h * uy;
+    if (std::abs(h) < 1e-6 || !t.extent().contains(x2, y2)) continue;
+    worst = std::max(worst, std::abs(t.height_km(x2, y2) - t.height_km(x, y)) / std::abs(h));
+  }
+  EXPECT_LE(worst, bound) << "direction (" << ux << ", " << uy << ")";
+  EXPECT_GT(worst, 0.5 * bound) << "bound " << bound << " is valid but very loose";
+}
+
+TEST(Lattice, DirectionalSlopeBoundsHold) {
+  const Scenario s = Scenario::paper();
+  const SineTerrain sine(s.terrain.sine, s.terrain.extent);
+  const auto full = make_terrain(s);
+  // The lattice's directions on the paper preset (h_x = h_y = 5 km, l_y = 2) and a few others.
+  for (const auto& [ux, uy] : std::vector<std::pair<double, double>>{
+           {1, 0}, {1, 1}, {1, -1}, {1, 2}, {1, -2}, {0, 1}, {0.3, -0.7}}) {
+    expect_lipschitz_along(sine, 100.0, ux, uy);
+    expect_lipschitz_along(*full, 100.0, ux, uy);
+  }
+  // Along x the bound of eq. 1 is |e^{ia} + b| + |c d| + f^2 (Table 1: a = 5, b = 0.2, c = 0.1,
+  // d = 0.3, f = 0.1), well below the all-direction one.
+  EXPECT_NEAR(sine.slope_bound_along(1.0, 0.0), std::sqrt(1.04 + 0.4 * std::cos(5.0)) + 0.04,
+              1e-12);
+  EXPECT_LT(sine.slope_bound_along(1.0, 0.0), 0.75 * sine.slope_bound());
+}
+
 TEST(Lattice, SlopeBoundsHold) {
   const Scenario s = Scenario::paper();
   expect_lipschitz(SineTerrain(s.terrain.sine, s.terrain.extent), 100.0);

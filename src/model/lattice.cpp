@@ -98,7 +98,8 @@ struct LatticeBuilder {
     for (int k = 0; k < n; ++k) {
       Lattice::Plane& pl = lat.planes_[k];
       const bool endpoint = k == 0 || k == n - 1;
-      int row_lo = endpoint ? pl.rows[0] : lat.row_min_, row_hi = endpoint ? pl.rows[0] : lat.row_max_;
+      int row_lo = endpoint ? pl.rows[0] : lat.row_min_,
+          row_hi = endpoint ? pl.rows[0] : lat.row_max_;
       int lev_lo = endpoint ? pl.levels[0] : 0, lev_hi = endpoint ? pl.levels[0] : lat.level_max_;
       if (prune) {
         const int to_s = k, to_t = n - 1 - k;

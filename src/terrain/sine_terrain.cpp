@@ -1,5 +1,6 @@
 // Paper eq. 1, term by term in the printed order (the order matters for bit-identical results
 // between every caller).
+#include <algorithm>
 #include <cmath>
 
 #include "uavplan/terrain/sine_terrain.hpp"
@@ -27,12 +28,26 @@ bool SineTerrain::gradient(double x, double y, double& gx, double& gy) const {
   return true;
 }
 
+namespace {
+
+// z1 = A(x) + B(r) + C(y) with A = sin(x + a) + b sin x, B = c cos(d r) + f sin(f r),
+// C = (e + g) cos y. A' = cos(x + a) + b cos x = Re(e^{ix} (e^{ia} + b)) has amplitude
+// |e^{ia} + b|; |C'| <= |e + g|; |B'| <= |c d| + f^2.
+double a_slope(const SineTerrainParams& p) {
+  return std::sqrt(std::max(0.0, 1.0 + p.b * p.b + 2.0 * p.b * std::cos(p.a)));
+}
+double b_slope(const SineTerrainParams& p) { return std::abs(p.c * p.d) + p.f * p.f; }
+
+}  // namespace
+
 double SineTerrain::slope_bound() const {
-  // z1 = A(x) + B(r) + C(y) with A = sin(x + a) + b sin x, B = c cos(d r) + f sin(f r),
-  // C = (e + g) cos y; |grad z1| <= |(A', C')| + |B'| since grad r is a unit vector.
-  const double ax = 1.0 + std::abs(p_.b);
-  const double cy = std::abs(p_.e) + std::abs(p_.g);
-  return std::sqrt(ax * ax + cy * cy) + std::abs(p_.c * p_.d) + p_.f * p_.f;
+  // |grad z1| <= |(A', C')| + |B'| since grad r is a unit vector.
+  return std::hypot(a_slope(p_), p_.e + p_.g) + b_slope(p_);
+}
+
+double SineTerrain::slope_bound_along(double ux, double uy) const {
+  // d/dt z1(p + t u) = A'(x) ux + C'(y) uy + B'(r) (grad r . u), and |grad r . u| <= 1.
+  return a_slope(p_) * std::abs(ux) + std::abs(p_.e + p_.g) * std::abs(uy) + b_slope(p_);
 }
 
 }  // namespace uavplan

@@ -35,6 +35,18 @@ double GaussianPeak::slope_bound() const {
   return std::abs(h_km) * std::sqrt(2.0 / std::exp(1.0)) / std::min(x1_km, y1_km);
 }
 
+double GaussianPeak::slope_bound_along(double ux, double uy) const {
+  // d/dt of h exp(-u^2 - v^2) along (ux, uy) is -2 h exp(-rho^2) (u ux / x1 + v uy / y1), and by
+  // Cauchy-Schwarz |u ux / x1 + v uy / y1| <= rho |(ux / x1, uy / y1)|.
+  return std::abs(h_km) * std::sqrt(2.0 / std::exp(1.0)) * std::hypot(ux / x1_km, uy / y1_km);
+}
+
+double ThreatTerrain::slope_bound_along(double ux, double uy) const {
+  double peaks = 0.0;
+  for (const GaussianPeak& p : threats_.gaussian_peaks) peaks += p.slope_bound_along(ux, uy);
+  return std::max(base_->slope_bound_along(ux, uy), peaks);
+}
+
 double ThreatTerrain::slope_bound() const {
   double peaks = 0.0;
   for (const GaussianPeak& p : threats_.gaussian_peaks) peaks += p.slope_bound();

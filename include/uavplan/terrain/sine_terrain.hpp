@@ -22,8 +22,11 @@ class SineTerrain final : public Terrain {
   SineTerrain(SineTerrainParams params, Extent extent) : p_(params), extent_(extent) {}
   double height_km(double x_km, double y_km) const override;
   Extent extent() const override { return extent_; }
-  // sqrt((1 + |b|)^2 + (|e| + |g|)^2) + |c d| + f^2, from the gradient of eq. 1.
+  // sqrt(A^2 + C^2) + |c d| + f^2 from the gradient of eq. 1, where A = sqrt(1 + b^2 + 2 b cos a)
+  // is the amplitude of d/dx (sin(x + a) + b sin x) and C = |e + g| that of d/dy (e + g) cos y.
   double slope_bound() const override;
+  // A |ux| + C |uy| + |c d| + f^2.
+  double slope_bound_along(double ux, double uy) const override;
   // grad z1 = (A'(x), C'(y)) + B'(r) (x, y) / r; at r = 0 the B term is taken as 0.
   bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
   std::string describe() const override { return "sine (paper eq. 1)"; }

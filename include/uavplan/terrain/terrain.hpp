@@ -27,6 +27,15 @@ class Terrain {
   // distance), or +inf when none is known. The lattice uses it to skip clearance samples that are
   // provably clear; docs/model.md derives the analytic bounds.
   virtual double slope_bound() const = 0;
+  // A Lipschitz constant of height_km along lines of horizontal direction (ux, uy), a unit
+  // vector: |z(p + t u) - z(p)| <= bound |t|. Never above slope_bound(); for the analytic terrain
+  // it is a third smaller along x, the direction most lattice segments take. Default:
+  // slope_bound().
+  virtual double slope_bound_along(double ux, double uy) const {
+    (void)ux;
+    (void)uy;
+    return slope_bound();
+  }
   // Horizontal gradient (dz/dx, dz/dy) of height_km at (x, y), in closed form where the surface
   // has one (eq. 1-3 differentiate analytically; a bilinear raster cell is a polynomial). At a
   // kink (the max of eq. 3, a raster cell edge, the cone point of eq. 1 at the origin) it is the

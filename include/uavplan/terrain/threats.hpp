@@ -20,6 +20,8 @@ struct GaussianPeak {
   double height_km(double x_km, double y_km) const;
   // |h| sqrt(2/e) / min(x1, y1): the largest gradient norm of eq. 2's term.
   double slope_bound() const;
+  // |h| sqrt(2/e) |(ux / x1, uy / y1)|: the largest slope of eq. 2's term along direction u.
+  double slope_bound_along(double ux, double uy) const;
   // Adds this term's gradient to (gx, gy); returns its height.
   double add_gradient(double x_km, double y_km, double& gx, double& gy) const;
 };
@@ -41,6 +43,8 @@ class ThreatTerrain final : public Terrain {
   // max(base bound, sum of the peaks' bounds): a max of two functions is Lipschitz with the
   // larger constant.
   double slope_bound() const override;
+  // The same along direction (ux, uy), from the base's and the peaks' directional bounds.
+  double slope_bound_along(double ux, double uy) const override;
   // Gradient of the active branch of max(z1, z2) (z1 on a tie); false when the base has none.
   bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
   // z2 alone (sum of the peaks, eq. 2) and its gradient.
