@@ -25,6 +25,8 @@ add_dependencies(test_cli uavplan_cli)
 # GA and DPGA (issue 3). test_ga also tests the segment GA in src/planners/detail directly.
 uavplan_add_test(test_ga)
 uavplan_add_test(test_dpga)
+# One contract every registered planner passes (solved / reproducible / budget / infeasible).
+uavplan_add_test(test_planner_contract)
 # Certified clearance and continuous refinement (issue 6).
 uavplan_add_test(test_certified)
 uavplan_add_test(test_refine)

@@ -14,9 +14,12 @@
 #include "uavplan/planners/ga_planner.hpp"
 #include "uavplan/planners/registry.hpp"
 
+#include "test_util.hpp"
+
 namespace {
 
 using namespace uavplan;
+using uavplan_test::plan_request;
 
 const Problem& paper(int n) {
   static const Problem p20 = Problem::build(Scenario::paper(), ProblemOptions{});
@@ -28,13 +31,6 @@ const Problem& paper(int n) {
   return n == 10 ? p10 : p20;
 }
 
-PlanRequest request(std::uint64_t seed, int threads) {
-  PlanRequest r;
-  r.seed = seed;
-  r.threads = threads;
-  return r;
-}
-
 double dp_cost(const Problem& p) { return DpPlanner().plan(p, {}).cost; }
 
 TEST(Dpga, QEqualsNMinusOneIsTheExactDp) {
@@ -44,7 +40,7 @@ TEST(Dpga, QEqualsNMinusOneIsTheExactDp) {
     o.q = n - 1;
     for (const char* rule : {"bound", "pareto"}) {
       o.screening = rule;
-      const PlanResult r = DpgaPlanner(o).plan(p, request(3, 1));
+      const PlanResult r = DpgaPlanner(o).plan(p, plan_request(3, 1));
       ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
       EXPECT_NEAR(r.cost, dp_cost(p), 1e-9) << "n = " << n << ", " << rule;
       EXPECT_EQ(r.details["ga_runs"], 0);
@@ -67,8 +63,8 @@ TEST(Dpga, QEqualsOneIsTheGa) {
   EXPECT_EQ(d.effective_stage_generations(), 30);
   for (std::uint64_t s : {1u, 5u}) {
     for (int threads : {1, 2}) {
-      const PlanResult a = GaPlanner(g).plan(p, request(s, threads));
-      const PlanResult b = DpgaPlanner(d).plan(p, request(s, threads));
+      const PlanResult a = GaPlanner(g).plan(p, plan_request(s, threads));
+      const PlanResult b = DpgaPlanner(d).plan(p, plan_request(s, threads));
       ASSERT_EQ(a.status, PlanStatus::solved);
       ASSERT_EQ(b.status, PlanStatus::solved);
       EXPECT_EQ(a.cost, b.cost);
@@ -99,7 +95,7 @@ TEST(Dpga, FeasibleNeverBelowOptimumWithStageHistory) {
     DpgaOptions o = small_q4();
     o.screening = rule;
     for (std::uint64_t s : {1u, 2u}) {
-      const PlanResult r = DpgaPlanner(o).plan(p, request(s, 1));
+      const PlanResult r = DpgaPlanner(o).plan(p, plan_request(s, 1));
       ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
       ASSERT_TRUE(r.evaluation.feasible);
       EXPECT_NEAR(r.cost, r.evaluation.cost, 1e-9);
@@ -117,8 +113,8 @@ TEST(Dpga, FeasibleNeverBelowOptimumWithStageHistory) {
 TEST(Dpga, SameSeedSameResultWithOneAndTwoThreads) {
   const Problem& p = paper(20);
   const DpgaPlanner planner(small_q4());
-  const PlanResult a = planner.plan(p, request(9, 1));
-  const PlanResult b = planner.plan(p, request(9, 2));
+  const PlanResult a = planner.plan(p, plan_request(9, 1));
+  const PlanResult b = planner.plan(p, plan_request(9, 2));
   EXPECT_EQ(a.cost, b.cost);
   EXPECT_EQ(a.history, b.history);
   EXPECT_EQ(a.evaluations, b.evaluations);

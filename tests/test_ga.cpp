@@ -19,20 +19,16 @@
 #include "uavplan/planners/ga_planner.hpp"
 #include "uavplan/planners/registry.hpp"
 
+#include "test_util.hpp"
+
 namespace {
 
 using namespace uavplan;
+using uavplan_test::plan_request;
 
 const Problem& paper() {
   static const Problem p = Problem::build(Scenario::paper(), ProblemOptions{});
   return p;
-}
-
-PlanRequest request(std::uint64_t seed, int threads) {
-  PlanRequest r;
-  r.seed = seed;
-  r.threads = threads;
-  return r;
 }
 
 Trajectory to_nodes(const Lattice& lat, int k0, const std::vector<int>& path) {
@@ -137,7 +133,7 @@ TEST(GaPlanner, FeasibleCostMatchesEvaluatorAndElitismKeepsTheBest) {
   o.generations = 40;
   const GaPlanner ga(o);
   for (std::uint64_t s : {1u, 2u, 3u}) {
-    const PlanResult r = ga.plan(p, request(s, 1));
+    const PlanResult r = ga.plan(p, plan_request(s, 1));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     ASSERT_TRUE(r.evaluation.feasible);
     EXPECT_NEAR(r.cost, r.evaluation.cost, 1e-9);
@@ -157,8 +153,8 @@ TEST(GaPlanner, SameSeedSameResultWithOneAndTwoThreads) {
   o.population = 1000;  // 1000 x 20 nodes: each generation is scored in parallel
   o.generations = 3;
   const GaPlanner ga(o);
-  const PlanResult a = ga.plan(p, request(11, 1));
-  const PlanResult b = ga.plan(p, request(11, 2));
+  const PlanResult a = ga.plan(p, plan_request(11, 1));
+  const PlanResult b = ga.plan(p, plan_request(11, 2));
   ASSERT_EQ(a.nodes.size(), b.nodes.size());
   for (std::size_t k = 0; k < a.nodes.size(); ++k) {
     EXPECT_EQ(a.nodes[k].y, b.nodes[k].y);
@@ -166,7 +162,7 @@ TEST(GaPlanner, SameSeedSameResultWithOneAndTwoThreads) {
   }
   EXPECT_EQ(a.cost, b.cost);
   EXPECT_EQ(a.history, b.history);
-  const PlanResult c = ga.plan(p, request(12, 2));
+  const PlanResult c = ga.plan(p, plan_request(12, 2));
   EXPECT_EQ(c.seed, 12u);
 }
 

@@ -1,5 +1,5 @@
 // Small helpers shared by the test files: a fresh temporary directory per test that is removed
-// afterwards, and writing a text file in one call.
+// afterwards, writing a text file in one call, and a plan request with a seed and threads.
 #pragma once
 
 #include <unistd.h>
@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+
+#include "uavplan/planners/planner.hpp"
 
 namespace uavplan_test {
 
@@ -48,6 +50,13 @@ inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + path);
   out << text;
+}
+
+inline uavplan::PlanRequest plan_request(std::uint64_t seed, int threads) {
+  uavplan::PlanRequest r;
+  r.seed = seed;
+  r.threads = threads;
+  return r;
 }
 
 }  // namespace uavplan_test

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
@@ -183,7 +184,7 @@ PlanResult DpPlanner::plan(const Problem& problem, const PlanRequest& request) c
     }
     if (watch.seconds() > request.time_limit_s) {
       result.status = PlanStatus::budget_exhausted;
-      result.message = "time limit of " + std::to_string(request.time_limit_s) +
+      result.message = "time limit of " + format_number(request.time_limit_s) +
                        " s reached after plane " + std::to_string(k + 1) + " of " +
                        std::to_string(n - 1);
       result.evaluations = relaxations;

@@ -219,6 +219,8 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
 
   long evaluations = 0;
   long ga_runs = 0;
+  const detail::Deadline deadline{&watch, request.time_limit_s};
+  int stopped_stage = 0;  // first stage with a GA run cut short by the time limit (0: none)
   nlohmann::json stages = nlohmann::json::array();
   for (int i = 1; i <= q; ++i) {
     const int k0 = b[i - 1], k1 = b[i];
@@ -360,13 +362,14 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
             lat, seg, mask, reach[k1].data(), params,
             derive_seed(request.seed,
                         {static_cast<std::uint64_t>(i - 1), static_cast<std::uint64_t>(r)}),
-            inner, !to_target);
+            inner, !to_target, deadline);
       }
       // eq. 8, in run order.
       long stage_evals = 0;
       for (int r = 0; r < runs; ++r) {
         const State& st = src[pairs[r].s];
         stage_evals += res[r].evaluations;
+        if (res[r].stopped && stopped_stage == 0) stopped_stage = i;
         if (!res[r].feasible) continue;
         if (to_target) {
           out.offer(0,
@@ -427,10 +430,19 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
   result.nodes.resize(n);
   for (int k = 0; k < n; ++k) result.nodes[k] = lat.node(k, path[k]);
   result.cost = detail::path_cost(lat, path);
-  result.status = PlanStatus::solved;
-  result.message = "DPGA, q = " + std::to_string(q) + ", " + std::to_string(ga_runs) +
-                   " GA runs of " + std::to_string(params.population) + " x " +
-                   std::to_string(params.generations);
+  if (stopped_stage > 0) {
+    result.status = PlanStatus::budget_exhausted;
+    result.message = "time limit of " + format_number(request.time_limit_s) +
+                     " s reached in stage " + std::to_string(stopped_stage) + " of " +
+                     std::to_string(q) +
+                     "; GA runs from there on stopped early, the best trajectory found so far is "
+                     "returned";
+  } else {
+    result.status = PlanStatus::solved;
+    result.message = "DPGA, q = " + std::to_string(q) + ", " + std::to_string(ga_runs) +
+                     " GA runs of " + std::to_string(params.population) + " x " +
+                     std::to_string(params.generations);
+  }
   result.wall_seconds = watch.seconds();
   finalize_result(problem, result);
   return result;

@@ -72,7 +72,8 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
   seg.k1 = n - 1;
   seg.a0 = lat.l_y();
   const detail::SegmentResult r = detail::run_segment_ga(
-      lat, seg, mask, nullptr, params, derive_seed(request.seed, {0, 0}), request.threads, false);
+      lat, seg, mask, nullptr, params, derive_seed(request.seed, {0, 0}), request.threads, false,
+      detail::Deadline{&watch, request.time_limit_s});
   result.evaluations = r.evaluations;
   result.history = r.history;
   result.details = {{"population", options_.population},
@@ -88,9 +89,17 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
   result.nodes.resize(n);
   for (int k = 0; k < n; ++k) result.nodes[k] = lat.node(k, r.path[k]);
   result.cost = detail::path_cost(lat, r.path);
-  result.status = PlanStatus::solved;
-  result.message = "best of " + std::to_string(options_.generations) + " generations of " +
-                   std::to_string(options_.population);
+  const int generations = static_cast<int>(r.history.size()) - 1;
+  if (r.stopped) {
+    result.status = PlanStatus::budget_exhausted;
+    result.message = "time limit of " + format_number(request.time_limit_s) + " s reached after " +
+                     std::to_string(generations) + " of " + std::to_string(options_.generations) +
+                     " generations; the best trajectory found so far is returned";
+  } else {
+    result.status = PlanStatus::solved;
+    result.message = "best of " + std::to_string(options_.generations) + " generations of " +
+                     std::to_string(options_.population);
+  }
   result.wall_seconds = watch.seconds();
   finalize_result(problem, result);
   return result;

@@ -168,7 +168,7 @@ class SegmentGa {
     if (count > 0) path[i] = cand[rng.below(static_cast<std::uint32_t>(count))];
   }
 
-  SegmentResult run(std::uint64_t stream, int threads, bool track) const {
+  SegmentResult run(std::uint64_t stream, int threads, bool track, const Deadline& deadline) const {
     SegmentResult res;
     const int m = p_.population;
     if (track) {
@@ -206,6 +206,10 @@ class SegmentGa {
     std::vector<int> order(m);
     const int elites = std::min(p_.elites, m);
     for (int g = 1; g <= p_.generations; ++g) {
+      if (deadline.passed()) {
+        res.stopped = true;
+        break;
+      }
       // Elites first, in fitness order (ties by index, so the order is deterministic).
       std::iota(order.begin(), order.end(), 0);
       std::partial_sort(order.begin(), order.begin() + elites, order.end(), [&](int x, int y) {
@@ -360,9 +364,10 @@ ReachMask::ReachMask(const Lattice& lat, int k0, int k1, const std::vector<int>&
 
 SegmentResult run_segment_ga(const Lattice& lat, const Segment& seg, const ReachMask& mask,
                              const std::uint8_t* end_ok, const GaParams& params,
-                             std::uint64_t stream, int threads, bool track_arrivals) {
+                             std::uint64_t stream, int threads, bool track_arrivals,
+                             const Deadline& deadline) {
   return SegmentGa(lat, seg, mask, end_ok, params)
-      .run(stream, std::max(1, threads), track_arrivals);
+      .run(stream, std::max(1, threads), track_arrivals, deadline);
 }
 
 double path_cost(const Lattice& lat, const std::vector<int>& nodes) {

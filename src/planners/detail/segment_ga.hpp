@@ -9,8 +9,10 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
+#include "uavplan/core/timer.hpp"
 #include "uavplan/model/lattice.hpp"
 
 namespace uavplan::detail {
@@ -67,8 +69,19 @@ struct Segment {
   int u1 = 0, target = 0;
 };
 
+// The wall-clock budget of one plan() call (PlanRequest::time_limit_s). GA runs check it before
+// each generation and stop once it has passed, keeping the best of what they made, so a stopped
+// run still returns a feasible path (its initial population is feasible by construction). The
+// default never passes; only then does a run depend on its seed alone.
+struct Deadline {
+  const Stopwatch* watch = nullptr;
+  double limit_s = std::numeric_limits<double>::infinity();
+  bool passed() const { return watch != nullptr && watch->seconds() > limit_s; }
+};
+
 struct SegmentResult {
   bool feasible = false;
+  bool stopped = false;              // the deadline passed before every generation had run
   double cost = Lattice::kInfinity;  // edge costs summed in order from the segment's source
   std::vector<int> path;             // nodes of planes k0..k1
   std::vector<double> history;       // best cost after the initial population and each generation
@@ -83,7 +96,8 @@ struct SegmentResult {
 // the caller), sub-divided per (generation, individual), so `threads` changes nothing but speed.
 SegmentResult run_segment_ga(const Lattice& lat, const Segment& seg, const ReachMask& mask,
                              const std::uint8_t* end_ok, const GaParams& params,
-                             std::uint64_t stream, int threads, bool track_arrivals);
+                             std::uint64_t stream, int threads, bool track_arrivals,
+                             const Deadline& deadline = {});
 
 // Cost of a whole lattice path (one node per plane from plane 0), summed edge by edge from S in
 // the evaluator's order; +inf when an edge or a turn is infeasible.
