@@ -446,6 +446,23 @@ TEST(EvaluatorConstraints, WrongTarget) {
   EXPECT_GT(v.value, v.limit);
 }
 
+TEST(EvaluatorConstraints, NodeOffTheMap) {
+  Trajectory t = traj_a();
+  t[2].y = 21.0;  // the map ends at y = 20
+  const Evaluation e = evaluate(flat_problem(), t);
+  EXPECT_FALSE(e.feasible);
+  int off_map = 0;
+  for (const Violation& v : e.violations) {
+    EXPECT_NE(v.kind, ConstraintKind::endpoint) << describe(e);  // S and T are where they belong
+    if (v.kind == ConstraintKind::off_map) {
+      EXPECT_EQ(v.index, 2);
+      EXPECT_EQ(std::string(to_string(v.kind)), "off_map");
+      ++off_map;
+    }
+  }
+  EXPECT_EQ(off_map, 1) << describe(e);
+}
+
 TEST(EvaluatorConstraints, EndpointWithinToleranceIsAccepted) {
   Trajectory t = traj_a();
   t[0].z += 1e-8;

@@ -207,8 +207,11 @@ TEST(GeoScenarioJson, StrictKeysAndRoundTrip) {
   UAVPLAN_REQUIRE_DATA();
   json j = geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.12, -105.49, 40.15, 3800);
   const Scenario s = scenario_from_json(j);
-  EXPECT_EQ(scenario_to_json(s), scenario_from_json(scenario_to_json(s)).geo ? scenario_to_json(s)
-                                                                              : json());
+  // Written out, read back and written again: the same file, still geo-referenced.
+  const Scenario back = scenario_from_json(json(scenario_to_json(s)));
+  EXPECT_TRUE(back.geo.has_value());
+  EXPECT_EQ(scenario_to_json(back), scenario_to_json(s));
+  EXPECT_EQ(json(scenario_to_json(s)), j);
   json bad = j;
   bad["constraints"]["clearance_km"] = 0.1;
   try {

@@ -163,7 +163,8 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   return s;
 }
 
-nlohmann::json geo_scenario_to_json(const Scenario& s) {
+nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
+  using json = nlohmann::ordered_json;  // keys in the documented order
   const GeoSpec& g = *s.geo;
   json terrain = {{"kind", "geo_raster"}, {"path", g.raster_path}};
   if (g.raster.nodata == NodataPolicy::fill_value) {

@@ -169,8 +169,10 @@ json parse_rejecting_duplicates(std::istream& in) {
 
 }  // namespace
 
-nlohmann::json scenario_to_json(const Scenario& s) {
+nlohmann::ordered_json scenario_to_json(const Scenario& s) {
   if (s.geo) return detail::geo_scenario_to_json(s);
+  // Keys in the order of the scenario file reference (README), not alphabetical.
+  using json = nlohmann::ordered_json;
   json terrain;
   if (s.terrain.kind == TerrainKind::sine) {
     const SineTerrainParams& p = s.terrain.sine;

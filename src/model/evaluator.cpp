@@ -23,6 +23,7 @@ const char* to_string(ConstraintKind kind) {
     case ConstraintKind::altitude: return "altitude";
     case ConstraintKind::max_dive: return "max_dive";
     case ConstraintKind::no_fly: return "no_fly";
+    case ConstraintKind::off_map: return "off_map";
   }
   return "?";
 }
@@ -86,7 +87,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
     }
     if (!extent.contains(p.x, p.y)) {
       off_map = true;
-      add({ConstraintKind::endpoint, i, -1, 0.0, 0.0,
+      add({ConstraintKind::off_map, i, -1, 0.0, 0.0,
            "node " + std::to_string(i) + " (" + fmt(p.x) + ", " + fmt(p.y) + ") is off the map"});
     }
   }

@@ -11,7 +11,9 @@
 
 namespace uavplan {
 
-nlohmann::json scenario_to_json(const Scenario& scenario);
+// Keys in the order of the README's scenario file reference (ordered_json), so that
+// `uavplan scenario > my.json` reads like the documentation.
+nlohmann::ordered_json scenario_to_json(const Scenario& scenario);
 // Parses and validates (Scenario::validate). Relative raster paths are resolved against base_dir.
 Scenario scenario_from_json(const nlohmann::json& j, const std::string& base_dir = ".");
 // Reads a file; a missing file or invalid JSON is InputError with field "scenario".

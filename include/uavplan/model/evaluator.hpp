@@ -17,15 +17,16 @@ class Problem;
 using Trajectory = std::vector<Vec3>;
 
 // max_dive is reported only when constraints.max_dive_deg is given (else dives are max_climb,
-// the paper's single theta_2); no_fly: a segment enters a no-fly cylinder.
+// the paper's single theta_2); no_fly: a segment enters a no-fly cylinder; off_map: a node lies
+// outside the terrain's extent (then no clearance is checked).
 enum class ConstraintKind {
-  endpoint, min_segment, max_turn, max_climb, clearance, altitude, max_dive, no_fly };
+  endpoint, min_segment, max_turn, max_climb, clearance, altitude, max_dive, no_fly, off_map };
 
 const char* to_string(ConstraintKind kind);
 
 struct Violation {
   ConstraintKind kind;
-  int index = -1;      // node index (turn, altitude, endpoint) or segment index, -1 if global
+  int index = -1;      // node index (turn, altitude, endpoint, off_map) or segment index, -1 if global
   int sample = -1;     // clearance: sample index within the segment
   double value = 0.0;  // measured value (km or degrees)
   double limit = 0.0;  // the bound it breaks

@@ -14,6 +14,6 @@ namespace uavplan::detail {
 bool is_geo_scenario_json(const nlohmann::json& j);
 // Parses the geo layout (not yet validated; the caller validates).
 Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base_dir);
-nlohmann::json geo_scenario_to_json(const Scenario& s);
+nlohmann::ordered_json geo_scenario_to_json(const Scenario& s);
 
 }  // namespace uavplan::detail
