@@ -45,5 +45,6 @@ endforeach()
 
 # Experiments (issue 4): tiny runs of each experiment; figures only where matplotlib exists.
 uavplan_add_test(test_experiment)
+target_include_directories(test_experiment PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_experiment PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_experiment uavplan_cli)

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "experiment/context.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/experiment/experiment.hpp"
 #include "uavplan/experiment/plot.hpp"
@@ -152,6 +153,29 @@ TEST(Experiment, Table2WritesRunsSummaryAndReport) {
   EXPECT_NE(md.find("37.51"), std::string::npos);  // the paper's value beside ours
   EXPECT_NE(md.find("| n | DP value | DP time/s | GA value | GA time/s |"), std::string::npos);
   EXPECT_NE(md.find("cannot be compared"), std::string::npos);
+}
+
+// An error in the middle of `all` (here the progress callback throwing, as a cancelling caller
+// would) reaches the caller, but the runs finished before it are written, and the report says
+// what stopped.
+TEST(Experiment, AnErrorMidwayKeepsTheRunsSoFar) {
+  ExperimentOptions o = tiny("error_midway");
+  o.progress = [](const uavplan::ExperimentProgress& p) {
+    if (p.experiment == "stages" && p.done >= 3) throw std::runtime_error("cancelled by caller");
+  };
+  EXPECT_THROW(uavplan::run_all(o), std::runtime_error);
+  const std::vector<Row> rows = read_runs((fs::path(o.out_dir) / "runs.csv").string());
+  int table2 = 0, stages = 0;
+  for (const Row& r : rows) {
+    table2 += r.at("experiment") == "table2";
+    stages += r.at("experiment") == "stages";
+  }
+  EXPECT_EQ(table2, 2 * 2 * 2);  // the whole of table2
+  EXPECT_GE(stages, 3);          // and the stages runs done before the error
+  const std::string md = slurp((fs::path(o.out_dir) / "report.md").string());
+  EXPECT_NE(md.find("experiment `stages` stopped by an error: cancelled by caller"),
+            std::string::npos);
+  EXPECT_NE(md.find("## Table 2"), std::string::npos);
 }
 
 TEST(Experiment, SeedsAreDeterministicAndSharedAcrossPlanners) {
@@ -299,3 +323,28 @@ TEST(ExperimentCli, BadInputExitsTwo) {
   EXPECT_EQ(rc("plot /nonexistent/result.json"), 2);
 }
 #endif
+
+// The scaling verdict's crossing sentence must not call a crossing "inside the measured range"
+// without saying that the measurements disagree when they do.
+TEST(ScalingVerdict, CrossingSentenceIsSetAgainstTheMeasurements) {
+  using uavplan::detail::crossing_sentence;
+  // DP: log t = -20 + 1.2 log e; DPGA: log t = -15 + 0.8 log e: they cross at e = exp(12.5).
+  const double cross = std::exp(12.5);
+  const std::string beyond = crossing_sentence(1.2, -20, 0.8, -15, 1e3, 1e4, 0, 5);
+  EXPECT_NE(beyond.find("extrapolation"), std::string::npos) << beyond;
+  const std::string inside_contradicted =
+      crossing_sentence(1.2, -20, 0.8, -15, cross / 10, cross * 10, 0, 5);
+  EXPECT_NE(inside_contradicted.find("inside the measured range"), std::string::npos);
+  EXPECT_NE(inside_contradicted.find("yet the DP was faster at every one of the 5"),
+            std::string::npos)
+      << inside_contradicted;
+  const std::string inside_agreed =
+      crossing_sentence(1.2, -20, 0.8, -15, cross / 10, cross * 10, 2, 5);
+  EXPECT_NE(inside_agreed.find("DPGA was measured faster at 2 of 5"), std::string::npos)
+      << inside_agreed;
+  const std::string below = crossing_sentence(1.2, -20, 0.8, -15, cross * 2, cross * 10, 0, 5);
+  EXPECT_NE(below.find("below the smallest size measured"), std::string::npos) << below;
+  const std::string parallel = crossing_sentence(0.8, -20, 1.2, -15, 1e3, 1e4, 0, 5);
+  EXPECT_NE(parallel.find("do not cross"), std::string::npos) << parallel;
+  EXPECT_EQ(crossing_sentence(NAN, 0, 1, 0, 1, 2, 0, 1), "");
+}

@@ -483,11 +483,27 @@ namespace {
 
 ExperimentOutput run_list(const ExperimentOptions& options, const std::vector<std::string>& list) {
   detail::Context ctx(options, list);
-  for (const std::string& e : list) {
-    if (e == "table2") detail::table2(ctx);
-    if (e == "stages") detail::stages(ctx);
-    if (e == "table4") detail::table4(ctx);
-    if (e == "scaling") detail::scaling(ctx);
+  std::string current;
+  try {
+    for (const std::string& e : list) {
+      current = e;
+      if (e == "table2") detail::table2(ctx);
+      if (e == "stages") detail::stages(ctx);
+      if (e == "table4") detail::table4(ctx);
+      if (e == "scaling") detail::scaling(ctx);
+    }
+  } catch (const std::exception& error) {
+    // Keep what was measured: write the runs so far (and the sections of the experiments that
+    // finished), then let the error reach the caller as before.
+    ctx.add_warning("experiment `" + current + "` stopped by an error: " + error.what() +
+                    ". runs.csv holds every run completed before it; the sections below are "
+                    "those of the experiments that finished.");
+    try {
+      ctx.finish();
+    } catch (const std::exception&) {
+      // The original error is the one to report.
+    }
+    throw;
   }
   return ctx.finish();
 }

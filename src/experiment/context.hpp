@@ -108,7 +108,10 @@ class Context {
   // Markdown image line for a figure base, relative to report.md.
   std::string figure_md(const std::string& base, const std::string& caption) const;
 
+  // Writes runs.csv, summary.json and report.md from what has been gathered.
   ExperimentOutput finish();
+  // Before finish() after an error: the report says which experiment stopped and why.
+  void add_warning(std::string text) { warnings_.push_back(std::move(text)); }
 
  private:
   void report_progress(const std::string& what);
@@ -151,6 +154,12 @@ struct PaperNumbers {
   static constexpr double t4_dpga_value = 37.64, t4_dpga_time = 3.73;
   static constexpr const char* machine = "Intel Core i7-8700 CPU @ 3.20 GHz, 8 GB";
 };
+
+// The scaling report's sentence on where the fitted search-time lines of the DP and DPGA
+// (log time = a + b log edges) cross, set against what was measured: DPGA faster at
+// `dpga_faster` of `compared` sizes whose candidate edges span [edges_min, edges_max].
+std::string crossing_sentence(double b_dp, double a_dp, double b_dpga, double a_dpga,
+                              double edges_min, double edges_max, int dpga_faster, int compared);
 
 void table2(Context& ctx);
 void stages(Context& ctx);

@@ -82,6 +82,36 @@ double num(const json& j, const char* key) {
 
 }  // namespace
 
+std::string crossing_sentence(double b_dp, double a_dp, double b_dpga, double a_dpga,
+                              double edges_min, double edges_max, int dpga_faster, int compared) {
+  if (!std::isfinite(b_dp) || !std::isfinite(b_dpga)) return "";
+  const std::string fits = " Fitted search-time lines (DP slope " + fmt(b_dp, 2) + ", DPGA " +
+                           fmt(b_dpga, 2) + " against edges)";
+  if (!(b_dp > b_dpga)) {
+    return " The DP's fitted exponent (" + fmt(b_dp, 2) + ") is not larger than DPGA's (" +
+           fmt(b_dpga, 2) + "): the lines do not cross at larger sizes.";
+  }
+  const double e = std::exp((a_dpga - a_dp) / (b_dp - b_dpga));
+  const std::string at = fits + " cross at about " + fmt(e, 0) + " candidate edges";
+  if (e > edges_max) {
+    return at + ", beyond the largest size measured (" + fmt(edges_max, 0) +
+           "): an extrapolation, not a measurement.";
+  }
+  // The fits put DPGA ahead at every size above e, so from here on they must be set against
+  // the measured comparison, which they may contradict.
+  const std::string where = e < edges_min ? ", below the smallest size measured (" +
+                                                fmt(edges_min, 0) + ")"
+                                          : ", inside the measured range";
+  if (dpga_faster == 0) {
+    return at + where + ", yet the DP was faster at every one of the " +
+           std::to_string(compared) +
+           " measured sizes: the straight-line fits describe the times poorly, and the measured "
+           "comparison is what counts.";
+  }
+  return at + where + "; DPGA was measured faster at " + std::to_string(dpga_faster) + " of " +
+         std::to_string(compared) + " sizes.";
+}
+
 void scaling(Context& ctx) {
   const ExperimentOptions& o = ctx.options();
   const int runs = o.scaling_runs;
@@ -297,19 +327,8 @@ void scaling(Context& ctx) {
       }
       const auto [bd, ad] = loglog_fit(ed, td);
       const auto [bg, ag] = loglog_fit(eg, tg);
-      if (std::isfinite(bd) && std::isfinite(bg)) {
-        if (bd > bg) {
-          const double e = std::exp((ag - ad) / (bd - bg));
-          cross = " Fitted search-time lines (DP slope " + fmt(bd, 2) + ", DPGA " + fmt(bg, 2) +
-                  " against edges) would cross at about " + fmt(e, 0) + " candidate edges" +
-                  (e > max_of(ed) ? ", beyond the largest size measured (" + fmt(max_of(ed), 0) +
-                                        "): an extrapolation, not a measurement."
-                                  : ", inside the measured range.");
-        } else {
-          cross = " The DP's fitted exponent (" + fmt(bd, 2) + ") is not larger than DPGA's (" +
-                  fmt(bg, 2) + "): the lines do not cross at larger sizes.";
-        }
-      }
+      cross = crossing_sentence(bd, ad, bg, ag, min_of(ed), max_of(ed), dpga_faster_search,
+                                compared);
     }
     verdict += "* Sweep (" + sw.key + "): DPGA was faster than the DP at " +
                std::to_string(dpga_faster_search) + " of " + std::to_string(compared) +
