@@ -120,6 +120,38 @@ TEST_F(Export, QgcPlanAmslAndRelative) {
   }
 }
 
+// The scenario's no-fly cylinders become QGC geofence exclusion circles (lat, lon order, metres).
+TEST_F(Export, QgcGeofenceFromNoFlyCylinders) {
+  json r = json::parse(slurp(result_));
+  EXPECT_TRUE(r["scenario"]["threats"]["no_fly_cylinders"].empty());
+  {
+    const std::string f = out("none.plan");
+    ASSERT_EQ(run("export " + result_ + " --format qgc --out " + f), 0);
+    EXPECT_TRUE(json::parse(slurp(f))["geoFence"]["circles"].empty());
+  }
+  r["scenario"]["threats"]["no_fly_cylinders"] = {
+      {{"lon_deg", -105.52}, {"lat_deg", 40.13}, {"radius_m", 150.0}},
+      {{"lon_deg", -105.50}, {"lat_deg", 40.14}, {"radius_m", 80.0}, {"floor_m", 2000.0}}};
+  const std::string with = out("with_cylinders.json");
+  std::ofstream(with) << r.dump();
+  const std::string f = out("fence.plan");
+  ASSERT_EQ(run("export " + with + " --format qgc --out " + f), 0);
+  const json fence = json::parse(slurp(f))["geoFence"];
+  EXPECT_EQ(fence["version"], 2);
+  ASSERT_EQ(fence["circles"].size(), 2u);
+  const json& c0 = fence["circles"][0];
+  EXPECT_EQ(c0["inclusion"], false);
+  EXPECT_EQ(c0["version"], 1);
+  EXPECT_DOUBLE_EQ(c0["circle"]["center"][0].get<double>(), 40.13);
+  EXPECT_DOUBLE_EQ(c0["circle"]["center"][1].get<double>(), -105.52);
+  EXPECT_DOUBLE_EQ(c0["circle"]["radius"].get<double>(), 150.0);
+  EXPECT_DOUBLE_EQ(fence["circles"][1]["circle"]["radius"].get<double>(), 80.0);
+  // A malformed cylinder is bad input naming it.
+  r["scenario"]["threats"]["no_fly_cylinders"][1].erase("radius_m");
+  std::ofstream(with, std::ios::trunc) << r.dump();
+  EXPECT_EQ(run("export " + with + " --format qgc --out " + f), 2);
+}
+
 TEST_F(Export, WplGrammar) {
   ASSERT_EQ(run("export " + result_ + " --format wpl --out " + out("m.waypoints")), 0);
   std::istringstream in(slurp(out("m.waypoints")));

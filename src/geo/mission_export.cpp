@@ -135,6 +135,38 @@ std::vector<MissionNode> mission_nodes(const json& result, const std::string& so
   return out;
 }
 
+namespace {
+
+// The scenario's no-fly cylinders as QGroundControl geofence exclusion circles ({"circle":
+// {"center": [lat, lon], "radius": m}, "inclusion": false, "version": 1}, as QGCFenceCircle
+// saves them). A QGC circle has no altitude band, so a cylinder with a floor or ceiling becomes a
+// fence of full height: stricter than the planner's, never looser.
+json fence_circles(const json& result, const std::string& source) {
+  json circles = json::array();
+  if (!result.contains("scenario")) return circles;
+  const json& sc = result["scenario"];
+  if (!sc.contains("threats") || !sc["threats"].contains("no_fly_cylinders")) return circles;
+  const json& list = sc["threats"]["no_fly_cylinders"];
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string field = "scenario.threats.no_fly_cylinders[" + std::to_string(i) + "]";
+    const json& c = list[i];
+    for (const char* key : {"lon_deg", "lat_deg", "radius_m"}) {
+      if (!c.is_object() || !c.contains(key) || !c[key].is_number()) {
+        throw InputError(source, field + "." + key, "expected a number (geo scenario layout)");
+      }
+    }
+    circles.push_back({{"circle",
+                        {{"center", json::array({c["lat_deg"].get<double>(),
+                                                 c["lon_deg"].get<double>()})},
+                         {"radius", c["radius_m"].get<double>()}}},
+                       {"inclusion", false},
+                       {"version", 1}});
+  }
+  return circles;
+}
+
+}  // namespace
+
 MissionFormat parse_mission_format(const std::string& name) {
   if (name == "qgc") return MissionFormat::qgc;
   if (name == "wpl") return MissionFormat::wpl;
@@ -197,7 +229,10 @@ void export_mission(const json& result, const std::string& source, MissionFormat
                    {"globalPlanAltitudeMode", relative ? 1 : 2},
                    {"plannedHomePosition", json::array({home.lat_deg, home.lon_deg, home.ground_m})},
                    {"items", items}}},
-                 {"geoFence", {{"version", 2}, {"circles", json::array()}, {"polygons", json::array()}}},
+                 {"geoFence",
+                  {{"version", 2},
+                   {"circles", fence_circles(result, source)},
+                   {"polygons", json::array()}}},
                  {"rallyPoints", {{"version", 2}, {"points", json::array()}}}};
     f << plan.dump(4) << '\n';
   } else if (format == MissionFormat::wpl) {
