@@ -93,6 +93,88 @@ TEST(RefineModel, GradientsMatchFiniteDifferences) {
   }
 }
 
+// The dive limit and the three ways of passing a no-fly cylinder (around, over, under) as
+// rows of the model, with their gradients.
+TEST(RefineModel, DiveAndCylinderRowsHaveExactGradients) {
+  const Trajectory& dp = dp_optimum();
+  Scenario s = Scenario::paper();
+  s.constraints.max_dive_deg = 20.0;
+  const Vec3 a = dp[5], b = dp[6], c = dp[12], d = dp[13];
+  const double hx = b.x - a.x, hy = b.y - a.y, h = std::hypot(hx, hy);
+  // Around: 1.5 km to the side of segment 5's midpoint, radius 1 km.
+  NoFlyCylinder around{(a.x + b.x) / 2 - 1.5 * hy / h, (a.y + b.y) / 2 + 1.5 * hx / h, 1.0};
+  // Over: on segment 12's midpoint, ceiling below both its ends; under: floor above them.
+  NoFlyCylinder over{(c.x + d.x) / 2, (c.y + d.y) / 2, 0.5};
+  over.ceiling_km = std::min(c.z, d.z) - 0.5;
+  NoFlyCylinder under{(c.x + d.x) / 2, (c.y + d.y) / 2, 0.5};
+  under.floor_km = std::max(c.z, d.z) + 0.5;
+  s.threats.no_fly_cylinders = {around, over, under};
+  ProblemOptions po;
+  po.build_lattice = false;
+  const Problem p = Problem::build(s, po);
+  const double curvature = margin_curvature(p.terrain(), 1.0);
+  const RefineModel plain(paper(), dp, false, 0.1, curvature);
+  const RefineModel m(p, dp, false, 0.1, curvature);
+  // Every segment passes `around` around (19 rows); segment 12 passes over `over` and under
+  // `under` (2 rows each); the other segments pass those two around.
+  EXPECT_EQ(m.constraints(), plain.constraints() + 19 + 18 * 2 + 2 * 2);
+  Trajectory off = dp;
+  for (std::size_t k = 1; k + 1 < off.size(); ++k) {
+    off[k].y += 0.3 * std::sin(2.0 * k);
+    off[k].z += 0.2 * std::cos(3.0 * k);
+  }
+  check_gradients(m, dp);
+  check_gradients(m, off);
+  // The dive row uses the dive limit: a 25 deg descent breaks it, a 25 deg climb does not.
+  const RefineModel steep(p, dp, false, 0.1, curvature);
+  std::vector<double> cv(steep.constraints());
+  Trajectory t = dp;
+  t[1].z = t[0].z - std::tan(deg_to_rad(25.0)) * horizontal_distance(t[0], t[1]);
+  steep.constraints(t, cv.data(), nullptr);
+  EXPECT_LE(cv[1], 0.0);  // climb row of segment 0
+  EXPECT_GT(cv[2], 0.0);  // dive row of segment 0
+}
+
+// A cylinder placed on the unconstrained refined path, clear of the lattice optimum: the
+// refinement now steers around it (no candidate enters it), still improves on the start and
+// passes every check.
+TEST(Refine, SteersAroundANoFlyCylinder) {
+  const RefineResult free_run = refine(paper(), dp_optimum());
+  const Trajectory& dp = dp_optimum();
+  const Trajectory& r = free_run.nodes;
+  // The refined node farthest from the lattice optimum's polyline, and that distance.
+  auto polyline_distance = [&](const Vec3& q) {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < dp.size(); ++i) {
+      const double ux = dp[i + 1].x - dp[i].x, uy = dp[i + 1].y - dp[i].y;
+      double t = ((q.x - dp[i].x) * ux + (q.y - dp[i].y) * uy) / (ux * ux + uy * uy);
+      t = std::clamp(t, 0.0, 1.0);
+      best = std::min(best, std::hypot(q.x - dp[i].x - t * ux, q.y - dp[i].y - t * uy));
+    }
+    return best;
+  };
+  std::size_t far = 1;
+  for (std::size_t k = 1; k + 1 < r.size(); ++k) {
+    if (polyline_distance(r[k]) > polyline_distance(r[far])) far = k;
+  }
+  const double gap = polyline_distance(r[far]);
+  ASSERT_GT(gap, 0.2) << "the refined path stays too close to the lattice optimum for this test";
+  Scenario s = Scenario::paper();
+  s.threats.no_fly_cylinders = {{r[far].x, r[far].y, 0.6 * gap}};
+  const Problem p = Problem::build(s, ProblemOptions{1});
+  ASSERT_TRUE(evaluate(p, dp).feasible);
+  ASSERT_FALSE(evaluate(p, r).feasible);  // the free optimum enters the cylinder
+  const RefineResult res = refine(p, dp);
+  EXPECT_TRUE(res.evaluation.feasible) << res.message;
+  EXPECT_TRUE(res.fine_sampled_feasible);
+  for (const Violation& v : evaluate(p, res.nodes).violations) {
+    EXPECT_NE(v.kind, ConstraintKind::no_fly) << v.message;
+  }
+  EXPECT_EQ(res.rejected, 0) << res.message;  // the model kept every candidate out
+  EXPECT_LT(res.refined_cost, res.start_cost - 0.5 * free_run.improvement) << res.message;
+  EXPECT_GE(res.refined_cost, free_run.refined_cost - 1e-9);
+}
+
 void expect_safe_and_not_worse(const Trajectory& start, const RefineResult& r) {
   const Evaluation e0 = evaluate(paper(), start);
   ASSERT_TRUE(e0.feasible);

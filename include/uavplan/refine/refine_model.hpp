@@ -1,10 +1,13 @@
 // The nonlinear programme the refinement solves (refine/refine.hpp), exposed so that its
 // gradients can be tested against finite differences. Variables: (y_k, z_k[, x_k]) of the
 // interior nodes k = 1..n-2. Objective: eq. 4. Inequalities c <= 0, in this order: per segment
-// L_min - L_i, dz_i - tan(theta_2) h_i, -dz_i - tan(theta_2) h_i; per interior node
+// L_min - L_i, dz_i - tan(theta_2) h_i, -dz_i - tan(theta_dive) h_i; per interior node
 // cos(theta_1) - cos(turn_k); per clearance point terrain(p) + clearance + delta_i - z(p), with
 // m_i points per segment at t = j / m_i (fixed for one round) and delta_i = H (h_i / m_i)^2 / 8
-// the curvature margin (docs/refinement.md §3).
+// the curvature margin (docs/refinement.md §3); per (segment, no-fly cylinder) pair, the way the
+// round's base passes it (docs/refinement.md §3): around it, r^2 - dist^2 <= 0 with dist the
+// horizontal distance from the axis to the segment; over it, ceiling - z <= 0 at both ends;
+// under it, z - floor <= 0 at both ends.
 #pragma once
 
 #include <algorithm>
@@ -53,6 +56,8 @@ class RefineModel {
     min_len_ = c.min_segment_km * (1.0 + kRelSlack);
     tan_climb_ =
         c.max_climb_deg < 90.0 ? std::tan(deg_to_rad(c.max_climb_deg)) * (1.0 - kRelSlack) : kInf;
+    tan_dive_ =
+        c.dive_deg() < 90.0 ? std::tan(deg_to_rad(c.dive_deg())) * (1.0 - kRelSlack) : kInf;
     cos_turn_ = std::cos(deg_to_rad(c.max_turn_deg)) + kRelSlack;
     clearance_ = c.clearance_km + kClearSlack;
     w_ = problem.scenario().cost;
@@ -71,7 +76,29 @@ class RefineModel {
         if (a.z + (b.z - a.z) * s - need < screen_km) points_.push_back({i, j});
       }
     }
-    constraints_ = 3 * (n_ - 1) + (n_ - 2) + static_cast<int>(points_.size());
+    // How the base passes each cylinder decides the (smooth) constraint that keeps it there. A
+    // base segment inside the disc yet neither wholly above nor below the band is left to the
+    // verification, which every accepted point passes (the evaluator's exact cylinder test).
+    const std::vector<NoFlyCylinder>& zones = problem.scenario().threats.no_fly_cylinders;
+    for (int i = 0; i + 1 < n_; ++i) {
+      for (const NoFlyCylinder& z : zones) {
+        const Vec3& a = base[i];
+        const Vec3& b = base[i + 1];
+        Pass pass{i, z, Pass::Way::around};
+        if (axis_distance2(a, b, z, nullptr, nullptr) >= z.radius_km * z.radius_km) {
+          pass.way = Pass::Way::around;
+        } else if (std::min(a.z, b.z) >= z.ceiling_km) {
+          pass.way = Pass::Way::over;
+        } else if (std::max(a.z, b.z) <= z.floor_km) {
+          pass.way = Pass::Way::under;
+        } else {
+          continue;
+        }
+        passes_.push_back(pass);
+        pass_rows_ += pass.way == Pass::Way::around ? 1 : 2;
+      }
+    }
+    constraints_ = 3 * (n_ - 1) + (n_ - 2) + static_cast<int>(points_.size()) + pass_rows_;
   }
 
   int variables() const { return (n_ - 2) * per_node_; }
@@ -149,11 +176,12 @@ class RefineModel {
         add(g(row), i, d.x / len, d.y / len, d.z / len);
       }
       ++row;
-      // +-dz - tan(theta_2) h <= 0; dh/dB_xy = d_xy / h.
+      // dz - tan(theta_2) h <= 0 and -dz - tan(theta_dive) h <= 0; dh/dB_xy = d_xy / h.
       for (int sign = 1; sign >= -1; sign -= 2) {
-        put(sign * d.z - (std::isfinite(tan_climb_) ? tan_climb_ * h : 0.0));
-        if (grad && h > 0.0 && std::isfinite(tan_climb_)) {
-          const double kx = tan_climb_ * d.x / h, ky = tan_climb_ * d.y / h;
+        const double tan_max = sign > 0 ? tan_climb_ : tan_dive_;
+        put(sign * d.z - (std::isfinite(tan_max) ? tan_max * h : 0.0));
+        if (grad && h > 0.0 && std::isfinite(tan_max)) {
+          const double kx = tan_max * d.x / h, ky = tan_max * d.y / h;
           add(g(row), i + 1, -kx, -ky, sign);
           add(g(row), i, kx, ky, -sign);
         }
@@ -207,10 +235,61 @@ class RefineModel {
       }
       ++row;
     }
+    for (const Pass& pass : passes_) {
+      const Vec3& a = t[pass.segment];
+      const Vec3& b = t[pass.segment + 1];
+      const NoFlyCylinder& z = pass.zone;
+      if (pass.way == Pass::Way::around) {
+        // r^2 (1 + slack) - dist^2 <= 0; dist^2 is C^1 in A and B (docs/refinement.md §3).
+        double ga[2], gb[2];
+        const double d2 = axis_distance2(a, b, z, ga, gb);
+        put(z.radius_km * z.radius_km * (1.0 + kRelSlack) - d2);
+        add(g(row), pass.segment, -ga[0], -ga[1], 0.0);
+        add(g(row), pass.segment + 1, -gb[0], -gb[1], 0.0);
+        ++row;
+        continue;
+      }
+      // Over: ceiling - z <= 0 at both ends (z is linear along the segment); under: z - floor.
+      const bool over = pass.way == Pass::Way::over;
+      for (int end = 0; end < 2; ++end) {
+        const double zk = end == 0 ? a.z : b.z;
+        put(over ? z.ceiling_km + kClearSlack - zk : zk - (z.floor_km - kClearSlack));
+        add(g(row), pass.segment + end, 0.0, 0.0, over ? -1.0 : 1.0);
+        ++row;
+      }
+    }
     return worst;
   }
 
  private:
+  // How the round's base passes one no-fly cylinder with one segment.
+  struct Pass {
+    enum class Way { around, over, under };
+    int segment;
+    NoFlyCylinder zone;
+    Way way;
+  };
+
+  // Squared horizontal distance from the cylinder's axis to segment A-B, and (when ga, gb are
+  // given) its gradient in A's and B's (x, y). With t* the clamped projection parameter and
+  // P = A + t* (B - A): d^2 = |C - P|^2, and by the envelope theorem d(d^2)/dA = -2 (C - P)
+  // (1 - t*), d(d^2)/dB = -2 (C - P) t* (t* constant where clamped).
+  static double axis_distance2(const Vec3& a, const Vec3& b, const NoFlyCylinder& z, double* ga,
+                               double* gb) {
+    const double ux = b.x - a.x, uy = b.y - a.y;
+    const double len2 = ux * ux + uy * uy;
+    double s = len2 > 0.0 ? ((z.x_km - a.x) * ux + (z.y_km - a.y) * uy) / len2 : 0.0;
+    s = std::clamp(s, 0.0, 1.0);
+    const double ex = z.x_km - (a.x + s * ux), ey = z.y_km - (a.y + s * uy);
+    if (ga) {
+      ga[0] = -2.0 * ex * (1.0 - s);
+      ga[1] = -2.0 * ey * (1.0 - s);
+      gb[0] = -2.0 * ex * s;
+      gb[1] = -2.0 * ey * s;
+    }
+    return ex * ex + ey * ey;
+  }
+
   // Adds (gx, gy, gz) for node k's variables; fixed nodes (S, T) have none.
   void add(double* grad, int k, double gx, double gy, double gz) const {
     if (!grad || k <= 0 || k >= n_ - 1) return;
@@ -227,10 +306,12 @@ class RefineModel {
   int per_node_;
   bool move_x_;
   double curvature_;
-  double min_len_ = 0.0, tan_climb_ = 0.0, cos_turn_ = 0.0, clearance_ = 0.0;
+  double min_len_ = 0.0, tan_climb_ = 0.0, tan_dive_ = 0.0, cos_turn_ = 0.0, clearance_ = 0.0;
   CostWeights w_;
   std::vector<int> m_;
   std::vector<std::pair<int, int>> points_;
+  std::vector<Pass> passes_;
+  int pass_rows_ = 0;
   int constraints_ = 0;
 };
 
