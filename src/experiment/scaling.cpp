@@ -232,7 +232,8 @@ void scaling(Context& ctx) {
       "Sweep (b) also divides h_y by r: as first stated (h_x / r and L_min / r only) it has no "
       "feasible trajectory already at r = 2, because a one-row move of 5 km over 2.5 km of "
       "plane spacing turns by 63 deg > theta_1. Measured, DP at r = 2 with h_y kept: " +
-      literal_b_message + ".\n\n";
+      literal_b_message +
+      (!literal_b_message.empty() && literal_b_message.back() == '.' ? "\n\n" : ".\n\n");
   std::string verdict;
   for (const Sweep& sw : sweeps) {
     json pts = json::array();
