@@ -31,13 +31,17 @@ void BM_TerrainHeight(benchmark::State& state) {
 BENCHMARK(BM_TerrainHeight);
 
 // Scenario -> Problem (lattice tables) -> DP result: the DP's whole cost.
-void BM_DpTotal(benchmark::State& state) {
+// Scenario -> Problem (lattice tables) -> DP result with or without the pruning of edges no S-T
+// path can use (ProblemOptions::prune_unreachable; the result is the same).
+void dp_total(benchmark::State& state, bool prune) {
   const Scenario s = paper_with_n(static_cast<int>(state.range(0)));
-  const int threads = static_cast<int>(state.range(1));
+  ProblemOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  options.prune_unreachable = prune;
   DpPlanner dp;
   double cost = 0.0;
   for (auto _ : state) {
-    Problem p = Problem::build(s, {threads});
+    Problem p = Problem::build(s, options);
     PlanResult r = dp.plan(p, {});
     // DoNotOptimize on a double is miscompiled by GCC in libbenchmark 1.7 (google/benchmark
     // issue 903): keep the result alive through a pointer instead.
@@ -46,8 +50,15 @@ void BM_DpTotal(benchmark::State& state) {
   }
   state.counters["cost"] = benchmark::Counter(cost);
 }
+void BM_DpTotal(benchmark::State& state) { dp_total(state, true); }
+void BM_DpTotalUnpruned(benchmark::State& state) { dp_total(state, false); }
 BENCHMARK(BM_DpTotal)
     ->ArgsProduct({{10, 20}, {1, 2}})
+    ->ArgNames({"n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_DpTotalUnpruned)
+    ->ArgsProduct({{20}, {1, 2}})
     ->ArgNames({"n", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -145,7 +145,9 @@ void scaling(Context& ctx) {
           std::floor(e.y_max_km / hy + 1e-9) - std::ceil(e.y_min_km / hy - 1e-9) + 1;
       const double levels = std::floor(s.constraints.z_max_km / hz + 1e-9) + 1;
       const double decisions = (2.0 * shape.l_y() + 1) * (2.0 * shape.l_z() + 1);
-      const double est_mb = shape.n() * rows * levels * decisions * 13.0 / 1e6;
+      // 9 bytes (cost, status) per decision of every node: an upper bound, as only live nodes
+      // have table rows.
+      const double est_mb = shape.n() * rows * levels * decisions * 9.0 / 1e6;
       if (est_mb > o.max_lattice_mb) {
         stop = "r = " + std::to_string(r) + " would need about " + fmt(est_mb, 0) +
                " MB of lattice tables, over --max-lattice-mb = " + fmt(o.max_lattice_mb, 0);

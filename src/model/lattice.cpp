@@ -117,8 +117,12 @@ struct LatticeBuilder {
 
   int lattice_level_of(int k) const { return lat.planes_[k].levels[0]; }
 
+  struct PlaneCounts {
+    long samples = 0, edges = 0, feasible = 0, pruned = 0;
+  };
+
   // Edge and turn tables of plane k (edges to plane k + 1, turns at plane k).
-  long build_plane(int k) {
+  PlaneCounts build_plane(int k) {
     const int n = problem.n();
     const Constraints& c = problem.scenario().constraints;
     const ClimbLimit climb(c);
@@ -128,7 +132,7 @@ struct LatticeBuilder {
     const int ly = lat.l_y_, lz = lat.l_z_;
     const int dcount = lat.decisions();
     Lattice::Plane& pl = lat.planes_[k];
-    long samples = 0;
+    PlaneCounts counts;
 
     if (k > 0 && k < n - 1) {
       const Lattice::Plane& prev = lat.planes_[k - 1];
@@ -154,41 +158,60 @@ struct LatticeBuilder {
       }
     }
 
-    if (k == n - 1) return 0;
-    const std::size_t size = pl.nodes.size() * dcount;
-    pl.edge_target.assign(size, -1);
+    if (k == n - 1) return counts;
+    const bool first = k == 0;
+    const bool last = k + 1 == n - 1;
+    const Lattice::Plane& next = lat.planes_[k + 1];
+    // Table rows for the live nodes; the others only count their candidate edges (all pruned).
+    pl.slot.assign(pl.nodes.size(), -1);
+    int live_nodes = 0;
+    for (int u = 0; u < static_cast<int>(pl.nodes.size()); ++u) {
+      if (lat.live(k, u)) {
+        pl.slot[u] = live_nodes++;
+        continue;
+      }
+      const int r = pl.rows[u], j = pl.levels[u];
+      long targets = 0;
+      if (last) {
+        targets = std::abs(next.rows[0] - r) <= ly && std::abs(next.levels[0] - j) <= lz;
+      } else {
+        const int rows = std::min(lat.row_max_, r + ly) - std::max(lat.row_min_, r - ly) + 1;
+        const int levels = std::min(lat.level_max_, j + lz) - std::max(0, j - lz) + 1;
+        targets = static_cast<long>(std::max(0, rows)) * std::max(0, levels);
+      }
+      counts.edges += targets;
+      counts.pruned += targets;
+    }
+    const std::size_t size = static_cast<std::size_t>(live_nodes) * dcount;
     pl.edge_cost.assign(size, Lattice::kInfinity);
     pl.edge_status.assign(size, EdgeStatus::no_node);
 
-    const bool first = k == 0;
-    const bool last = k + 1 == n - 1;
     // Nodes of plane k are grouped by row ("columns" of equal x, y); all share one line per di.
     const int levels_here = first ? 1 : lat.level_max_ + 1;
     const int columns = static_cast<int>(pl.nodes.size()) / levels_here;
-    const Lattice::Plane& next = lat.planes_[k + 1];
-    // Records the edges from u on the line to row trow as pruned (not evaluated).
+    // Records the edges from live node u on the line to row trow as pruned (not evaluated).
     auto prune_edges = [&](int u, int di, int trow) {
       for (int dj = -lz; dj <= lz; ++dj) {
-        const int v = lat.node_at(k + 1, trow, pl.levels[u] + dj);
-        if (v < 0) continue;
-        const int e = u * dcount + lat.decision(di, dj);
-        pl.edge_target[e] = v;
-        pl.edge_status[e] = EdgeStatus::pruned;
+        if (lat.node_at(k + 1, trow, pl.levels[u] + dj) < 0) continue;
+        pl.edge_status[static_cast<std::size_t>(pl.slot[u]) * dcount + lat.decision(di, dj)] =
+            EdgeStatus::pruned;
       }
     };
     for (int col = 0; col < columns; ++col) {
       const int u0 = col * levels_here;
       const Vec3& a0 = pl.nodes[u0];
       const int row = pl.rows[u0];
+      if (row < pl.live_row_lo || row > pl.live_row_hi) continue;  // no live node in the column
       for (int di = -ly; di <= ly; ++di) {
         const int trow = row + di;
         // Representative target on the line: the first existing level.
         int v0 = -1;
         for (int j = 0; j <= lat.level_max_ && v0 < 0; ++j) v0 = lat.node_at(k + 1, trow, j);
         if (v0 < 0) continue;
-        if (row < pl.live_row_lo || row > pl.live_row_hi || trow < next.live_row_lo ||
-            trow > next.live_row_hi) {
-          for (int lu = 0; lu < levels_here; ++lu) prune_edges(u0 + lu, di, trow);
+        if (trow < next.live_row_lo || trow > next.live_row_hi) {
+          for (int lu = 0; lu < levels_here; ++lu) {
+            if (pl.slot[u0 + lu] >= 0) prune_edges(u0 + lu, di, trow);
+          }
           continue;
         }
         const Vec3& b0 = lat.planes_[k + 1].nodes[v0];
@@ -206,10 +229,7 @@ struct LatticeBuilder {
           const int u = u0 + lu;
           const Vec3& a = pl.nodes[u];
           const int lev = pl.levels[u];
-          if (lev < pl.live_level_lo || lev > pl.live_level_hi) {
-            prune_edges(u, di, trow);
-            continue;
-          }
+          if (pl.slot[u] < 0) continue;  // not live: no table row, every edge pruned
           int lowest;
           if (last) {
             lowest = line.clear(a.z, b0.z) ? lattice_level_of(k + 1) : none;
@@ -226,9 +246,9 @@ struct LatticeBuilder {
           for (int dj = -lz; dj <= lz; ++dj) {
             const int v = lat.node_at(k + 1, trow, lev + dj);
             if (v < 0) continue;
-            const int e = u * dcount + lat.decision(di, dj);
+            const std::size_t e =
+                static_cast<std::size_t>(pl.slot[u]) * dcount + lat.decision(di, dj);
             const Vec3& b = lat.planes_[k + 1].nodes[v];
-            pl.edge_target[e] = v;
             if (lev + dj < next.live_level_lo || lev + dj > next.live_level_hi) {
               pl.edge_status[e] = EdgeStatus::pruned;
               continue;
@@ -259,10 +279,15 @@ struct LatticeBuilder {
             pl.edge_cost[e] = segment_cost(a, b, problem.scenario().cost);
           }
         }
-        samples += line.samples_evaluated();
+        counts.samples += line.samples_evaluated();
       }
     }
-    return samples;
+    for (const EdgeStatus s : pl.edge_status) {
+      counts.edges += s != EdgeStatus::no_node;
+      counts.feasible += s == EdgeStatus::ok;
+      counts.pruned += s == EdgeStatus::pruned;
+    }
+    return counts;
   }
 };
 
@@ -275,6 +300,10 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
   const double h_y = sc.lattice.h_y_km, h_z = sc.lattice.h_z_km;
   lat->l_y_ = problem.l_y();
   lat->l_z_ = problem.l_z();
+  for (int d = 0; d < lat->decisions(); ++d) {
+    lat->decision_di_.push_back(d / (2 * lat->l_z_ + 1) - lat->l_y_);
+    lat->decision_dj_.push_back(d % (2 * lat->l_z_ + 1) - lat->l_z_);
+  }
   lat->row_min_ = static_cast<int>(std::ceil(ext.y_min_km / h_y - 1e-9));
   lat->row_max_ = static_cast<int>(std::floor(ext.y_max_km / h_y + 1e-9));
   lat->level_max_ = static_cast<int>(std::floor(sc.constraints.z_max_km / h_z + 1e-9));
@@ -282,15 +311,15 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
   LatticeBuilder b{problem, *lat, h_y, h_z, options.certified_edges, options.prune_unreachable};
   b.make_nodes();
   const int n = problem.n();
-  std::vector<long> samples(n, 0);
+  std::vector<LatticeBuilder::PlaneCounts> counts(n);
   const int workers = std::clamp(options.threads, 1, n);
   if (workers == 1) {
-    for (int k = 0; k < n; ++k) samples[k] = b.build_plane(k);
+    for (int k = 0; k < n; ++k) counts[k] = b.build_plane(k);
   } else {
     std::vector<std::thread> pool;
     for (int w = 0; w < workers; ++w) {
       pool.emplace_back([&, w] {
-        for (int k = w; k < n; k += workers) samples[k] = b.build_plane(k);
+        for (int k = w; k < n; k += workers) counts[k] = b.build_plane(k);
       });
     }
     for (auto& t : pool) t.join();
@@ -300,14 +329,13 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
   for (int k = 0; k < n; ++k) {
     const Plane& p = lat->planes_[k];
     st.nodes += static_cast<long>(p.nodes.size());
-    st.terrain_samples += samples[k];
-    for (std::size_t e = 0; e < p.edge_status.size(); ++e) {
-      if (p.edge_target[e] >= 0) ++st.edges;
-      if (p.edge_status[e] == EdgeStatus::ok) ++st.feasible_edges;
-      if (p.edge_status[e] == EdgeStatus::pruned) ++st.pruned_edges;
-    }
+    st.terrain_samples += counts[k].samples;
+    st.edges += counts[k].edges;
+    st.feasible_edges += counts[k].feasible;
+    st.pruned_edges += counts[k].pruned;
     st.memory_bytes += p.nodes.size() * (sizeof(Vec3) + 2 * sizeof(int) + 1) +
-                       p.edge_target.size() * (sizeof(int) + sizeof(double) + 1) + p.turn.size();
+                       p.slot.size() * sizeof(int) +
+                       p.edge_cost.size() * (sizeof(double) + sizeof(EdgeStatus)) + p.turn.size();
   }
   st.build_seconds = watch.seconds();
   return lat;

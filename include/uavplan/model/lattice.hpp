@@ -63,14 +63,25 @@ class Lattice {
   int l_z() const { return l_z_; }
   int decisions() const { return (2 * l_y_ + 1) * (2 * l_z_ + 1); }
   int decision(int di, int dj) const { return (di + l_y_) * (2 * l_z_ + 1) + (dj + l_z_); }
-  int decision_di(int d) const { return d / (2 * l_z_ + 1) - l_y_; }
-  int decision_dj(int d) const { return d % (2 * l_z_ + 1) - l_z_; }
+  // Row and level offsets of decision d (tables: the planners' inner loops ask for them often).
+  int decision_di(int d) const { return decision_di_[d]; }
+  int decision_dj(int d) const { return decision_dj_[d]; }
 
-  // Edge from node u of plane k (0 <= k < planes() - 1) by decision d.
-  int edge_target(int k, int u, int d) const { return planes_[k].edge_target[u * decisions() + d]; }
-  double edge_cost(int k, int u, int d) const { return planes_[k].edge_cost[u * decisions() + d]; }
+  // Edge from node u of plane k (0 <= k < planes() - 1) by decision d: the node of plane k + 1
+  // it leads to (-1 when the perturbation limits, the altitude band or the map leave none), its
+  // eq. 4 cost (+inf unless feasible) and why it is absent. Tables are kept for live nodes only
+  // (live()); every edge of a node that is not live is pruned.
+  int edge_target(int k, int u, int d) const {
+    return node_at(k + 1, row(k, u) + decision_di(d), level(k, u) + decision_dj(d));
+  }
+  double edge_cost(int k, int u, int d) const {
+    const int s = planes_[k].slot[u];
+    return s < 0 ? kInfinity : planes_[k].edge_cost[static_cast<std::size_t>(s) * decisions() + d];
+  }
   EdgeStatus edge_status(int k, int u, int d) const {
-    return planes_[k].edge_status[u * decisions() + d];
+    const int s = planes_[k].slot[u];
+    if (s >= 0) return planes_[k].edge_status[static_cast<std::size_t>(s) * decisions() + d];
+    return edge_target(k, u, d) < 0 ? EdgeStatus::no_node : EdgeStatus::pruned;
   }
   // Turning angle at node u of interior plane k, arriving from row prev_row of plane k - 1 and
   // leaving to row next_row of plane k + 1, within theta_1. Rows must be within l_y of row(k, u).
@@ -92,8 +103,11 @@ class Lattice {
     std::vector<int> rows;
     std::vector<int> levels;
     std::vector<std::uint8_t> clear;
-    std::vector<int> edge_target;        // size nodes * decisions
-    std::vector<double> edge_cost;       // +inf when not feasible
+    // Edge tables, one row of decisions() entries per live node: slot[u] is node u's row, -1
+    // when u is not live. Storing only live rows keeps the tables small (first-touching fresh
+    // memory was a fifth of the build time).
+    std::vector<int> slot;
+    std::vector<double> edge_cost;  // [slot * decisions + d], +inf when not feasible
     std::vector<EdgeStatus> edge_status;
     std::vector<std::uint8_t> turn;      // [row - row_base][di_in][di_out], interior planes
     int turn_row_base = 0;
@@ -104,6 +118,7 @@ class Lattice {
   std::vector<Plane> planes_;
   int l_y_ = 1;
   int l_z_ = 1;
+  std::vector<int> decision_di_, decision_dj_;
   int row_min_ = 0;
   int row_max_ = 0;
   int level_max_ = 0;
