@@ -473,4 +473,24 @@ TEST(DpInfeasible, ClimbTooSteepForTheRidge) {
   expect_infeasible(p);
 }
 
+TEST(DpInfeasible, TargetOutOfReachOfTheMovesSaysSo) {
+  // n = 10 with lambda_y = 0.1 gives l_y = 1: 9 one-row moves cannot span S's row 1 to T's 20.
+  Scenario s = Scenario::paper();
+  s.lattice.n = 10;
+  s.lattice.lambda_y = 0.1;
+  for (bool prune : {true, false}) {
+    ProblemOptions o;
+    o.prune_unreachable = prune;
+    const Problem p = Problem::build(s, o);
+    ASSERT_EQ(p.l_y(), 1);
+    const PlanResult r = run_dp(p);
+    EXPECT_EQ(r.status, PlanStatus::infeasible);
+    EXPECT_NE(r.message.find("T cannot be reached from S within the perturbation limits"),
+              std::string::npos)
+        << r.message;
+    EXPECT_NE(r.message.find("span 9 rows"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("19 rows"), std::string::npos) << r.message;
+  }
+}
+
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "uavplan/core/error.hpp"
@@ -29,6 +30,20 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
   const Constraints& c = sc.constraints;
   const Terrain& terrain = problem.terrain();
   const bool geo = sc.geo.has_value();
+  // Before any constraint: can the lattice's moves span S to T at all?
+  const int last = lat.planes() - 1;
+  const int drow = std::abs(lat.row(last, 0) - lat.row(0, 0));
+  const int dlevel = std::abs(lat.level(last, 0) - lat.level(0, 0));
+  if (drow > lat.l_y() * last || dlevel > lat.l_z() * last) {
+    std::ostringstream os;
+    os << "no feasible trajectory: T cannot be reached from S within the perturbation limits, "
+          "whatever the terrain: "
+       << last << " moves of at most l_y = " << lat.l_y() << " rows and l_z = " << lat.l_z()
+       << " levels span " << lat.l_y() * last << " rows and " << lat.l_z() * last
+       << " levels, but S and T are " << drow << " rows and " << dlevel
+       << " levels apart (raise lattice.lambda_y / lambda_z or n).";
+    return os.str();
+  }
   auto len = [geo](double km) {
     std::ostringstream os;
     os << km << " km";
