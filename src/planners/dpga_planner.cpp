@@ -31,12 +31,7 @@ namespace {
 
 constexpr double kInf = Lattice::kInfinity;
 
-void check(bool ok, const char* field, const std::string& value, const char* rule) {
-  if (!ok) throw InputError(std::string("options.") + field, value, rule);
-}
-void check(bool ok, const char* field, double value, const char* rule) {
-  check(ok, field, format_number(value), rule);
-}
+using detail::check_option;
 
 struct State {
   int node = 0;
@@ -115,25 +110,16 @@ std::vector<int> keep_pareto(const std::vector<double>& f, const std::vector<dou
 }  // namespace
 
 void DpgaOptions::validate() const {
-  check(q >= 1, "q", q, "must be >= 1 (and <= n - 1)");
-  check(stage_population >= 2, "stage_population", stage_population, "must be >= 2");
-  check(stage_generations >= 0, "stage_generations", stage_generations, "must be >= 0");
-  check(crossover_probability >= 0.0 && crossover_probability <= 1.0, "crossover_probability",
-        crossover_probability, "must be in [0, 1]");
-  check(mutation_probability >= 0.0 && mutation_probability <= 1.0, "mutation_probability",
-        mutation_probability, "must be in [0, 1]");
-  check(tournament_size >= 1, "tournament_size", tournament_size, "must be >= 1");
-  check(elites >= 1, "elites", elites, "must be >= 1 (elitism keeps the best, Theorem 1)");
-  check(population >= 2, "population", population, "must be >= 2");
-  check(generations >= 0, "generations", generations, "must be >= 0");
-  check(screening == "bound" || screening == "pareto", "screening", screening,
-        "must be \"bound\" or \"pareto\"");
-  check(max_states >= 1, "max_states", max_states, "must be >= 1");
-  check(max_targets >= 1, "max_targets", max_targets, "must be >= 1");
-  const int m1 = effective_stage_population();
-  check(tournament_size <= m1, "tournament_size", tournament_size,
-        "must be <= the stage population");
-  check(elites < m1, "elites", elites, "must be < the stage population");
+  check_option(q >= 1, "q", q, "must be >= 1 (and <= n - 1)");
+  check_option(stage_population >= 2, "stage_population", stage_population, "must be >= 2");
+  check_option(stage_generations >= 0, "stage_generations", stage_generations, "must be >= 0");
+  check_option(population >= 2, "population", population, "must be >= 2");
+  check_option(generations >= 0, "generations", generations, "must be >= 0");
+  check_option(screening == "bound" || screening == "pareto", "screening", screening,
+               "must be \"bound\" or \"pareto\"");
+  check_option(max_states >= 1, "max_states", max_states, "must be >= 1");
+  check_option(max_targets >= 1, "max_targets", max_targets, "must be >= 1");
+  detail::check_operator_options(*this, effective_stage_population());
 }
 
 int DpgaOptions::effective_stage_population() const {
@@ -148,19 +134,17 @@ int DpgaOptions::effective_stage_generations() const {
 }
 
 nlohmann::json DpgaOptions::to_json() const {
-  return {{"q", q},
-          {"stage_population", effective_stage_population()},
-          {"stage_generations", effective_stage_generations()},
-          {"crossover_probability", crossover_probability},
-          {"mutation_probability", mutation_probability},
-          {"tournament_size", tournament_size},
-          {"elites", elites},
-          {"equal_effort", equal_effort},
-          {"population", population},
-          {"generations", generations},
-          {"screening", screening},
-          {"max_states", max_states},
-          {"max_targets", max_targets}};
+  nlohmann::json j = {{"q", q},
+                      {"stage_population", effective_stage_population()},
+                      {"stage_generations", effective_stage_generations()},
+                      {"equal_effort", equal_effort},
+                      {"population", population},
+                      {"generations", generations},
+                      {"screening", screening},
+                      {"max_states", max_states},
+                      {"max_targets", max_targets}};
+  detail::write_operator_options(*this, j);
+  return j;
 }
 
 DpgaOptions DpgaOptions::from_json(const nlohmann::json& j) {
@@ -168,10 +152,7 @@ DpgaOptions DpgaOptions::from_json(const nlohmann::json& j) {
   detail::read_option(j, "q", o.q);
   detail::read_option(j, "stage_population", o.stage_population);
   detail::read_option(j, "stage_generations", o.stage_generations);
-  detail::read_option(j, "crossover_probability", o.crossover_probability);
-  detail::read_option(j, "mutation_probability", o.mutation_probability);
-  detail::read_option(j, "tournament_size", o.tournament_size);
-  detail::read_option(j, "elites", o.elites);
+  detail::read_operator_options(j, o);
   detail::read_option(j, "equal_effort", o.equal_effort);
   detail::read_option(j, "population", o.population);
   detail::read_option(j, "generations", o.generations);

@@ -16,44 +16,23 @@
 
 namespace uavplan {
 
-namespace {
-
-void check(bool ok, const char* field, double value, const char* rule) {
-  if (!ok) throw InputError(std::string("options.") + field, format_number(value), rule);
-}
-
-}  // namespace
-
 void GaOptions::validate() const {
-  check(population >= 2, "population", population, "must be >= 2");
-  check(generations >= 0, "generations", generations, "must be >= 0");
-  check(crossover_probability >= 0.0 && crossover_probability <= 1.0, "crossover_probability",
-        crossover_probability, "must be in [0, 1]");
-  check(mutation_probability >= 0.0 && mutation_probability <= 1.0, "mutation_probability",
-        mutation_probability, "must be in [0, 1]");
-  check(tournament_size >= 1 && tournament_size <= population, "tournament_size", tournament_size,
-        "must be in [1, population]");
-  check(elites >= 1 && elites < population, "elites", elites,
-        "must be in [1, population - 1] (elitism keeps the best, Theorem 1)");
+  detail::check_option(population >= 2, "population", population, "must be >= 2");
+  detail::check_option(generations >= 0, "generations", generations, "must be >= 0");
+  detail::check_operator_options(*this, population);
 }
 
 nlohmann::json GaOptions::to_json() const {
-  return {{"population", population},
-          {"generations", generations},
-          {"crossover_probability", crossover_probability},
-          {"mutation_probability", mutation_probability},
-          {"tournament_size", tournament_size},
-          {"elites", elites}};
+  nlohmann::json j = {{"population", population}, {"generations", generations}};
+  detail::write_operator_options(*this, j);
+  return j;
 }
 
 GaOptions GaOptions::from_json(const nlohmann::json& j) {
   GaOptions o;
   detail::read_option(j, "population", o.population);
   detail::read_option(j, "generations", o.generations);
-  detail::read_option(j, "crossover_probability", o.crossover_probability);
-  detail::read_option(j, "mutation_probability", o.mutation_probability);
-  detail::read_option(j, "tournament_size", o.tournament_size);
-  detail::read_option(j, "elites", o.elites);
+  detail::read_operator_options(j, o);
   o.validate();
   return o;
 }
