@@ -249,6 +249,11 @@ TEST(Experiment, ScalingReportsSizesGapsAndExponents) {
   const std::string md = slurp(out.report_md);
   EXPECT_NE(md.find("Growth exponents"), std::string::npos);
   EXPECT_NE(md.find("Verdict"), std::string::npos);
+  // The closing sentence follows the counts: "any size" only when DPGA was never faster.
+  int faster = 0;
+  for (const json& sw : s["sweeps"]) faster += sw["dpga_faster_than_dp_search"].get<int>();
+  EXPECT_EQ(md.find("does not hold at any size measured") != std::string::npos, faster == 0);
+  EXPECT_EQ(md.find("holds here only at the sizes counted above") != std::string::npos, faster > 0);
 }
 
 TEST(Experiment, AllRunsEveryExperimentWithProgress) {

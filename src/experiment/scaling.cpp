@@ -237,6 +237,7 @@ void scaling(Context& ctx) {
       literal_b_message +
       (!literal_b_message.empty() && literal_b_message.back() == '.' ? "\n\n" : ".\n\n");
   std::string verdict;
+  int faster_anywhere = 0;  // sizes, over both sweeps, where DPGA beat the DP in search time
   for (const Sweep& sw : sweeps) {
     json pts = json::array();
     std::vector<std::vector<std::string>> rows;
@@ -337,6 +338,7 @@ void scaling(Context& ctx) {
                std::to_string(dpga_faster_search) + " of " + std::to_string(compared) +
                " sizes in search time and at " + std::to_string(dpga_faster_total) + " of " +
                std::to_string(compared) + " including the lattice build." + cross + "\n";
+    faster_anywhere += dpga_faster_search;
   }
   json& sum = ctx.summary("scaling");
   sum = {{"runs", runs},      {"dp_time_limit_s", o.dp_time_limit_s},
@@ -351,9 +353,13 @@ void scaling(Context& ctx) {
   md +=
       "\nOn this implementation the DP is a table-driven recursion whose work is states x "
       "decisions; the GA and DPGA read the same tables, and the lattice build (clearance "
-      "sampling) is shared by all, so it cannot be what separates them. The paper's claim "
-      "that DPGA beats DP holds here only at the sizes counted above as DPGA faster; at every "
-      "other size measured it does not.\n\n";
+      "sampling) is shared by all, so it cannot be what separates them. " +
+      std::string(faster_anywhere == 0
+                      ? "The paper's claim that DPGA beats DP does not hold at any size measured "
+                        "here.\n\n"
+                      : "The paper's claim that DPGA beats DP holds here only at the sizes "
+                        "counted above as DPGA faster; at every other size measured it does "
+                        "not.\n\n");
   md += ctx.figure_md(ctx.figure_base("scaling_time"),
                       "Scaling: time against lattice size (log axes)");
   ctx.add_section(md);
