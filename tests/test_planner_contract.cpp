@@ -3,12 +3,14 @@
 // accepts at the reported cost, never below the exact DP optimum; the same seed gives the same
 // result with 1 and 2 threads; a time limit it cannot meet ends in budget_exhausted with a
 // reason (and, if it returns a trajectory, a feasible one); a scenario with no feasible path is
-// "infeasible" with a reason, not a crash; an unknown option is an InputError naming it. A new
+// "infeasible" with a reason, not a crash; an unknown option is an InputError naming it;
+// progress is reported in [0, 1], non-decreasing, ending at 1, and changes nothing. A new
 // planner added to the registry is tested here without editing this file.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/model/evaluator.hpp"
@@ -84,6 +86,26 @@ TEST_P(PlannerContract, SameSeedSameResultWithOneAndTwoThreads) {
     EXPECT_EQ(a.nodes[i].y, b.nodes[i].y) << i;
     EXPECT_EQ(a.nodes[i].z, b.nodes[i].z) << i;
   }
+}
+
+TEST_P(PlannerContract, ReportsProgressWithoutChangingTheResult) {
+  PlanRequest r = plan_request(7, 1);
+  std::vector<double> fractions;
+  r.progress = [&](double f, const std::string& what) {
+    fractions.push_back(f);
+    EXPECT_FALSE(what.empty());
+  };
+  const PlanResult with = planner()->plan(paper_n10(), r);
+  const PlanResult without = planner()->plan(paper_n10(), plan_request(7, 1));
+  ASSERT_FALSE(fractions.empty());
+  for (std::size_t i = 0; i < fractions.size(); ++i) {
+    EXPECT_GE(fractions[i], 0.0);
+    EXPECT_LE(fractions[i], 1.0);
+    if (i > 0) EXPECT_GE(fractions[i], fractions[i - 1]);
+  }
+  EXPECT_EQ(fractions.back(), 1.0);
+  EXPECT_EQ(with.cost, without.cost);
+  EXPECT_EQ(with.evaluations, without.evaluations);
 }
 
 TEST_P(PlannerContract, UnmeetableTimeLimitIsBudgetExhaustedWithAReason) {

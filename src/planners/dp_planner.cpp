@@ -197,6 +197,10 @@ PlanResult DpPlanner::plan(const Problem& problem, const PlanRequest& request) c
         }
       }
     }
+    if (request.progress) {
+      request.progress(static_cast<double>(k + 1) / (n - 1),
+                       "dp: plane " + std::to_string(k + 1) + " of " + std::to_string(n - 1));
+    }
     if (watch.seconds() > request.time_limit_s) {
       result.status = PlanStatus::budget_exhausted;
       result.message = "time limit of " + format_number(request.time_limit_s) +

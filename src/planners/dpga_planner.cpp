@@ -200,7 +200,7 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
 
   long evaluations = 0;
   long ga_runs = 0;
-  const detail::Deadline deadline{&watch, request.time_limit_s};
+  const detail::GaControl control{&watch, request.time_limit_s, {}};
   int stopped_stage = 0;  // first stage with a GA run cut short by the time limit (0: none)
   nlohmann::json stages = nlohmann::json::array();
   for (int i = 1; i <= q; ++i) {
@@ -343,7 +343,7 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
             lat, seg, mask, reach[k1].data(), params,
             derive_seed(request.seed,
                         {static_cast<std::uint64_t>(i - 1), static_cast<std::uint64_t>(r)}),
-            inner, !to_target, deadline);
+            inner, !to_target, control);
       }
       // eq. 8, in run order.
       long stage_evals = 0;
@@ -377,6 +377,10 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
     info["states_out"] = out.states().size();
     info["best"] = best;
     stages.push_back(info);
+    if (request.progress) {
+      request.progress(static_cast<double>(i) / q, "dpga: stage " + std::to_string(i) + " of " +
+                                                       std::to_string(q) + " done");
+    }
   }
 
   result.evaluations = evaluations;

@@ -50,9 +50,18 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
   seg.k0 = 0;
   seg.k1 = n - 1;
   seg.a0 = lat.l_y();
+  detail::GaControl control{&watch, request.time_limit_s, {}};
+  if (request.progress) {
+    const int total = options_.generations;
+    control.on_generation = [&request, total](int g, double best) {
+      request.progress(static_cast<double>(g) / std::max(1, total),
+                       "ga: generation " + std::to_string(g) + " of " + std::to_string(total) +
+                           ", best cost " + format_fixed(best, 4));
+    };
+  }
   const detail::SegmentResult r = detail::run_segment_ga(
       lat, seg, mask, nullptr, params, derive_seed(request.seed, {0, 0}), request.threads, false,
-      detail::Deadline{&watch, request.time_limit_s});
+      control);
   result.evaluations = r.evaluations;
   result.history = r.history;
   result.details = {{"population", options_.population},

@@ -168,7 +168,7 @@ class SegmentGa {
     if (count > 0) path[i] = cand[rng.below(static_cast<std::uint32_t>(count))];
   }
 
-  SegmentResult run(std::uint64_t stream, int threads, bool track, const Deadline& deadline) const {
+  SegmentResult run(std::uint64_t stream, int threads, bool track, const GaControl& control) const {
     SegmentResult res;
     const int m = p_.population;
     if (track) {
@@ -206,7 +206,7 @@ class SegmentGa {
     std::vector<int> order(m);
     const int elites = std::min(p_.elites, m);
     for (int g = 1; g <= p_.generations; ++g) {
-      if (deadline.passed()) {
+      if (control.deadline_passed()) {
         res.stopped = true;
         break;
       }
@@ -241,6 +241,7 @@ class SegmentGa {
       fit.swap(next_fit);
       record(res, pop, fit, elites, m, track);
       res.history.push_back(best_of(fit).cost);
+      if (control.on_generation) control.on_generation(g, res.history.back());
     }
     finish(res, pop, fit, m, track);
     return res;
@@ -365,9 +366,9 @@ ReachMask::ReachMask(const Lattice& lat, int k0, int k1, const std::vector<int>&
 SegmentResult run_segment_ga(const Lattice& lat, const Segment& seg, const ReachMask& mask,
                              const std::uint8_t* end_ok, const GaParams& params,
                              std::uint64_t stream, int threads, bool track_arrivals,
-                             const Deadline& deadline) {
+                             const GaControl& control) {
   return SegmentGa(lat, seg, mask, end_ok, params)
-      .run(stream, std::max(1, threads), track_arrivals, deadline);
+      .run(stream, std::max(1, threads), track_arrivals, control);
 }
 
 double path_cost(const Lattice& lat, const std::vector<int>& nodes) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -69,19 +70,22 @@ struct Segment {
   int u1 = 0, target = 0;
 };
 
-// The wall-clock budget of one plan() call (PlanRequest::time_limit_s). GA runs check it before
-// each generation and stop once it has passed, keeping the best of what they made, so a stopped
-// run still returns a feasible path (its initial population is feasible by construction). The
-// default never passes; only then does a run depend on its seed alone.
-struct Deadline {
+// What the caller controls of one GA run besides its parameters. The wall-clock budget of the
+// plan() call (PlanRequest::time_limit_s): runs check it before each generation and stop once it
+// has passed, keeping the best of what they made, so a stopped run still returns a feasible path
+// (its initial population is feasible by construction); the default never passes, and only then
+// does a run depend on its seed alone. on_generation (may be empty) is called after each
+// generation with its number and the best cost so far, from the thread that called the run.
+struct GaControl {
   const Stopwatch* watch = nullptr;
   double limit_s = std::numeric_limits<double>::infinity();
-  bool passed() const { return watch != nullptr && watch->seconds() > limit_s; }
+  std::function<void(int generation, double best_cost)> on_generation;
+  bool deadline_passed() const { return watch != nullptr && watch->seconds() > limit_s; }
 };
 
 struct SegmentResult {
   bool feasible = false;
-  bool stopped = false;              // the deadline passed before every generation had run
+  bool stopped = false;              // the time limit passed before every generation had run
   double cost = Lattice::kInfinity;  // edge costs summed in order from the segment's source
   std::vector<int> path;             // nodes of planes k0..k1
   std::vector<double> history;       // best cost after the initial population and each generation
@@ -97,7 +101,7 @@ struct SegmentResult {
 SegmentResult run_segment_ga(const Lattice& lat, const Segment& seg, const ReachMask& mask,
                              const std::uint8_t* end_ok, const GaParams& params,
                              std::uint64_t stream, int threads, bool track_arrivals,
-                             const Deadline& deadline = {});
+                             const GaControl& control = {});
 
 // Cost of a whole lattice path (one node per plane from plane 0), summed edge by edge from S in
 // the evaluator's order; +inf when an edge or a turn is infeasible.
