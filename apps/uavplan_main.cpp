@@ -207,6 +207,7 @@ int run_plan(const PlanArgs& args) {
   problem_options.threads = threads;
   problem_options.certified_edges = args.certified_edges;
   problem_options.prune_unreachable = !args.no_prune;
+  problem_options.progress = make_progress(args.quiet);
   const Problem problem = Problem::build(scenario, problem_options);
 
   PlanRequest request;

@@ -92,7 +92,9 @@ void expect_tables_match_dense_check(const Problem& p, bool pruned = true) {
   EXPECT_EQ(checked, lat.stats().edges);
   EXPECT_EQ(feasible, lat.stats().feasible_edges);
   EXPECT_EQ(dead, lat.stats().pruned_edges);
-  if (pruned) EXPECT_GT(dead, 0);  // every case here has nodes no S-T path can visit
+  if (pruned) {
+    EXPECT_GT(dead, 0);  // every case here has nodes no S-T path can visit
+  }
   EXPECT_GT(feasible, 0);
   EXPECT_LT(feasible, checked);  // the clearance rule must actually bite somewhere
 }
@@ -216,7 +218,27 @@ TEST(Lattice, PruningChangesNoPlannerResult) {
       EXPECT_EQ(x.nodes[i].y, y.nodes[i].y) << name << " node " << i;
       EXPECT_EQ(x.nodes[i].z, y.nodes[i].z) << name << " node " << i;
     }
-    if (name != "dp") EXPECT_EQ(x.evaluations, y.evaluations) << name;
+    if (name != "dp") {
+      EXPECT_EQ(x.evaluations, y.evaluations) << name;
+    }
+  }
+}
+
+TEST(Lattice, ReportsProgressPerPlaneOnAnyThreadCount) {
+  for (int threads : {1, 2}) {
+    ProblemOptions o;
+    o.threads = threads;
+    std::vector<double> fractions;
+    o.progress = [&](double f, const std::string& what) {
+      fractions.push_back(f);
+      EXPECT_NE(what.find("planes"), std::string::npos);
+    };
+    const Problem p = Problem::build(Scenario::paper(), o);
+    ASSERT_EQ(static_cast<int>(fractions.size()), p.n());
+    for (std::size_t i = 1; i < fractions.size(); ++i) EXPECT_GT(fractions[i], fractions[i - 1]);
+    EXPECT_EQ(fractions.back(), 1.0);
+    EXPECT_EQ(p.lattice().stats().feasible_edges,
+              Problem::build(Scenario::paper()).lattice().stats().feasible_edges);
   }
 }
 

@@ -101,7 +101,9 @@ TEST_P(PlannerContract, ReportsProgressWithoutChangingTheResult) {
   for (std::size_t i = 0; i < fractions.size(); ++i) {
     EXPECT_GE(fractions[i], 0.0);
     EXPECT_LE(fractions[i], 1.0);
-    if (i > 0) EXPECT_GE(fractions[i], fractions[i - 1]);
+    if (i > 0) {
+      EXPECT_GE(fractions[i], fractions[i - 1]);
+    }
   }
   EXPECT_EQ(fractions.back(), 1.0);
   EXPECT_EQ(with.cost, without.cost);

@@ -7,6 +7,7 @@
 // on the thread count.
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <thread>
 
 #include "model/detail/clearance_walk.hpp"
@@ -313,13 +314,25 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
   const int n = problem.n();
   std::vector<LatticeBuilder::PlaneCounts> counts(n);
   const int workers = std::clamp(options.threads, 1, n);
+  // Planes finish in any order on several threads; the report is serialised and counts them.
+  std::mutex progress_mutex;
+  int planes_done = 0;
+  auto build = [&](int k) {
+    counts[k] = b.build_plane(k);
+    if (!options.progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++planes_done;
+    options.progress(static_cast<double>(planes_done) / n,
+                     "lattice: " + std::to_string(planes_done) + " of " + std::to_string(n) +
+                         " planes");
+  };
   if (workers == 1) {
-    for (int k = 0; k < n; ++k) counts[k] = b.build_plane(k);
+    for (int k = 0; k < n; ++k) build(k);
   } else {
     std::vector<std::thread> pool;
     for (int w = 0; w < workers; ++w) {
       pool.emplace_back([&, w] {
-        for (int k = w; k < n; k += workers) counts[k] = b.build_plane(k);
+        for (int k = w; k < n; k += workers) build(k);
       });
     }
     for (auto& t : pool) t.join();

@@ -120,6 +120,7 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
     lo.threads = options.threads;
     lo.certified_edges = options.certified_edges;
     lo.prune_unreachable = options.prune_unreachable;
+    lo.progress = options.progress;
     p.lattice_ = Lattice::build(p, lo);
     p.lattice_build_seconds_ = watch.seconds();
   }

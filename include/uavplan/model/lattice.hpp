@@ -6,8 +6,10 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "uavplan/core/vec3.hpp"
@@ -33,6 +35,9 @@ struct LatticeOptions {
   // Skip the edges of nodes no S-T path can visit (EdgeStatus::pruned). No planner's result can
   // change: every S-T path uses live nodes only. It halves the tables on the paper preset.
   bool prune_unreachable = true;
+  // Called (never concurrently) after each plane's tables are built, with the fraction of planes
+  // done; may be empty. The tables do not depend on it.
+  std::function<void(double fraction, const std::string& what)> progress = {};
 };
 
 struct LatticeStats {

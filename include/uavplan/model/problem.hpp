@@ -3,6 +3,7 @@
 // lattice's shared edge tables built once for every planner.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -23,6 +24,8 @@ struct ProblemOptions {
   bool certified_edges = false;
   // Leave out the edges of nodes no S-T path can visit (LatticeOptions::prune_unreachable).
   bool prune_unreachable = true;
+  // Progress of the lattice build (LatticeOptions::progress); may be empty.
+  std::function<void(double fraction, const std::string& what)> progress = {};
 };
 
 class Problem {
