@@ -87,4 +87,18 @@ inline double metres_apart(double lon1, double lat1, double lon2, double lat2) {
   return std::hypot(dx, dy);
 }
 
+// A 40 x 40 ESRI ASCII grid at 0.001 deg over (10.0, 45.0), geographic by the no-.prj rule,
+// heights 300 + row + column metres, with one no-data cell (-9999) at row 20, column 20.
+inline std::string grid_with_one_hole() {
+  std::string grid = "ncols 40\nnrows 40\nxllcorner 10.0\nyllcorner 45.0\ncellsize 0.001\n"
+                     "NODATA_value -9999\n";
+  for (int r = 0; r < 40; ++r) {
+    for (int c = 0; c < 40; ++c) {
+      grid += (r == 20 && c == 20 ? "-9999" : std::to_string(300 + r + c)) + " ";
+    }
+    grid += "\n";
+  }
+  return grid;
+}
+
 }  // namespace geo_test

@@ -177,13 +177,7 @@ TEST(GeoBadInput, MissingNotRasterNodataOutsideNameTheFile) {
   // A no-data cell inside the region: refused by default (naming cell and file), filled on
   // request. The grid is geographic by the ASCII-grid rule (no .prj, lon/lat corners).
   const std::string holes = dir.file("holes.asc");
-  std::string grid = "ncols 40\nnrows 40\nxllcorner 10.0\nyllcorner 45.0\ncellsize 0.001\n"
-                     "NODATA_value -9999\n";
-  for (int r = 0; r < 40; ++r) {
-    for (int c = 0; c < 40; ++c) grid += (r == 20 && c == 20 ? "-9999" : std::to_string(300 + r + c)) + " ";
-    grid += "\n";
-  }
-  uavplan_test::write_text(holes, grid);
+  uavplan_test::write_text(holes, geo_test::grid_with_one_hole());
   json j = geo_scenario(holes, 10.005, 45.02, 10.035, 45.02, 800);
   j["frame"]["corridor_half_width_m"] = 300;
   j["lattice"]["h_x_m"] = 300;

@@ -125,12 +125,12 @@ TEST(RefineModel, DiveAndCylinderRowsHaveExactGradients) {
   }
   check_gradients(m, dp);
   check_gradients(m, off);
-  // The dive row uses the dive limit: a 25 deg descent breaks it, a 25 deg climb does not.
-  const RefineModel steep(p, dp, false, 0.1, curvature);
-  std::vector<double> cv(steep.constraints());
+  // The dive row uses the dive limit: a 25 deg descent breaks the dive row (20 deg), not the
+  // climb row (50 deg).
+  std::vector<double> cv(m.constraints());
   Trajectory t = dp;
   t[1].z = t[0].z - std::tan(deg_to_rad(25.0)) * horizontal_distance(t[0], t[1]);
-  steep.constraints(t, cv.data(), nullptr);
+  m.constraints(t, cv.data(), nullptr);
   EXPECT_LE(cv[1], 0.0);  // climb row of segment 0
   EXPECT_GT(cv[2], 0.0);  // dive row of segment 0
 }

@@ -166,13 +166,7 @@ TEST(GeoCli, InfeasibleExitsOneAndBadFilesExitTwo) {
 
   // A no-data cell in the region (an ASCII grid, geographic by the no-.prj rule).
   const std::string holes = dir.file("holes.asc");
-  std::string grid = "ncols 40\nnrows 40\nxllcorner 10.0\nyllcorner 45.0\ncellsize 0.001\n"
-                     "NODATA_value -9999\n";
-  for (int r = 0; r < 40; ++r) {
-    for (int c = 0; c < 40; ++c) grid += (r == 20 && c == 20 ? "-9999" : std::to_string(300 + r + c)) + " ";
-    grid += "\n";
-  }
-  uavplan_test::write_text(holes, grid);
+  uavplan_test::write_text(holes, geo_test::grid_with_one_hole());
   json h = geo_test::geo_scenario(holes, 10.005, 45.02, 10.035, 45.02, 800);
   h["frame"]["corridor_half_width_m"] = 300;
   std::ofstream(dir.file("nodata.json")) << h.dump();

@@ -98,6 +98,14 @@ struct Piece {
   bool operator<(const Piece& o) const { return lower > o.lower; }  // min-heap on lower
 };
 
+// A margin attained at parameter t: the certificate keeps the lowest seen as its upper bound.
+void keep_lowest(SegmentCertificate& out, double t, double v) {
+  if (v < out.upper_km) {
+    out.upper_km = v;
+    out.t_min = t;
+  }
+}
+
 SegmentCertificate certify_smooth(const SmoothBranch& br, const Line& line,
                                   const CertifyOptions& opt) {
   SegmentCertificate out;
@@ -107,12 +115,7 @@ SegmentCertificate certify_smooth(const SmoothBranch& br, const Line& line,
     ++out.evaluations;
     return line.z(t) - line.clearance - br.height(line.x(t), line.y(t));
   };
-  auto consider = [&](double t, double v) {
-    if (v < out.upper_km) {
-      out.upper_km = v;
-      out.t_min = t;
-    }
-  };
+  auto consider = [&](double t, double v) { keep_lowest(out, t, v); };
   // Lower bound of g on [t0, t1] from its end values.
   const double lip_t = br.lipschitz * (1.0 + 1e-9) * d + dz;  // |dg/dt|
   auto bound = [&](double t0, double t1, double g0, double g1) {
@@ -190,12 +193,7 @@ SegmentCertificate certify_raster(const RasterTerrain& r, const Line& line) {
     ++out.evaluations;
     return line.z(t) - line.clearance - r.height_km(line.x(t), line.y(t));
   };
-  auto consider = [&](double t, double v) {
-    if (v < out.upper_km) {
-      out.upper_km = v;
-      out.t_min = t;
-    }
-  };
+  auto consider = [&](double t, double v) { keep_lowest(out, t, v); };
   consider(ts[0], g(ts[0]));
   for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
     const double t0 = ts[i], t1 = ts[i + 1];
