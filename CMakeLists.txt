@@ -6,12 +6,20 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE)
+# A parent project (add_subdirectory / FetchContent) chooses its own build type and does not get
+# our tests, benchmarks, examples or install rules unless it asks for them.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(UAVPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(UAVPLAN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(UAVPLAN_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(UAVPLAN_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(UAVPLAN_BUILD_EXAMPLES "Build the programs in examples/ (run as tests with the suite)"
+       ${PROJECT_IS_TOP_LEVEL})
+option(UAVPLAN_INSTALL "Install the library, headers, CLI and CMake package"
+       ${PROJECT_IS_TOP_LEVEL})
+
+include(GNUInstallDirs)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -29,16 +37,28 @@ endif()
 
 file(GLOB_RECURSE UAVPLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(uavplan STATIC ${UAVPLAN_SOURCES})
+add_library(uavplan::uavplan ALIAS uavplan)
+# The public headers are C++20; a consumer gets the standard with the target.
+target_compile_features(uavplan PUBLIC cxx_std_20)
 target_include_directories(uavplan
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(uavplan PUBLIC nlohmann_json::nlohmann_json GDAL::GDAL Threads::Threads)
-# GA / DPGA parallelism (population evaluation, GA runs of a DPGA stage).
-target_link_libraries(uavplan PUBLIC OpenMP::OpenMP_CXX)
-target_link_libraries(uavplan PRIVATE ${UAVPLAN_NLOPT_TARGET})
+# Public headers include nlohmann/json.hpp and nothing else outside the standard library, so JSON
+# is the one PUBLIC dependency. GDAL (rasters), OpenMP (GA / DPGA parallelism), NLopt
+# (refinement) and Threads are PRIVATE; the library is static, so CMake still puts them on a
+# consumer's link line ($<LINK_ONLY:...>) and uavplanConfig.cmake finds each of them.
+target_link_libraries(uavplan PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(uavplan PRIVATE GDAL::GDAL Threads::Threads OpenMP::OpenMP_CXX
+                                      ${UAVPLAN_NLOPT_TARGET})
 target_compile_definitions(uavplan PRIVATE UAVPLAN_VERSION="${PROJECT_VERSION}")
-# Where the experiment figures find scripts/plots when the build tree is elsewhere.
-target_compile_definitions(uavplan PRIVATE UAVPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Where the experiment figures find scripts/plots (src/experiment/plot.cpp) when no path beside
+# the program has them: the installed copy (a program outside the install prefix linking the
+# installed library), then the source tree (a build tree that is not inside it). Both are only
+# candidates, checked for the scripts at run time. Set on plot.cpp alone so that the other
+# objects do not depend on where the tree lives (ccache shares them between checkouts).
+set_source_files_properties(src/experiment/plot.cpp PROPERTIES COMPILE_DEFINITIONS
+  "UAVPLAN_INSTALL_PLOTS_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/uavplan/plots\";UAVPLAN_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\"")
 # -fno-math-errno changes no result; it lets libm calls skip the errno wrapper.
 target_compile_options(uavplan PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 
@@ -53,7 +73,35 @@ if(UAVPLAN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+if(UAVPLAN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
 if(UAVPLAN_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+# Install and package: `cmake --install build --prefix P`, then find_package(uavplan) with
+# CMAKE_PREFIX_PATH=P gives uavplan::uavplan (docs/library.md).
+if(UAVPLAN_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(UAVPLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/uavplan)
+  install(TARGETS uavplan EXPORT uavplanTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/uavplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS uavplan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY scripts/plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/uavplan/plots
+          FILES_MATCHING PATTERN "*.py")
+  install(EXPORT uavplanTargets NAMESPACE uavplan:: DESTINATION ${UAVPLAN_CMAKE_DIR})
+  configure_package_config_file(cmake/uavplanConfig.cmake.in
+                                ${CMAKE_CURRENT_BINARY_DIR}/uavplanConfig.cmake
+                                INSTALL_DESTINATION ${UAVPLAN_CMAKE_DIR})
+  # 0.x: a minor release may change the API, so only the same minor version is compatible.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/uavplanConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/uavplanConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/uavplanConfigVersion.cmake
+          DESTINATION ${UAVPLAN_CMAKE_DIR})
 endif()

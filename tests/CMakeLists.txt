@@ -3,7 +3,9 @@ include(GoogleTest)
 
 function(uavplan_add_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE uavplan GTest::gtest_main)
+  # GDAL directly too: the geo tests write and read rasters themselves, and the library links it
+  # privately (its public headers do not include it).
+  target_link_libraries(${name} PRIVATE uavplan GTest::gtest_main GDAL::GDAL)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   # PRE_TEST: discovery runs when ctest runs, so a build never fails because a test binary
@@ -22,29 +24,47 @@ uavplan_add_test(test_lattice)
 target_compile_definitions(test_cli PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_cli uavplan_cli)
 
-# GA and DPGA (issue 3). test_ga also tests the segment GA in src/planners/detail directly.
+# GA and DPGA. test_ga also tests the segment GA in src/planners/detail directly.
 uavplan_add_test(test_ga)
 uavplan_add_test(test_dpga)
 # One contract every registered planner passes (solved / reproducible / budget / infeasible).
 uavplan_add_test(test_planner_contract)
-# Certified clearance and continuous refinement (issue 6).
+# Certified clearance and continuous refinement.
 uavplan_add_test(test_certified)
 uavplan_add_test(test_refine)
+# Problem::build over a terrain the caller brings (a Terrain subclass written in the test).
+uavplan_add_test(test_user_terrain)
 target_include_directories(test_ga PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
-# Real terrain in, missions out (issue 5). The data folder is ../shared/data beside the clone;
+# Real terrain in, missions out. The data folder is ../shared/data beside the clone;
 # the tests skip with a message when it is missing.
 uavplan_add_test(test_geo)
 uavplan_add_test(test_export)
 uavplan_add_test(test_threats)
 foreach(t test_geo test_export test_threats)
-  target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+  target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
   add_dependencies(${t} uavplan_cli)
 endforeach()
 
-# Experiments (issue 4): tiny runs of each experiment; figures only where matplotlib exists.
+# Experiments: tiny runs of each experiment; figures only where matplotlib exists.
 uavplan_add_test(test_experiment)
 target_include_directories(test_experiment PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_experiment PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_experiment uavplan_cli)
+
+# The package as a user gets it: the build tree installed into a fresh prefix and a separate
+# project built against it with find_package (tests/consumer); and uavplan added to a parent
+# project with add_subdirectory (configured only).
+if(UAVPLAN_INSTALL)
+  add_test(NAME consumer_find_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                   -DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)
+endif()
+add_test(NAME consumer_add_subdirectory
+         COMMAND ${CMAKE_COMMAND} --fresh -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer/subproject
+                 -B ${CMAKE_CURRENT_BINARY_DIR}/subproject -DUAVPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR})

@@ -67,6 +67,11 @@ PlotEnvironment find_plot_environment(const std::string& scripts_dir_hint) {
     candidates.push_back(fs::path(exe) / ".." / ".." / "scripts" / "plots");
     candidates.push_back(fs::path(exe) / ".." / "share" / "uavplan" / "plots");
   }
+  // A program outside the install prefix that links the installed library, then a build tree
+  // outside the source tree.
+#ifdef UAVPLAN_INSTALL_PLOTS_DIR
+  candidates.emplace_back(UAVPLAN_INSTALL_PLOTS_DIR);
+#endif
 #ifdef UAVPLAN_SOURCE_DIR
   candidates.push_back(fs::path(UAVPLAN_SOURCE_DIR) / "scripts" / "plots");
 #endif

@@ -70,9 +70,47 @@ Vec3 place(const Terrain& t, const Endpoint& e, const Scenario& s, const std::st
   return {e.x_km, e.y_km, z};
 }
 
+// A terrain of the caller's own gets the checks a scenario's terrain gets from validate() and
+// the loaders: a finite, non-empty extent and a slope bound that is a number (+inf allowed).
+void check_user_terrain(const Terrain& t) {
+  const Extent e = t.extent();
+  const std::string extent_text = "x [" + format_number(e.x_min_km) + ", " +
+                                  format_number(e.x_max_km) + "], y [" + format_number(e.y_min_km) +
+                                  ", " + format_number(e.y_max_km) + "] km";
+  if (!std::isfinite(e.x_min_km) || !std::isfinite(e.x_max_km) || !std::isfinite(e.y_min_km) ||
+      !std::isfinite(e.y_max_km)) {
+    throw InputError("terrain.extent", extent_text, "every bound must be finite");
+  }
+  if (!(e.x_max_km > e.x_min_km) || !(e.y_max_km > e.y_min_km)) {
+    throw InputError("terrain.extent", extent_text, "must have x_max > x_min and y_max > y_min");
+  }
+  const double slope = t.slope_bound();
+  if (!(slope >= 0.0)) {
+    throw InputError("terrain.slope_bound", format_number(slope),
+                     "must be >= 0 (+inf when no bound is known)");
+  }
+}
+
 }  // namespace
 
 Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
+  return build_over(input, nullptr, options);
+}
+
+Problem Problem::build(const Scenario& input, std::shared_ptr<const Terrain> terrain,
+                       const ProblemOptions& options) {
+  if (!terrain) throw InputError("terrain", "null", "must point to a terrain");
+  check_user_terrain(*terrain);
+  return build_over(input, std::move(terrain), options);
+}
+
+Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain> user_terrain,
+                            const ProblemOptions& options) {
+  if (user_terrain && input.geo) {
+    throw InputError("terrain.kind", "geo_raster",
+                     "a terrain of your own replaces a km scenario's terrain; a geo scenario "
+                     "takes its terrain from its DEM (terrain.path)");
+  }
   input.validate();
   Problem p;
   if (input.geo) {
@@ -84,7 +122,15 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
     p.geo_raster_info_ = std::move(geo.raster);
   } else {
     p.scenario_ = input;
-    p.terrain_ = make_terrain(input);
+    // Eq. 3 over a caller's surface too, as make_terrain does over a raster: the scenario's peaks
+    // mean the same whatever the ground under them.
+    if (!user_terrain) {
+      p.terrain_ = make_terrain(input);
+    } else if (input.threats.empty()) {
+      p.terrain_ = std::move(user_terrain);
+    } else {
+      p.terrain_ = std::make_shared<ThreatTerrain>(std::move(user_terrain), input.threats);
+    }
   }
   const Scenario& scenario = p.scenario_;
   const Extent extent = p.terrain_->extent();

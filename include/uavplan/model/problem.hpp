@@ -33,6 +33,16 @@ class Problem {
   // Validates the scenario, loads the terrain, places S and T, builds the lattice.
   // Throws InputError on bad input.
   static Problem build(const Scenario& scenario, const ProblemOptions& options = {});
+  // The same over a terrain of the caller's own (any Terrain subclass): it replaces the terrain
+  // the scenario names (scenario.terrain is still validated, then unused, and is what a result
+  // file echoes). The scenario's Gaussian peaks are folded in over it (eq. 3, as over a raster)
+  // and its no-fly cylinders are checked as always; clear scenario.threats for the bare terrain.
+  // S and T must lie in terrain->extent(). A km scenario only: a geo scenario (Scenario::geo)
+  // takes its terrain from its DEM and is InputError here, as is a null terrain or one whose
+  // extent or slope bound is not a number. height_km must be finite on the whole extent; an
+  // infinite slope_bound() is allowed (every clearance sample is then evaluated).
+  static Problem build(const Scenario& scenario, std::shared_ptr<const Terrain> terrain,
+                       const ProblemOptions& options = {});
 
   const Scenario& scenario() const { return scenario_; }
   const Terrain& terrain() const { return *terrain_; }
@@ -53,6 +63,9 @@ class Problem {
 
  private:
   Problem() = default;
+  // Both build() overloads: user_terrain null means the scenario's own terrain.
+  static Problem build_over(const Scenario& scenario, std::shared_ptr<const Terrain> user_terrain,
+                            const ProblemOptions& options);
   Scenario scenario_;
   std::shared_ptr<const Terrain> terrain_;
   std::shared_ptr<const Lattice> lattice_;

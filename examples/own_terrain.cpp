@@ -1,0 +1,59 @@
+// Example: planning over a terrain of your own. Any subclass of uavplan::Terrain (height, extent,
+// a slope bound) goes into Problem::build in place of the scenario's terrain; here a valley
+// between two ridges, written in closed form. Two planners plan over it and the evaluator
+// re-checks each trajectory. Exit 0 when both solved.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "uavplan/model/problem.hpp"
+#include "uavplan/planners/registry.hpp"
+
+namespace {
+
+// z = base + H (1 - exp(-d^2 / (2 w^2))) with d = y - c(x): ground rising to H either side of a
+// valley whose floor c(x) = 50 + A sin(x / L) winds across the map. Lengths and heights in km.
+class WindingValley final : public uavplan::Terrain {
+ public:
+  double height_km(double x, double y) const override {
+    const double d = y - (50.0 + kAmp * std::sin(x / kLen));
+    return kBase + kHigh * (1.0 - std::exp(-d * d / (2.0 * kWidth * kWidth)));
+  }
+  uavplan::Extent extent() const override { return {0.0, 100.0, 0.0, 100.0}; }
+  // |dz/dd| <= H e^(-1/2) / w and |grad d| <= sqrt(1 + (A / L)^2): a Lipschitz constant, which
+  // lets the lattice skip clearance samples that are provably clear (+inf would be correct too).
+  double slope_bound() const override {
+    return kHigh * std::exp(-0.5) / kWidth * std::sqrt(1.0 + (kAmp / kLen) * (kAmp / kLen));
+  }
+  std::string describe() const override { return "winding valley (examples/own_terrain.cpp)"; }
+
+ private:
+  static constexpr double kBase = 0.3, kHigh = 5.0, kWidth = 6.0, kAmp = 10.0, kLen = 12.0;
+};
+
+}  // namespace
+
+int main() {
+  using namespace uavplan;
+  Scenario scenario = Scenario::paper();  // the paper's constraints and cost weights
+  scenario.name = "own terrain";
+  scenario.threats = {};  // else the paper's Gaussian peaks are folded in over the valley
+  scenario.start = {2.0, 50.0, 0.0};
+  scenario.target = {98.0, 50.0, 0.0};
+  scenario.lattice.n = 13;
+  scenario.lattice.h_y_km = 2.5;  // rows 2.5 km apart, so the valley can be followed
+  const Problem problem = Problem::build(scenario, std::make_shared<WindingValley>());
+  std::printf("terrain  %s\n", problem.terrain().describe().c_str());
+
+  int unsolved = 0;
+  for (const char* name : {"dp", "dpga"}) {
+    const PlanResult r = make_planner(name)->plan(problem, PlanRequest{});
+    std::printf("%-5s %s, cost %.4f, min clearance %.3f km, evaluator: %s\n", name,
+                to_string(r.status), r.evaluation.cost, r.evaluation.min_clearance_km,
+                r.evaluation.feasible ? "feasible" : "infeasible");
+    for (const Vec3& p : r.nodes) std::printf("  (%5.1f, %5.1f, %4.1f)", p.x, p.y, p.z);
+    std::printf("\n");
+    if (r.status != PlanStatus::solved || !r.evaluation.feasible) ++unsolved;
+  }
+  return unsolved == 0 ? 0 : 1;
+}
