@@ -29,6 +29,7 @@
 #include "uavplan/experiment/plot.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/mission_export.hpp"
+#include "uavplan/geo/mission_import.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"
@@ -217,21 +218,22 @@ int run_plan(const PlanArgs& args) {
   request.progress = make_progress(args.quiet);
   const PlanResult result = planner->plan(problem, request);
   if (request.progress) request.progress(1.0, "");
-  // --refine: continuous refinement of the planner's trajectory (refine/refine.hpp); the result
-  // file gains a "refinement" object and --csv writes the refined nodes.
+  // --refine: continuous refinement of the planner's trajectory (refine/refine.hpp). The refined
+  // trajectory is then the one reported: the result file's top level, --csv and --plot carry
+  // it, and the planner's lattice path is kept under "lattice_path".
   std::optional<RefineResult> refined;
   if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes);
+  const RefineResult* reported_refined = refined ? &*refined : nullptr;
+  const Trajectory& reported_nodes = refined ? refined->nodes : result.nodes;
 
   if (!args.out_json.empty()) {
-    json j = result_to_json(problem, result);
-    if (refined) j["refinement"] = refine_result_to_json(*refined);
-    write_json_file(args.out_json, j);
+    write_json_file(args.out_json, result_to_json(problem, result, reported_refined));
   }
   if (!args.out_csv.empty()) {
-    if (result.nodes.empty()) {
+    if (reported_nodes.empty()) {
       std::cerr << "note: no trajectory to write to " << args.out_csv << '\n';
     } else {
-      write_trajectory_csv(args.out_csv, refined ? refined->nodes : result.nodes);
+      write_trajectory_csv(args.out_csv, reported_nodes);
     }
   }
   std::vector<std::string> figures;
@@ -241,7 +243,7 @@ int run_plan(const PlanArgs& args) {
     } else {
       std::filesystem::create_directories(args.plot_dir);
       const std::string json_path = (std::filesystem::path(args.plot_dir) / "result.json").string();
-      write_json_file(json_path, result_to_json(problem, result));
+      write_json_file(json_path, result_to_json(problem, result, reported_refined));
       figures = plot_result_file(json_path, args.plot_dir);
     }
   }
@@ -259,18 +261,35 @@ int run_plan(const PlanArgs& args) {
               << (threads == 1 ? " thread\n" : " threads\n") << "seed      " << result.seed
               << "\nbudget    " << result.evaluations << " evaluations; " << result.message
               << "\n\n";
-    const Evaluation& e = result.evaluation;
     // With no trajectory the evaluator's zeros are not measurements; show them as absent.
     const bool have = !result.nodes.empty();
     auto metric = [have](double v, int digits) { return have ? format_fixed(v, digits) : "-"; };
+    auto row = [&](const std::string& trajectory, const Evaluation& e, std::size_t nodes,
+                   double seconds) -> std::vector<std::string> {
+      return {result.planner,
+              trajectory,
+              to_string(result.status),
+              e.feasible ? "yes" : "no",
+              metric(e.cost, 4),
+              metric(e.length_km, 3),
+              metric(e.max_turn_deg, 2),
+              metric(e.max_climb_deg, 2),
+              metric(e.min_clearance_km, 3),
+              std::to_string(nodes),
+              format_fixed(seconds, 3)};
+    };
+    // "reported" marks the trajectory the result file's top level, --csv and export carry.
+    std::vector<std::vector<std::string>> rows;
+    rows.push_back(row(refined ? "lattice_path" : "lattice_path (reported)", result.evaluation,
+                       result.nodes.size(), result.wall_seconds));
+    if (refined) {
+      rows.push_back(row("refined (reported)", refined->evaluation, refined->nodes.size(),
+                         refined->wall_seconds));
+    }
     print_table(std::cout,
-                {"planner", "status", "feasible", "cost", "length_km", "max_turn_deg",
+                {"planner", "trajectory", "status", "feasible", "cost", "length_km", "max_turn_deg",
                  "max_climb_deg", "min_clearance_km", "nodes", "time_s"},
-                {{result.planner, to_string(result.status), e.feasible ? "yes" : "no",
-                  metric(e.cost, 4), metric(e.length_km, 3), metric(e.max_turn_deg, 2),
-                  metric(e.max_climb_deg, 2), metric(e.min_clearance_km, 3),
-                  std::to_string(result.nodes.size()), format_fixed(result.wall_seconds, 3)}},
-                "lllrrrrrrr");
+                rows, "llllrrrrrrr");
     if (refined) {
       const RefineResult& r = *refined;
       std::cout << "\nrefined   cost " << format_fixed(r.start_cost, 4) << " -> "
@@ -309,19 +328,37 @@ int run_plan(const PlanArgs& args) {
 
 struct EvalArgs {
   ScenarioSource scenario;
-  std::string csv;
+  std::string path;
+  std::string format = "auto";
   std::string out_json;
   bool certified = false;
 };
 
 int run_eval(const EvalArgs& args) {
   const Scenario scenario = load_scenario(args.scenario);
-  // Read before the lattice build so that a bad file fails at once.
-  const Trajectory nodes = read_trajectory_csv(args.csv);
+  // Read before the terrain is loaded so that a bad file fails at once.
+  const TrackFormat format =
+      args.format == "auto" ? detect_track_format(args.path) : parse_track_format(args.format);
+  std::optional<Mission> mission;
+  Trajectory nodes;
+  if (format == TrackFormat::xyz) {
+    nodes = read_trajectory_csv(args.path);
+  } else {
+    mission = read_mission(args.path, format);
+    if (!scenario.geo) {
+      throw InputError("--scenario",
+                       args.scenario.file.empty() ? args.scenario.preset : args.scenario.file,
+                       std::string("a ") + to_string(format) +
+                           " mission is in lon/lat: it needs a geo scenario (terrain.kind "
+                           "\"geo_raster\")");
+    }
+  }
   // The evaluator needs the terrain and the placed endpoints, not the lattice tables.
   ProblemOptions options;
   options.build_lattice = false;
   const Problem problem = Problem::build(scenario, options);
+  // Missions: lon/lat/AMSL into the problem's local frame, the one the planner worked in.
+  if (mission) nodes = mission_to_local(problem, *mission);
   EvaluateOptions eval_options;
   eval_options.certified = args.certified;
   const Evaluation e = evaluate(problem, nodes, eval_options);
@@ -334,11 +371,17 @@ int run_eval(const EvalArgs& args) {
             << "endpoints         S = (" << format_number(s.x) << ", " << format_number(s.y) << ", "
             << format_number(s.z) << "), T = (" << format_number(t.x) << ", " << format_number(t.y)
             << ", " << format_number(t.z) << ")\n"
-            << "trajectory        " << args.csv << ", " << nodes.size() << " nodes\n"
-            << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
+            << "trajectory        " << args.path << " (" << to_string(format) << "), "
+            << nodes.size() << " nodes\n";
+  if (mission) {
+    for (const std::string& note : mission->notes)
+      std::cout << "note              " << note << '\n';
+  }
+  std::cout << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
             << "cost              " << format_fixed(e.cost, 4)
-            << (e.feasible ? ""
-                           : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
+            << (e.feasible
+                    ? ""
+                    : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
             << '\n'
             << "length_km         " << format_fixed(e.length_km, 3) << '\n'
             << "min_segment_km    " << format_fixed(e.min_segment_km, 3) << '\n'
@@ -454,18 +497,42 @@ int run_plot_cmd(const std::string& result, const std::string& out_dir) {
 // --------------------------------------------------------------------------------------------
 // uavplan export
 
-int run_export(const std::string& result_path, const std::string& format, const std::string& out,
-               const std::string& altitude) {
-  std::ifstream in(result_path, std::ios::binary);
-  if (!in) throw InputError(result_path, "", "cannot open result file (missing or unreadable)");
+struct ExportArgs {
+  std::string result;
+  std::string format;
+  std::string out;
+  std::string altitude = "amsl";
+  bool allow_infeasible = false;
+};
+
+int run_export(const ExportArgs& args) {
+  MissionExportOptions options;
+  options.altitude =
+      args.altitude == "relative" ? MissionAltitude::relative : MissionAltitude::amsl;
+  options.allow_infeasible = args.allow_infeasible;
+  const MissionFormat format = parse_mission_format(args.format);
+  // A mode the format cannot state is a usage error, whatever the result holds.
+  check_mission_altitude(format, options.altitude);
+  std::ifstream in(args.result, std::ios::binary);
+  if (!in) throw InputError(args.result, "", "cannot open result file (missing or unreadable)");
   json result = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (result.is_discarded()) throw InputError(result_path, "", "not valid JSON");
-  if (altitude != "amsl" && altitude != "relative") {
-    throw InputError("--altitude", altitude, "expected amsl or relative");
+  if (result.is_discarded()) throw InputError(args.result, "", "not valid JSON");
+  // Not flyable: a valid result with no trajectory to fly, exit 1 as plan's own verdict.
+  if (const std::string why = export_refusal(result); !why.empty() && !args.allow_infeasible) {
+    std::cerr << "error: " << args.result << ": " << why
+              << "; not exported (--allow-infeasible writes it anyway, marked where the format "
+                 "allows)\n";
+    return kExitNoSolution;
   }
-  export_mission(result, result_path, parse_mission_format(format), out,
-                 altitude == "relative" ? MissionAltitude::relative : MissionAltitude::amsl);
-  std::cout << out << '\n';
+  const MissionExportInfo info = export_mission(result, args.result, format, args.out, options);
+  if (!info.refusal.empty()) {
+    std::cerr << "warning: " << args.out << ": " << info.refusal << "; written on request ("
+              << (info.marked ? "the file says so"
+                              : std::string("a ") + to_string(format) +
+                                    " file has no place to say so: it looks flyable")
+              << ")\n";
+  }
+  std::cout << args.out << '\n';
   return kExitOk;
 }
 
@@ -567,10 +634,20 @@ int run(int argc, char** argv) {
   EvalArgs eval;
   auto* eval_cmd = app.add_subcommand(
       "eval",
-      "Evaluate a trajectory CSV (header x,y,z; km) against a scenario: cost (paper eq. 4) and "
-      "every constraint of spec section 3, listing each violation. Exit 0 feasible, 1 "
-      "infeasible.");
-  eval_cmd->add_option("PATH.csv", eval.csv, "Trajectory CSV file")->required();
+      "Evaluate a trajectory (CSV x,y,z in km) or a mission (QGC .plan, WPL, GeoJSON, lon/lat "
+      "CSV; against a geo scenario) against a scenario: cost (paper eq. 4) and every constraint "
+      "of spec section 3, listing each violation. Exit 0 feasible, 1 infeasible.");
+  eval_cmd
+      ->add_option("PATH", eval.path,
+                   "Trajectory CSV (header x,y,z; km) or a mission as `uavplan export` writes "
+                   "it (csv, qgc, wpl, geojson; lon/lat, altitude AMSL) for a geo scenario")
+      ->required();
+  eval_cmd
+      ->add_option("--format", eval.format,
+                   "auto (from the extension .plan/.waypoints/.wpl/.geojson, else the content), "
+                   "xyz (km trajectory), csv (lon,lat,alt_amsl_m), qgc, wpl or geojson")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "xyz", "csv", "qgc", "wpl", "geojson"}));
   add_scenario_options(eval_cmd, eval.scenario);
   eval_cmd->add_option("--json", eval.out_json, "Also write the evaluation as JSON to this file")
       ->type_name("FILE");
@@ -668,25 +745,30 @@ int run(int argc, char** argv) {
                    "Directory for the figures (default: the result file's directory)")
       ->type_name("DIR");
 
-  std::string export_result, export_format, export_out, export_altitude = "amsl";
+  ExportArgs export_args;
   auto* export_cmd = app.add_subcommand(
       "export",
       "Write the trajectory of a geo-referenced result (`uavplan plan --out` of a geo scenario) "
       "as a mission: qgc (QGroundControl .plan), wpl (MAVLink QGC WPL 110), kml (3-D "
       "LineString, absolute altitudes), geojson (LineString with altitude), csv (lon, lat, "
       "altitude AMSL, height above ground, heading, leg length).");
-  export_cmd->add_option("RESULT.json", export_result, "Result file of `uavplan plan --out`")
+  export_cmd->add_option("RESULT.json", export_args.result, "Result file of `uavplan plan --out`")
       ->required();
-  export_cmd->add_option("--format", export_format, "qgc, wpl, kml, geojson or csv")
+  export_cmd->add_option("--format", export_args.format, "qgc, wpl, kml, geojson or csv")
       ->required()
       ->check(CLI::IsMember({"qgc", "wpl", "kml", "geojson", "csv"}));
-  export_cmd->add_option("--out", export_out, "Output file")->required()->type_name("FILE");
+  export_cmd->add_option("--out", export_args.out, "Output file")->required()->type_name("FILE");
   export_cmd
-      ->add_option("--altitude", export_altitude,
-                   "qgc and wpl: amsl (MAV_FRAME_GLOBAL) or relative (MAV_FRAME_GLOBAL_"
-                   "RELATIVE_ALT, above home = the ground under S)")
+      ->add_option("--altitude", export_args.altitude,
+                   "amsl (MAV_FRAME_GLOBAL) or, qgc and wpl only, relative (MAV_FRAME_GLOBAL_"
+                   "RELATIVE_ALT, above home = the ground under S); kml, geojson and csv refuse "
+                   "relative (exit 2)")
       ->capture_default_str()
       ->check(CLI::IsMember({"amsl", "relative"}));
+  export_cmd->add_flag("--allow-infeasible", export_args.allow_infeasible,
+                       "Also write a result that is not solved and feasible (refused with exit 1 "
+                       "otherwise); qgc, geojson and kml then say so in the file, wpl and csv "
+                       "cannot");
 
   try {
     app.parse(argc, argv);
@@ -713,9 +795,7 @@ int run(int argc, char** argv) {
   if (planners_cmd->parsed()) return run_planners();
   if (exp_cmd->parsed()) return run_experiment_cmd(exp);
   if (plot_cmd->parsed()) return run_plot_cmd(plot_result, plot_out);
-  if (export_cmd->parsed()) {
-    return run_export(export_result, export_format, export_out, export_altitude);
-  }
+  if (export_cmd->parsed()) return run_export(export_args);
   return kExitInternal;
 }
 

@@ -290,4 +290,28 @@ TEST_F(Cli, ImpossibleScenarioExitsOne) {
   EXPECT_NE(r.err.find("no feasible trajectory"), std::string::npos) << r.err;
 }
 
+// plan --refine reports the refined trajectory: the result's top level, --csv and the table's
+// "reported" row are the refined path; the lattice path is kept under "lattice_path".
+TEST_F(Cli, PlanRefineReportsTheRefinedTrajectory) {
+  const std::string r_json = dir_.file("refined.json"), csv = dir_.file("refined.csv");
+  const CliRun r = run_cli(dir_, "plan --preset paper --n 8 --threads 1 --refine --out " +
+                                     quote(r_json) + " --csv " + quote(csv));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = read_json(r_json);
+  EXPECT_EQ(j.at("reported_trajectory"), "refined");
+  EXPECT_EQ(j.at("cost"), j.at("evaluation").at("cost"));
+  EXPECT_DOUBLE_EQ(j.at("cost").get<double>(), j.at("refinement").at("refined_cost").get<double>());
+  EXPECT_LE(j.at("cost").get<double>(), j.at("lattice_path").at("cost").get<double>());
+  EXPECT_EQ(j.at("lattice_path").at("nodes").size(), j.at("nodes").size());
+  EXPECT_FALSE(j.at("refinement").contains("nodes"));  // not a second copy of the top level
+  // --csv holds the top-level nodes, and eval of it gives the top-level cost.
+  const CliRun e = run_cli(
+      dir_, "eval " + quote(csv) + " --preset paper --n 8 --json " + quote(dir_.file("e.json")));
+  ASSERT_EQ(e.code, 0) << e.err << e.out;
+  EXPECT_NEAR(read_json(dir_.file("e.json")).at("cost").get<double>(), j.at("cost").get<double>(),
+              1e-9);
+  EXPECT_NE(r.out.find("refined (reported)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lattice_path"), std::string::npos) << r.out;
+}
+
 }  // namespace

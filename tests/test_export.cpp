@@ -1,8 +1,11 @@
-// Missions out: a trajectory planned over real terrain (SRTM ESRI ASCII grid, Boulder) exported
-// in all five formats through `uavplan export`, each read back with an independent reader (OGR
-// for KML and GeoJSON, a JSON parse with QGroundControl's field names, the WPL line grammar, a
-// plain CSV split) and compared with the nodes, converted with an independent OGR inverse of the
-// stated frame: positions and altitudes within 1 m, the altitude frame as requested.
+// Missions out and back in: a trajectory planned and refined over real terrain (SRTM ESRI ASCII
+// grid, Boulder) exported in all five formats through `uavplan export`, each read back with an
+// independent reader (OGR for KML and GeoJSON, a JSON parse with QGroundControl's field names,
+// the WPL line grammar, a plain CSV split) and compared with the result's (refined) nodes,
+// converted with an independent OGR inverse of the stated frame: positions and altitudes within
+// 1 m, the altitude frame as requested. Then the same files through `uavplan eval`: the plan's
+// verdict and cost come back; infeasible results, unsupported altitude modes and bad mission
+// files are refused with their exit codes.
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 #include <ogrsf_frmts.h>
@@ -37,17 +40,55 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// As run(), keeping stdout and stderr (files in dir) for the messages a test checks.
+CliRun run_capture(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const int status =
+      std::system((std::string(UAVPLAN_CLI) + " " + args + " >" + out + " 2>" + err).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::vector<std::vector<double>> read_xyz_csv(const std::string& path) {
+  std::istringstream in(slurp(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 class Export : public ::testing::Test {
  protected:
   void SetUp() override {
     UAVPLAN_REQUIRE_DATA();
     dir_ = std::make_unique<TempDir>("export");
-    const json sc = geo_test::geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.12,
-                                           -105.49, 40.15, 3800);
-    std::ofstream(dir_->file("s.json")) << sc.dump(2);
+    json sc = geo_test::geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.12, -105.49,
+                                     40.15, 3800);
+    // Wide enough that the refined path stays off the corridor's edge: a node exactly on the
+    // map's boundary does not survive a lon/lat round trip inside it (see docs/real-terrain.md).
+    sc["frame"]["corridor_half_width_m"] = 1500;
+    sc["vehicle"] = {{"type", "multirotor"},
+                     {"cruise_speed_mps", 10},
+                     {"hover_speed_mps", 4},
+                     {"takeoff", true}};
+    scenario_ = dir_->file("s.json");
+    std::ofstream(scenario_) << sc.dump(2);
     result_ = dir_->file("r.json");
-    ASSERT_EQ(run("plan --quiet --threads 1 --scenario " + dir_->file("s.json") + " --out " + result_), 0);
+    ASSERT_EQ(run("plan --quiet --threads 1 --refine --scenario " + scenario_ + " --out " +
+                  result_ + " --csv " + dir_->file("r.csv")),
+              0);
     const json r = json::parse(slurp(result_));
+    result_json_ = r;
     geo_test::IndependentFrame frame(r["geo"]["frame"]);
     for (std::size_t i = 0; i < r["nodes"].size(); ++i) {
       Expected e;
@@ -82,8 +123,19 @@ class Export : public ::testing::Test {
     ASSERT_EQ(static_cast<std::size_t>(line->getNumPoints()), expected_.size());
     for (int i = 0; i < line->getNumPoints(); ++i) near(i, line->getX(i), line->getY(i), line->getZ(i));
   }
+  // Writes a copy of the result with edit applied; returns its path.
+  template <class F>
+  std::string edited(const std::string& name, F edit) {
+    json r = result_json_;
+    edit(r);
+    const std::string path = out(name);
+    std::ofstream(path) << r.dump();
+    return path;
+  }
   std::unique_ptr<TempDir> dir_;
+  std::string scenario_;
   std::string result_;
+  json result_json_;
   std::vector<Expected> expected_;
 };
 
@@ -108,14 +160,18 @@ TEST_F(Export, QgcPlanAmslAndRelative) {
     const json& home = plan["mission"]["plannedHomePosition"];
     EXPECT_NEAR(home[2].get<double>(), expected_[0].ground, 1.0);
     const json& items = plan["mission"]["items"];
-    ASSERT_EQ(items.size(), expected_.size());
-    for (std::size_t i = 0; i < items.size(); ++i) {
+    // The scenario's vehicle asks for a take-off item: to S's altitude over S, then S.
+    ASSERT_EQ(items.size(), expected_.size() + 1);
+    EXPECT_EQ(items[0]["command"], 22);  // MAV_CMD_NAV_TAKEOFF
+    near(0, items[0]["params"][5], items[0]["params"][4],
+         items[0]["params"][6].get<double>() + (mode == "amsl" ? 0.0 : expected_[0].ground));
+    for (std::size_t i = 1; i < items.size(); ++i) {
       const json& it = items[i];
       EXPECT_EQ(it["type"], "SimpleItem");
       EXPECT_EQ(it["command"], 16);  // MAV_CMD_NAV_WAYPOINT
       EXPECT_EQ(it["frame"], mode == "amsl" ? 0 : 3);  // MAV_FRAME_GLOBAL / _RELATIVE_ALT
       const double lat = it["params"][4], lon = it["params"][5], alt = it["params"][6];
-      near(i, lon, lat, mode == "amsl" ? alt : alt + expected_[0].ground);
+      near(i - 1, lon, lat, mode == "amsl" ? alt : alt + expected_[0].ground);
     }
   }
 }
@@ -168,12 +224,16 @@ TEST_F(Export, WplGrammar) {
     EXPECT_EQ(std::stoi(m[3]), 0);  // AMSL
     if (index == 0) {
       EXPECT_NEAR(std::stod(m[11]), expected_[0].ground, 1.0);  // home on the ground under S
+    } else if (index == 1) {
+      EXPECT_EQ(std::stoi(m[4]), 22);  // the vehicle's take-off item, to S
+      near(0, std::stod(m[10]), std::stod(m[9]), std::stod(m[11]));
     } else {
-      near(index - 1, std::stod(m[10]), std::stod(m[9]), std::stod(m[11]));
+      EXPECT_EQ(std::stoi(m[4]), 16);
+      near(index - 2, std::stod(m[10]), std::stod(m[9]), std::stod(m[11]));
     }
     ++index;
   }
-  EXPECT_EQ(index, static_cast<int>(expected_.size()) + 1);
+  EXPECT_EQ(index, static_cast<int>(expected_.size()) + 2);
 }
 
 TEST_F(Export, Csv) {
@@ -181,7 +241,7 @@ TEST_F(Export, Csv) {
   std::istringstream in(slurp(out("m.csv")));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "lon_deg,lat_deg,alt_amsl_m,agl_m,heading_deg,leg_length_m");
+  EXPECT_EQ(line, "lon,lat,alt_amsl_m,agl_m,heading_deg,leg_length_m");
   std::size_t i = 0;
   while (std::getline(in, line)) {
     std::vector<std::string> f;
@@ -212,6 +272,231 @@ TEST_F(Export, NonGeoResultIsBadInput) {
   ASSERT_EQ(run("plan --quiet --n 5 --threads 1 --out " + r), 0);
   EXPECT_EQ(run("export " + r + " --format kml --out " + out("x.kml")), 2);
   EXPECT_EQ(run("export " + out("missing.json") + " --format kml --out " + out("x.kml")), 2);
+}
+
+// plan --refine: the result's top level is the refined trajectory (what --csv writes and export
+// writes, checked against it above); the lattice path is kept beside it with its own figures.
+TEST_F(Export, RefinedTrajectoryIsTheReportedOne) {
+  const json& r = result_json_;
+  EXPECT_EQ(r["reported_trajectory"], "refined");
+  ASSERT_TRUE(r.contains("lattice_path"));
+  const json& lattice = r["lattice_path"]["nodes"];
+  ASSERT_EQ(lattice.size(), r["nodes"].size());
+  double moved = 0.0;
+  for (std::size_t i = 0; i < lattice.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      moved =
+          std::max(moved, std::abs(lattice[i][c].get<double>() - r["nodes"][i][c].get<double>()));
+    }
+  }
+  ASSERT_GT(moved, 1e-4) << "the refinement did not move the path; this test needs it to";
+  EXPECT_EQ(r["cost"], r["evaluation"]["cost"]);
+  EXPECT_DOUBLE_EQ(r["cost"].get<double>(), r["refinement"]["refined_cost"].get<double>());
+  EXPECT_LT(r["cost"].get<double>(), r["lattice_path"]["cost"].get<double>());
+  EXPECT_EQ(r["evaluation"]["feasible"], true);
+  // --csv writes the same doubles as the top-level nodes.
+  const auto csv = read_xyz_csv(dir_->file("r.csv"));
+  ASSERT_EQ(csv.size(), r["nodes"].size());
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(csv[i][c], r["nodes"][i][c].get<double>()) << i;
+  }
+}
+
+// Each exported mission re-read by `uavplan eval` against the same geo scenario: the plan's
+// verdict and cost (1e-6 relative), exit 0.
+TEST_F(Export, EvalReproducesThePlansEvaluation) {
+  const double cost = result_json_["evaluation"]["cost"].get<double>();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"qgc", "m.plan"},        {"qgc --altitude relative", "rel.plan"},
+      {"wpl", "m.waypoints"},   {"wpl --altitude relative", "rel.waypoints"},
+      {"geojson", "m.geojson"}, {"csv", "m.csv"}};
+  for (const auto& [format, file] : cases) {
+    ASSERT_EQ(run("export " + result_ + " --format " + format + " --out " + out(file)), 0)
+        << format;
+    const std::string e = out(file + ".eval.json");
+    const CliRun r =
+        run_capture(*dir_, "eval " + out(file) + " --scenario " + scenario_ + " --json " + e);
+    EXPECT_EQ(r.code, 0) << format << "\n" << r.out << r.err;
+    const json ev = json::parse(slurp(e));
+    EXPECT_EQ(ev["feasible"], true) << format << ev["violations"].dump();
+    ASSERT_TRUE(ev["cost"].is_number()) << format;
+    EXPECT_NEAR(ev["cost"].get<double>(), cost, 1e-6 * cost) << format;
+    if (format.starts_with("qgc") || format.starts_with("wpl")) {
+      EXPECT_NE(r.out.find("take-off item"), std::string::npos) << r.out;
+    }
+  }
+  // The CSV header export wrote before (lon_deg, lat_deg) is still read.
+  std::string old = slurp(out("m.csv"));
+  old.replace(0, old.find(','), "lon_deg");
+  old.replace(old.find(",lat,"), 5, ",lat_deg,");
+  std::ofstream(out("old.csv")) << old;
+  const std::string e = out("old.eval.json");
+  EXPECT_EQ(run("eval " + out("old.csv") + " --scenario " + scenario_ + " --json " + e), 0);
+  EXPECT_NEAR(json::parse(slurp(e))["cost"].get<double>(), cost, 1e-6 * cost);
+}
+
+// A mission that does not start at S is judged, not refused: the evaluator's endpoint
+// violation, exit 1.
+TEST_F(Export, EvalOfMissionMissingSReportsEndpoint) {
+  ASSERT_EQ(run("export " + result_ + " --format csv --out " + out("m.csv")), 0);
+  std::string text = slurp(out("m.csv"));
+  const auto first = text.find('\n');
+  text.erase(first + 1, text.find('\n', first + 1) - first);  // drop the row of S
+  std::ofstream(out("no_s.csv")) << text;
+  const std::string e = out("no_s.json");
+  EXPECT_EQ(run("eval " + out("no_s.csv") + " --scenario " + scenario_ + " --json " + e), 1);
+  const json ev = json::parse(slurp(e));
+  EXPECT_EQ(ev["feasible"], false);
+  bool endpoint = false;
+  for (const json& v : ev["violations"]) endpoint = endpoint || v["kind"] == "endpoint";
+  EXPECT_TRUE(endpoint) << ev["violations"].dump();
+}
+
+// Bad mission files: exit 2 with the file, the place and the rule in the message.
+TEST_F(Export, EvalOfBadMissionFilesIsBadInput) {
+  ASSERT_EQ(run("export " + result_ + " --format csv --out " + out("m.csv")), 0);
+  std::string text = slurp(out("m.csv"));
+  const auto row3 = text.find('\n', text.find('\n') + 1) + 1;
+  text.replace(row3, text.find(',', row3) - row3, "east");
+  std::ofstream(out("bad.csv")) << text;
+  CliRun r = run_capture(*dir_, "eval " + out("bad.csv") + " --scenario " + scenario_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.csv: line 3: column lon \"east\": is not a finite number"),
+            std::string::npos)
+      << r.err;
+
+  ASSERT_EQ(run("export " + result_ + " --format qgc --out " + out("m.plan")), 0);
+  json plan = json::parse(slurp(out("m.plan")));
+  plan["mission"]["items"][3]["command"] = 19;  // MAV_CMD_NAV_LOITER_TIME
+  std::ofstream(out("loiter.plan")) << plan.dump();
+  r = run_capture(*dir_, "eval " + out("loiter.plan") + " --scenario " + scenario_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("mission.items[3]: command 19"), std::string::npos) << r.err;
+  plan["mission"]["items"][3]["command"] = 16;
+  plan["mission"]["items"][3]["frame"] = 10;  // terrain-following
+  std::ofstream(out("terrain.plan"), std::ios::trunc) << plan.dump();
+  r = run_capture(*dir_, "eval " + out("terrain.plan") + " --scenario " + scenario_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("mission.items[3]: frame 10"), std::string::npos) << r.err;
+
+  // A mission is in lon/lat: against a km scenario it is a usage error.
+  r = run_capture(*dir_, "eval " + out("m.plan") + " --preset paper");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("needs a geo scenario"), std::string::npos) << r.err;
+  // Unknown content.
+  std::ofstream(out("what.txt")) << "hello\n";
+  r = run_capture(*dir_, "eval " + out("what.txt") + " --scenario " + scenario_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--format"), std::string::npos) << r.err;
+}
+
+// A result that is not solved and feasible is refused (exit 1, no file) unless forced; forced,
+// the formats with a place for it say so.
+TEST_F(Export, InfeasibleResultRefusedUnlessForced) {
+  const std::string bad = edited("infeasible.json", [](json& r) {
+    r["status"] = "budget_exhausted";
+    r["evaluation"]["feasible"] = false;
+  });
+  for (const std::string format : {"qgc", "wpl", "kml", "geojson", "csv"}) {
+    const std::string f = out("refused." + format);
+    const CliRun r = run_capture(*dir_, "export " + bad + " --format " + format + " --out " + f);
+    EXPECT_EQ(r.code, 1) << format;
+    EXPECT_NE(r.err.find("budget_exhausted"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--allow-infeasible"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(f)) << format;
+  }
+  const std::string plan = out("forced.plan");
+  ASSERT_EQ(run("export " + bad + " --format qgc --allow-infeasible --out " + plan), 0);
+  const json p = json::parse(slurp(plan));
+  EXPECT_EQ(p["uavplan"]["feasible"], false);
+  EXPECT_NE(p["uavplan"]["warning"].get<std::string>().find("NOT FLYABLE"), std::string::npos);
+  ASSERT_EQ(run("export " + bad + " --format geojson --allow-infeasible --out " + out("f.geojson")),
+            0);
+  const json g = json::parse(slurp(out("f.geojson")));
+  EXPECT_EQ(g["features"][0]["properties"]["feasible"], false);
+  EXPECT_NE(g["features"][0]["properties"]["Description"].get<std::string>().find("NOT FLYABLE"),
+            std::string::npos);
+  ASSERT_EQ(run("export " + bad + " --format kml --allow-infeasible --out " + out("f.kml")), 0);
+  EXPECT_NE(slurp(out("f.kml")).find("NOT FLYABLE"), std::string::npos);
+  // WPL has no place for the mark: written, and the warning says the file cannot show it.
+  const CliRun w = run_capture(
+      *dir_, "export " + bad + " --format wpl --allow-infeasible --out " + out("f.waypoints"));
+  EXPECT_EQ(w.code, 0);
+  EXPECT_NE(w.err.find("no place to say so"), std::string::npos) << w.err;
+  // A flyable result is marked flyable.
+  ASSERT_EQ(run("export " + result_ + " --format qgc --out " + out("good.plan")), 0);
+  EXPECT_EQ(json::parse(slurp(out("good.plan")))["uavplan"]["feasible"], true);
+  EXPECT_FALSE(json::parse(slurp(out("good.plan")))["uavplan"].contains("warning"));
+}
+
+// A scenario no trajectory can satisfy: plan exits 1 with no nodes, export refuses (exit 1),
+// and forced there is still nothing to write (exit 2).
+TEST_F(Export, NoTrajectoryResultIsRefused) {
+  json sc = json::parse(slurp(scenario_));
+  // A ridge of 4500 m AMSL across the corridor half-way (eq. 3 takes the higher of it and the
+  // DEM), above z_max = 3800 m.
+  sc["threats"]["gaussian_peaks"] = {
+      {{"h_m", 4500}, {"lon_deg", -105.51}, {"lat_deg", 40.135}, {"x1_m", 800}, {"y1_m", 5000}}};
+  const std::string s = out("impossible.json"), r = out("none.json");
+  std::ofstream(s) << sc.dump();
+  ASSERT_EQ(run("plan --quiet --threads 1 --scenario " + s + " --out " + r), 1);
+  ASSERT_TRUE(json::parse(slurp(r))["nodes"].empty());
+  EXPECT_EQ(run("export " + r + " --format qgc --out " + out("none.plan")), 1);
+  EXPECT_EQ(run("export " + r + " --format qgc --allow-infeasible --out " + out("none.plan")), 2);
+}
+
+// The vehicle section drives the QGC fields; a fixed wing without take-off, ArduPilot.
+TEST_F(Export, VehicleFieldsInQgcPlan) {
+  ASSERT_EQ(run("export " + result_ + " --format qgc --out " + out("mr.plan")), 0);
+  const json m = json::parse(slurp(out("mr.plan")))["mission"];
+  EXPECT_EQ(m["vehicleType"], 2);    // MAV_TYPE_QUADROTOR
+  EXPECT_EQ(m["firmwareType"], 12);  // MAV_AUTOPILOT_PX4 (the default)
+  EXPECT_EQ(m["cruiseSpeed"], 10.0);
+  EXPECT_EQ(m["hoverSpeed"], 4.0);
+  EXPECT_EQ(m["items"][0]["command"], 22);
+  const std::string fw = edited("fw.json", [](json& r) {
+    r["scenario"]["vehicle"] = {{"type", "fixed_wing"},
+                                {"firmware", "ardupilot"},
+                                {"cruise_speed_mps", 22},
+                                {"takeoff", false}};
+  });
+  ASSERT_EQ(run("export " + fw + " --format qgc --out " + out("fw.plan")), 0);
+  const json f = json::parse(slurp(out("fw.plan")))["mission"];
+  EXPECT_EQ(f["vehicleType"], 1);   // MAV_TYPE_FIXED_WING
+  EXPECT_EQ(f["firmwareType"], 3);  // MAV_AUTOPILOT_ARDUPILOTMEGA
+  EXPECT_EQ(f["cruiseSpeed"], 22.0);
+  EXPECT_EQ(f["items"][0]["command"], 16);
+  EXPECT_EQ(f["items"].size(), expected_.size());
+  // Strict keys, in the scenario and in the result's echo of it.
+  const std::string typo =
+      edited("typo.json", [](json& r) { r["scenario"]["vehicle"]["cruise_speed"] = 3; });
+  CliRun r = run_capture(*dir_, "export " + typo + " --format qgc --out " + out("typo.plan"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("vehicle.cruise_speed"), std::string::npos) << r.err;
+  json sc = json::parse(slurp(scenario_));
+  sc["vehicle"] = {
+      {"type", "fixed_wing"}, {"cruise_speed_mps", 20}, {"hover_speed_mps", 3}, {"takeoff", true}};
+  std::ofstream(out("fw_hover.json")) << sc.dump();
+  r = run_capture(*dir_, "scenario --scenario " + out("fw_hover.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("vehicle.hover_speed_mps"), std::string::npos) << r.err;
+  sc["vehicle"] = {{"type", "plane"}, {"cruise_speed_mps", 20}, {"takeoff", true}};
+  std::ofstream(out("plane.json"), std::ios::trunc) << sc.dump();
+  r = run_capture(*dir_, "scenario --scenario " + out("plane.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("vehicle.type"), std::string::npos) << r.err;
+}
+
+// Relative altitude exists in qgc and wpl only; kml, geojson and csv refuse it (exit 2, no file).
+TEST_F(Export, RelativeAltitudeRefusedWhereTheFormatHasNone) {
+  for (const std::string format : {"kml", "geojson", "csv"}) {
+    const std::string f = out("rel." + format);
+    const CliRun r = run_capture(
+        *dir_, "export " + result_ + " --format " + format + " --altitude relative --out " + f);
+    EXPECT_EQ(r.code, 2) << format;
+    EXPECT_NE(r.err.find("--altitude: relative"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(f)) << format;
+  }
 }
 
 }  // namespace

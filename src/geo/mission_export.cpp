@@ -13,6 +13,8 @@
 #include <fstream>
 #include <mutex>
 
+#include "geo/detail/mavlink.hpp"
+#include "io/detail/geo_scenario_json.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
@@ -21,12 +23,9 @@
 namespace uavplan {
 
 using nlohmann::json;
+using namespace detail;
 
 namespace {
-
-constexpr int kMavFrameGlobal = 0;             // MAV_FRAME_GLOBAL: altitude AMSL
-constexpr int kMavFrameGlobalRelativeAlt = 3;  // MAV_FRAME_GLOBAL_RELATIVE_ALT: above home
-constexpr int kMavCmdNavWaypoint = 16;
 
 double bearing_deg(const MissionNode& a, const MissionNode& b) {
   const double p1 = deg_to_rad(a.lat_deg), p2 = deg_to_rad(b.lat_deg);
@@ -52,9 +51,18 @@ void register_ogr_once() {
   });
 }
 
+// What a GeoJSON feature's properties and a KML placemark carry besides the line: the
+// result's status and verdict, and (forced export only) the warning that it must not be flown.
+struct LineLabel {
+  std::string name;
+  std::string status;
+  bool feasible = false;
+  std::string warning;
+};
+
 void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& out,
                     const char* driver_name, char** options, char** layer_options,
-                    const std::string& name) {
+                    const LineLabel& label) {
   register_ogr_once();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name);
   if (driver == nullptr) throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
@@ -66,10 +74,22 @@ void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& ou
   wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   OGRLayer* layer = ds->CreateLayer("trajectory", &wgs84, wkbLineString25D, layer_options);
   if (layer == nullptr) throw InputError(out, "", "cannot create layer");
-  OGRFieldDefn field("Name", OFTString);
-  layer->CreateField(&field);
+  // "Name" and "Description" are the fields OGR's KML driver writes as <name> and <description>.
+  for (const char* f : {"Name", "Description", "status"}) {
+    OGRFieldDefn field(f, OFTString);
+    layer->CreateField(&field);
+  }
+  OGRFieldDefn feasible("feasible", OFTInteger);
+  feasible.SetSubType(OFSTBoolean);
+  layer->CreateField(&feasible);
   OGRFeature feature(layer->GetLayerDefn());
-  feature.SetField("Name", name.c_str());
+  feature.SetField("Name", label.name.c_str());
+  const std::string description = label.warning.empty()
+                                      ? "uavplan result: status " + label.status + ", feasible"
+                                      : label.warning;
+  feature.SetField("Description", description.c_str());
+  feature.SetField("status", label.status.c_str());
+  feature.SetField("feasible", label.feasible ? 1 : 0);
   OGRLineString line;
   for (const MissionNode& n : nodes) line.addPoint(n.lon_deg, n.lat_deg, n.alt_amsl_m);
   feature.SetGeometry(&line);
@@ -176,83 +196,180 @@ MissionFormat parse_mission_format(const std::string& name) {
   throw InputError("--format", name, "expected qgc, wpl, kml, geojson or csv");
 }
 
-void export_mission(const json& result, const std::string& source, MissionFormat format,
-                    const std::string& out, MissionAltitude altitude) {
+const char* to_string(MissionFormat format) {
+  switch (format) {
+    case MissionFormat::qgc:
+      return "qgc";
+    case MissionFormat::wpl:
+      return "wpl";
+    case MissionFormat::kml:
+      return "kml";
+    case MissionFormat::geojson:
+      return "geojson";
+    case MissionFormat::csv:
+      return "csv";
+  }
+  return "?";
+}
+
+namespace {
+
+// A string member of the result, "" when absent or not a string.
+std::string string_at(const json& result, const char* key) {
+  if (!result.is_object() || !result.contains(key) || !result[key].is_string()) return "";
+  return result[key].get<std::string>();
+}
+
+}  // namespace
+
+std::string export_refusal(const json& result) {
+  const std::string s = string_at(result, "status");
+  const json* eval =
+      result.is_object() && result.contains("evaluation") ? &result["evaluation"] : nullptr;
+  const bool feasible = eval != nullptr && eval->is_object() && eval->contains("feasible") &&
+                        (*eval)["feasible"] == true;
+  if (s == "solved" && feasible) return "";
+  std::string why = "the result is not a flyable trajectory: status " +
+                    (s.empty() ? std::string("missing") : "\"" + s + "\"") + ", evaluation " +
+                    (feasible ? "feasible" : "infeasible");
+  if (const std::string m = string_at(result, "message"); !m.empty()) why += " (" + m + ")";
+  return why;
+}
+
+void check_mission_altitude(MissionFormat format, MissionAltitude altitude) {
+  if (altitude == MissionAltitude::amsl) return;
+  switch (format) {
+    case MissionFormat::qgc:
+    case MissionFormat::wpl:
+      return;
+    case MissionFormat::kml:
+      // KML's relativeToGround is height above the ground under each point, not above home:
+      // writing our altitudes so would fly a different path.
+      throw InputError("--altitude", "relative",
+                       "kml has no altitude relative to home (relativeToGround is above the "
+                       "ground under each point); kml is written AMSL (altitudeMode absolute)");
+    case MissionFormat::geojson:
+      throw InputError("--altitude", "relative",
+                       "GeoJSON has no altitude reference other than the coordinates' own; "
+                       "geojson is written AMSL");
+    case MissionFormat::csv:
+      throw InputError("--altitude", "relative",
+                       "csv is written AMSL with the height above ground beside it (columns "
+                       "alt_amsl_m, agl_m); there is no home-relative column");
+  }
+}
+
+MissionExportInfo export_mission(const json& result, const std::string& source,
+                                 MissionFormat format, const std::string& out,
+                                 const MissionExportOptions& options) {
+  check_mission_altitude(format, options.altitude);
+  MissionExportInfo info;
+  info.refusal = export_refusal(result);
+  if (!info.refusal.empty() && !options.allow_infeasible) {
+    throw InputError(source, "", info.refusal + "; not exported (allow_infeasible to force)");
+  }
+  const std::string warning =
+      info.refusal.empty() ? "" : "NOT FLYABLE, exported on request: " + info.refusal;
   const std::vector<MissionNode> nodes = mission_nodes(result, source);
   const std::string name = result.contains("scenario") && result["scenario"].contains("name")
                                ? result["scenario"]["name"].get<std::string>()
                                : "uavplan";
+  // The vehicle section of the scenario the result echoes; absent: VehicleSpec's defaults.
+  VehicleSpec vehicle;
+  if (result.contains("scenario") && result["scenario"].is_object() &&
+      result["scenario"].contains("vehicle")) {
+    vehicle = vehicle_from_json(result["scenario"]["vehicle"], source + ": scenario.vehicle");
+  }
   // Home: the ground under S (where the vehicle arms), the reference of relative altitudes.
   const MissionNode home{nodes.front().lon_deg, nodes.front().lat_deg, nodes.front().ground_m,
                          nodes.front().ground_m};
-  const bool relative = altitude == MissionAltitude::relative;
+  const bool relative = options.altitude == MissionAltitude::relative;
   auto alt = [&](const MissionNode& n) { return relative ? n.alt_amsl_m - home.ground_m : n.alt_amsl_m; };
   if (format == MissionFormat::kml || format == MissionFormat::geojson) {
+    const LineLabel label{name, string_at(result, "status"), info.refusal.empty(), warning};
     CPLStringList opts;
     if (format == MissionFormat::kml) {
       opts.SetNameValue("AltitudeMode", "absolute");  // altitudes above mean sea level
-      write_ogr_line(nodes, out, "KML", opts.List(), nullptr, name);
+      write_ogr_line(nodes, out, "KML", opts.List(), nullptr, label);
     } else {
       opts.SetNameValue("RFC7946", "YES");  // WGS 84 lon/lat order, as the standard requires
       opts.SetNameValue("COORDINATE_PRECISION", "9");
-      write_ogr_line(nodes, out, "GeoJSON", nullptr, opts.List(), name);
+      write_ogr_line(nodes, out, "GeoJSON", nullptr, opts.List(), label);
     }
-    return;
+    info.marked = !info.refusal.empty();
+    return info;
   }
   std::ofstream f(out, std::ios::binary | std::ios::trunc);
   if (!f) throw InputError(out, "", "cannot open file for writing");
   if (format == MissionFormat::qgc) {
     json items = json::array();
     const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const MissionNode& n = nodes[i];
+    const int altitude_mode = relative ? kQgcAltitudeRelative : kQgcAltitudeAmsl;
+    auto item = [&](int command, const MissionNode& n) {
       items.push_back({{"type", "SimpleItem"},
                        {"autoContinue", true},
-                       {"command", kMavCmdNavWaypoint},
-                       {"doJumpId", static_cast<int>(i) + 1},
+                       {"command", command},
+                       {"doJumpId", static_cast<int>(items.size()) + 1},
                        {"frame", frame},
                        {"params", json::array({0, 0, 0, nullptr, n.lat_deg, n.lon_deg, alt(n)})},
                        {"Altitude", alt(n)},
-                       // QGC's AltitudeMode: 1 relative to home, 2 AMSL.
-                       {"AltitudeMode", relative ? 1 : 2},
+                       {"AltitudeMode", altitude_mode},
                        {"AMSLAltAboveTerrain", nullptr}});
-    }
-    json plan = {{"fileType", "Plan"},
-                 {"version", 1},
-                 {"groundStation", "QGroundControl"},
-                 {"mission",
-                  {{"version", 2},
-                   {"firmwareType", 12},  // MAV_AUTOPILOT_PX4; ArduPilot reads the items alike
-                   {"vehicleType", 1},    // MAV_TYPE_FIXED_WING
-                   {"cruiseSpeed", 15},
-                   {"hoverSpeed", 5},
-                   {"globalPlanAltitudeMode", relative ? 1 : 2},
-                   {"plannedHomePosition", json::array({home.lat_deg, home.lon_deg, home.ground_m})},
-                   {"items", items}}},
-                 {"geoFence",
-                  {{"version", 2},
-                   {"circles", fence_circles(result, source)},
-                   {"polygons", json::array()}}},
-                 {"rallyPoints", {{"version", 2}, {"points", json::array()}}}};
+    };
+    // Take-off from home straight up to S's altitude over S; S itself follows as the first
+    // waypoint, so the planned legs are the waypoints' and nothing else.
+    if (vehicle.takeoff) item(kMavCmdNavTakeoff, nodes.front());
+    for (const MissionNode& n : nodes) item(kMavCmdNavWaypoint, n);
+    const bool multirotor = vehicle.type == VehicleType::multirotor;
+    json plan = {
+        {"fileType", "Plan"},
+        {"version", 1},
+        {"groundStation", "QGroundControl"},
+        {"mission",
+         {{"version", 2},
+          {"firmwareType",
+           vehicle.firmware == Firmware::px4 ? kMavAutopilotPx4 : kMavAutopilotArdupilot},
+          {"vehicleType", multirotor ? kMavTypeQuadrotor : kMavTypeFixedWing},
+          {"cruiseSpeed", vehicle.cruise_speed_mps},
+          {"hoverSpeed", vehicle.hover_speed_mps.value_or(5.0)},
+          {"globalPlanAltitudeMode", altitude_mode},
+          {"plannedHomePosition", json::array({home.lat_deg, home.lon_deg, home.ground_m})},
+          {"items", items}}},
+        {"geoFence",
+         {{"version", 2}, {"circles", fence_circles(result, source)}, {"polygons", json::array()}}},
+        {"rallyPoints", {{"version", 2}, {"points", json::array()}}}};
+    // QGroundControl checks the keys it knows and ignores others, so the verdict travels in
+    // a key of our own.
+    json ours = {{"status", string_at(result, "status")},
+                 {"feasible", info.refusal.empty()},
+                 {"reported_trajectory", string_at(result, "reported_trajectory")}};
+    if (!warning.empty()) ours["warning"] = warning;
+    plan["uavplan"] = ours;
     f << plan.dump(4) << '\n';
+    info.marked = !info.refusal.empty();
   } else if (format == MissionFormat::wpl) {
     // QGC WPL 110: INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON ALT AUTOCONTINUE, tab
-    // separated; line 0 is home (AMSL, frame 0), the waypoints follow.
+    // separated; line 0 is home (AMSL, frame 0), the waypoints follow. The grammar has no
+    // comment or name, so a forced export cannot say it is not flyable.
     f << "QGC WPL 110\n";
-    auto line = [&](int idx, int current, int frame, const MissionNode& n, double a) {
-      f << idx << '\t' << current << '\t' << frame << '\t' << kMavCmdNavWaypoint << "\t0\t0\t0\t0\t"
-        << num(n.lat_deg, 9) << '\t' << num(n.lon_deg, 9) << '\t' << num(a, 3) << "\t1\n";
+    int index = 0;
+    auto line = [&](int current, int frame, int command, const MissionNode& n, double a) {
+      f << index++ << '\t' << current << '\t' << frame << '\t' << command << "\t0\t0\t0\t0\t"
+        << num(n.lat_deg, 10) << '\t' << num(n.lon_deg, 10) << '\t' << num(a, 4) << "\t1\n";
     };
-    line(0, 1, kMavFrameGlobal, home, home.ground_m);
+    line(1, kMavFrameGlobal, kMavCmdNavWaypoint, home, home.ground_m);
     const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
-    for (std::size_t i = 0; i < nodes.size(); ++i) line(static_cast<int>(i) + 1, 0, frame, nodes[i], alt(nodes[i]));
+    if (vehicle.takeoff) line(0, frame, kMavCmdNavTakeoff, nodes.front(), alt(nodes.front()));
+    for (const MissionNode& n : nodes) line(0, frame, kMavCmdNavWaypoint, n, alt(n));
   } else {
+    // Column names QGIS's delimited-text import recognises as coordinates (lon, lat). No comment
+    // line: CSV has no portable one, so a forced export cannot say it is not flyable.
     const json& km = result["nodes"];
-    f << "lon_deg,lat_deg,alt_amsl_m,agl_m,heading_deg,leg_length_m\n";
+    f << "lon,lat,alt_amsl_m,agl_m,heading_deg,leg_length_m\n";
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const MissionNode& n = nodes[i];
-      f << num(n.lon_deg, 9) << ',' << num(n.lat_deg, 9) << ',' << num(n.alt_amsl_m, 3) << ','
-        << num(n.alt_amsl_m - n.ground_m, 3) << ',';
+      f << num(n.lon_deg, 10) << ',' << num(n.lat_deg, 10) << ',' << num(n.alt_amsl_m, 4) << ','
+        << num(n.alt_amsl_m - n.ground_m, 4) << ',';
       if (i + 1 < nodes.size()) {
         const Vec3 a{km[i][0].get<double>(), km[i][1].get<double>(), km[i][2].get<double>()};
         const Vec3 b{km[i + 1][0].get<double>(), km[i + 1][1].get<double>(), km[i + 1][2].get<double>()};
@@ -265,6 +382,7 @@ void export_mission(const json& result, const std::string& source, MissionFormat
   }
   f.close();
   if (!f) throw InputError(out, "", "error while writing file");
+  return info;
 }
 
 }  // namespace uavplan

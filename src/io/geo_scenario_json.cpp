@@ -46,6 +46,35 @@ const json& array_at(const ObjectReader& r, std::string_view key) {
 
 }  // namespace
 
+VehicleSpec vehicle_from_json(const nlohmann::json& j, const std::string& path) {
+  const ObjectReader r(j, path);
+  r.allow_only({"type", "firmware", "cruise_speed_mps", "hover_speed_mps", "takeoff"});
+  VehicleSpec v;
+  const std::string type = r.string("type");
+  if (type == "multirotor") {
+    v.type = VehicleType::multirotor;
+  } else if (type == "fixed_wing") {
+    v.type = VehicleType::fixed_wing;
+  } else {
+    throw InputError(r.child("type"), "\"" + type + "\"",
+                     "expected \"multirotor\" or \"fixed_wing\"");
+  }
+  if (r.find("firmware") != nullptr) {
+    const std::string fw = r.string("firmware");
+    if (fw == "px4") {
+      v.firmware = Firmware::px4;
+    } else if (fw == "ardupilot") {
+      v.firmware = Firmware::ardupilot;
+    } else {
+      throw InputError(r.child("firmware"), "\"" + fw + "\"", "expected \"px4\" or \"ardupilot\"");
+    }
+  }
+  v.cruise_speed_mps = r.number("cruise_speed_mps");
+  v.hover_speed_mps = optional_number(r, "hover_speed_mps");
+  v.takeoff = r.boolean("takeoff");
+  return v;
+}
+
 bool is_geo_scenario_json(const nlohmann::json& j) {
   if (!j.is_object()) return false;
   auto t = j.find("terrain");
@@ -57,7 +86,7 @@ bool is_geo_scenario_json(const nlohmann::json& j) {
 Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base_dir) {
   const ObjectReader root(j, "");
   root.allow_only({"name", "terrain", "frame", "threats", "start", "target", "lattice",
-                   "constraints", "cost"},
+                   "constraints", "cost", "vehicle"},
                   " for a geo scenario (terrain.kind \"geo_raster\")");
   Scenario s;
   GeoSpec g;
@@ -155,6 +184,8 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   const ObjectReader w = root.object("cost");
   w.allow_only({"w1", "w2"});
   s.cost = {w.number("w1"), w.number("w2")};
+  if (const json* v = root.find("vehicle"); v != nullptr)
+    g.vehicle = vehicle_from_json(*v, "vehicle");
 
   s.terrain.kind = TerrainKind::geo_raster;
   s.terrain.raster_path = g.raster_path;
@@ -201,24 +232,34 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
                       {"z_max_m", g.z_max_m},
                       {"sampling_step_m", g.sampling_step_m}};
   if (s.constraints.max_dive_deg) constraints["max_dive_deg"] = *s.constraints.max_dive_deg;
-  return {{"name", s.name},
-          {"terrain", terrain},
-          {"frame",
-           {{"stage_axis", to_string(g.stage_axis)},
-            {"corridor_half_width_m", g.corridor_half_width_m},
-            {"margin_m", g.margin_m}}},
-          {"threats", {{"gaussian_peaks", peaks}, {"no_fly_cylinders", cylinders}}},
-          {"start", endpoint(g.start)},
-          {"target", endpoint(g.target)},
-          {"lattice",
-           {{"n", s.lattice.n ? json(*s.lattice.n) : json("auto")},
-            {"h_x_m", g.h_x_m},
-            {"h_y_m", g.h_y_m},
-            {"h_z_m", g.h_z_m},
-            {"lambda_y", s.lattice.lambda_y},
-            {"lambda_z", s.lattice.lambda_z}}},
-          {"constraints", constraints},
-          {"cost", {{"w1", s.cost.w1}, {"w2", s.cost.w2}}}};
+  json out = {{"name", s.name},
+              {"terrain", terrain},
+              {"frame",
+               {{"stage_axis", to_string(g.stage_axis)},
+                {"corridor_half_width_m", g.corridor_half_width_m},
+                {"margin_m", g.margin_m}}},
+              {"threats", {{"gaussian_peaks", peaks}, {"no_fly_cylinders", cylinders}}},
+              {"start", endpoint(g.start)},
+              {"target", endpoint(g.target)},
+              {"lattice",
+               {{"n", s.lattice.n ? json(*s.lattice.n) : json("auto")},
+                {"h_x_m", g.h_x_m},
+                {"h_y_m", g.h_y_m},
+                {"h_z_m", g.h_z_m},
+                {"lambda_y", s.lattice.lambda_y},
+                {"lambda_z", s.lattice.lambda_z}}},
+              {"constraints", constraints},
+              {"cost", {{"w1", s.cost.w1}, {"w2", s.cost.w2}}}};
+  if (g.vehicle) {
+    const VehicleSpec& v = *g.vehicle;
+    json vehicle = {{"type", to_string(v.type)},
+                    {"firmware", to_string(v.firmware)},
+                    {"cruise_speed_mps", v.cruise_speed_mps}};
+    if (v.hover_speed_mps) vehicle["hover_speed_mps"] = *v.hover_speed_mps;
+    vehicle["takeoff"] = v.takeoff;
+    out["vehicle"] = vehicle;
+  }
+  return out;
 }
 
 }  // namespace uavplan::detail

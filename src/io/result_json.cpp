@@ -21,6 +21,12 @@ json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 
 json point(const Vec3& p) { return json::array({p.x, p.y, p.z}); }
 
+json points(const Trajectory& nodes) {
+  json list = json::array();
+  for (const Vec3& p : nodes) list.push_back(point(p));
+  return list;
+}
+
 json violation_to_json(const Violation& v) {
   return {{"kind", to_string(v.kind)},
           {"index", v.index},
@@ -78,9 +84,9 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
   return out;
 }
 
-nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) {
-  json nodes = json::array();
-  for (const Vec3& p : result.nodes) nodes.push_back(point(p));
+nlohmann::json result_to_json(const Problem& problem, const PlanResult& result,
+                              const RefineResult* refined) {
+  const Trajectory& reported = refined != nullptr ? refined->nodes : result.nodes;
   json history = json::array();
   for (double v : result.history) history.push_back(finite_or_null(v));
   json out = {
@@ -99,17 +105,29 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) 
       {"status", to_string(result.status)},
       {"message", result.message},
       {"seed", result.seed},
-      {"cost", finite_or_null(result.cost)},
+      {"reported_trajectory", refined != nullptr ? "refined" : "lattice_path"},
+      {"cost", finite_or_null(refined != nullptr ? refined->evaluation.cost : result.cost)},
       {"evaluations", result.evaluations},
       {"wall_seconds", result.wall_seconds},
-      {"evaluation", evaluation_to_json(result.evaluation)},
-      {"nodes", nodes},
+      {"evaluation",
+       evaluation_to_json(refined != nullptr ? refined->evaluation : result.evaluation)},
+      {"nodes", points(reported)},
       {"history", history},
       {"details", result.details.is_null() ? json::object() : result.details},
   };
-  // Geo-referenced scenarios: the frame (so that `uavplan export` can invert it) and the nodes
-  // in lon/lat/metres.
-  if (problem.geo_frame() != nullptr) out["geo"] = geo_result_json(problem, result.nodes);
+  if (refined != nullptr) {
+    out["lattice_path"] = {{"nodes", points(result.nodes)},
+                           {"cost", finite_or_null(result.cost)},
+                           {"evaluation", evaluation_to_json(result.evaluation)}};
+    // The refined nodes and their evaluation are the top level; not repeated here.
+    json r = refine_result_to_json(*refined);
+    r.erase("nodes");
+    r.erase("evaluation");
+    out["refinement"] = r;
+  }
+  // Geo-referenced scenarios: the frame (so that `uavplan export` can invert it) and the
+  // reported nodes in lon/lat/metres.
+  if (problem.geo_frame() != nullptr) out["geo"] = geo_result_json(problem, reported);
   return out;
 }
 

@@ -4,46 +4,19 @@
 // of content: a wrong header, column count or number is an error naming the line.
 #include "uavplan/io/trajectory_csv.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <string_view>
 #include <vector>
 
+#include "io/detail/csv_fields.hpp"
 #include "uavplan/core/error.hpp"
 
 namespace uavplan {
-namespace {
-
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r\n\f\v");
-  if (first == s.npos) return {};
-  const auto last = s.find_last_not_of(" \t\r\n\f\v");
-  return s.substr(first, last - first + 1);
-}
-
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t begin = 0;
-  while (true) {
-    const auto comma = line.find(',', begin);
-    fields.push_back(trim(line.substr(begin, comma == line.npos ? line.npos : comma - begin)));
-    if (comma == line.npos) break;
-    begin = comma + 1;
-  }
-  return fields;
-}
-
-bool parse_number(std::string_view text, double& out) {
-  // from_chars rejects a leading '+', which hand-written files do contain.
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  if (text.empty()) return false;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return ec == std::errc() && ptr == text.data() + text.size() && std::isfinite(out);
-}
-
-}  // namespace
+using detail::parse_number;
+using detail::split_fields;
+using detail::trim;
 
 void write_trajectory_csv(const std::string& path, const Trajectory& nodes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -27,6 +27,26 @@ const char* to_string(AltitudeRef ref) {
   return "?";
 }
 
+const char* to_string(VehicleType type) {
+  switch (type) {
+    case VehicleType::multirotor:
+      return "multirotor";
+    case VehicleType::fixed_wing:
+      return "fixed_wing";
+  }
+  return "?";
+}
+
+const char* to_string(Firmware firmware) {
+  switch (firmware) {
+    case Firmware::px4:
+      return "px4";
+    case Firmware::ardupilot:
+      return "ardupilot";
+  }
+  return "?";
+}
+
 namespace {
 
 void require(bool ok, const std::string& field, double value, const std::string& rule) {
@@ -106,6 +126,16 @@ void validate_geo_scenario(const Scenario& s) {
   positive("constraints.sampling_step_m", g.sampling_step_m);
   non_negative("cost.w1", s.cost.w1);
   non_negative("cost.w2", s.cost.w2);
+  if (g.vehicle) {
+    positive("vehicle.cruise_speed_mps", g.vehicle->cruise_speed_mps);
+    if (g.vehicle->hover_speed_mps) {
+      positive("vehicle.hover_speed_mps", *g.vehicle->hover_speed_mps);
+      if (g.vehicle->type != VehicleType::multirotor) {
+        throw InputError("vehicle.hover_speed_mps", format_number(*g.vehicle->hover_speed_mps),
+                         "applies to a multirotor only (vehicle.type is \"fixed_wing\")");
+      }
+    }
+  }
 }
 
 GeoResolution resolve_geo_scenario(const Scenario& in) {

@@ -1,6 +1,8 @@
 // Missions out: a geo-referenced result (plan --out of a geo scenario) written as a file an
-// autopilot or a map loads. The result JSON carries its frame (geo.frame), so the export inverts
-// the frame itself and needs neither the scenario nor the raster.
+// autopilot or a map loads. The result JSON carries its frame (geo.frame) and the scenario with
+// its vehicle section, so the export inverts the frame itself and needs neither the scenario file
+// nor the raster. It writes the result's top-level (reported) nodes, and only for a result that is
+// solved and feasible unless asked otherwise.
 #pragma once
 
 #include <string>
@@ -15,8 +17,22 @@ namespace uavplan {
 class Problem;
 
 enum class MissionFormat { qgc, wpl, kml, geojson, csv };
-// QGC plan / WPL altitudes: above mean sea level, or relative to home (the ground at S).
+// QGC plan / WPL altitudes: above mean sea level, or relative to home (the ground at S). KML,
+// GeoJSON and CSV have no home-relative altitude: they are always AMSL and refuse relative.
 enum class MissionAltitude { amsl, relative };
+
+struct MissionExportOptions {
+  MissionAltitude altitude = MissionAltitude::amsl;
+  // Write a result that is not solved and feasible (export_refusal non-empty). The file then
+  // says so where the format has a place for it (qgc: top-level "uavplan" object, geojson: the
+  // feature's properties, kml: the placemark's description); wpl and csv have none.
+  bool allow_infeasible = false;
+};
+
+struct MissionExportInfo {
+  std::string refusal;  // export_refusal of the result ("" for a flyable one)
+  bool marked = false;  // refusal non-empty and written into the file
+};
 
 // "geo" section of a result file: the frame, what the raster loader did, and every node as
 // lon/lat with altitude AMSL, ground height and height above ground (metres).
@@ -30,8 +46,20 @@ struct MissionNode {
 std::vector<MissionNode> mission_nodes(const nlohmann::json& result, const std::string& source);
 
 MissionFormat parse_mission_format(const std::string& name);  // InputError for an unknown one
-// Writes the mission; InputError (field = out path) when it cannot be written.
-void export_mission(const nlohmann::json& result, const std::string& source, MissionFormat format,
-                    const std::string& out_path, MissionAltitude altitude = MissionAltitude::amsl);
+const char* to_string(MissionFormat format);
+
+// Why the trajectory of a result must not be flown: "" when its status is "solved" and its
+// evaluation feasible, else the status, the verdict and the result's message in one sentence.
+std::string export_refusal(const nlohmann::json& result);
+
+// InputError (field "--altitude") when the format cannot state altitude that way.
+void check_mission_altitude(MissionFormat format, MissionAltitude altitude);
+
+// Writes the mission. InputError when the altitude mode does not fit the format (as
+// check_mission_altitude), when the result is refused and options.allow_infeasible is false
+// (field = source), and when the file cannot be written (field = out path).
+MissionExportInfo export_mission(const nlohmann::json& result, const std::string& source,
+                                 MissionFormat format, const std::string& out_path,
+                                 const MissionExportOptions& options = {});
 
 }  // namespace uavplan

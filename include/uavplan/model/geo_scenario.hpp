@@ -39,6 +39,21 @@ struct GeoPeak {  // paper eq. 2, positioned by lon/lat; x1/y1 along the local a
   double y1_m = 1.0;
 };
 
+// The aircraft a mission is written for (scenario section "vehicle"): it fills the QGC .plan
+// fields an autopilot or QGroundControl reads (vehicle and firmware type, speeds, a take-off
+// item). It changes nothing in the planning model: the limits stay in "constraints".
+enum class VehicleType { multirotor, fixed_wing };
+enum class Firmware { px4, ardupilot };
+
+struct VehicleSpec {
+  VehicleType type = VehicleType::fixed_wing;
+  Firmware firmware = Firmware::px4;
+  double cruise_speed_mps = 15.0;
+  // Multirotor only; absent: QGroundControl's own default (5 m/s).
+  std::optional<double> hover_speed_mps;
+  bool takeoff = false;  // a MAV_CMD_NAV_TAKEOFF item to S's altitude before the first waypoint
+};
+
 struct GeoSpec {
   std::string raster_path;
   GeoRasterOptions raster;
@@ -56,10 +71,13 @@ struct GeoSpec {
   double sampling_step_m = 30.0;
   std::vector<GeoPeak> gaussian_peaks;
   std::vector<GeoCylinder> no_fly_cylinders;
+  std::optional<VehicleSpec> vehicle;  // absent: the .plan keeps the defaults of VehicleSpec
 };
 
 const char* to_string(StageAxis axis);
 const char* to_string(AltitudeRef ref);
+const char* to_string(VehicleType type);
+const char* to_string(Firmware firmware);
 
 struct Scenario;
 // Per-field rules of a geo scenario (the geo fields and the unit-free ones: angles, lambda, n,

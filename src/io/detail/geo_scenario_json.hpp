@@ -15,5 +15,8 @@ bool is_geo_scenario_json(const nlohmann::json& j);
 // Parses the geo layout (not yet validated; the caller validates).
 Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base_dir);
 nlohmann::ordered_json geo_scenario_to_json(const Scenario& s);
+// The "vehicle" section (path names it in errors, e.g. "scenario.vehicle"); not validated. Also
+// read by the mission export from the scenario a result file echoes.
+VehicleSpec vehicle_from_json(const nlohmann::json& j, const std::string& path);
 
 }  // namespace uavplan::detail

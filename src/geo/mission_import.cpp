@@ -1,0 +1,439 @@
+// Mission readers for `uavplan eval`: QGroundControl .plan through nlohmann::json, WPL 110 and the
+// lon/lat CSV by their line grammars, GeoJSON through OGR's GeoJSON driver. Only what can be
+// judged as straight legs between AMSL positions is taken: MAV_CMD_NAV_WAYPOINT items in a global
+// frame (AMSL, or relative to the file's home and made AMSL with it); a take-off item is noted and
+// skipped (the vertical climb from home is the autopilot's, the planned legs start at S), non-
+// navigation commands are skipped, and anything that changes the flown path (loiters, landings,
+// jumps, repositions, terrain-following frames, complex items) is refused with its place in the
+// file, rather than judged as something it is not.
+#include "uavplan/geo/mission_import.hpp"
+
+#include <cpl_error.h>
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "geo/detail/mavlink.hpp"
+#include "io/detail/csv_fields.hpp"
+#include "uavplan/core/error.hpp"
+#include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/model/problem.hpp"
+
+namespace uavplan {
+
+using nlohmann::json;
+using namespace detail;
+
+namespace {
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file (missing or unreadable)");
+  std::stringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "error while reading file");
+  std::string text = s.str();
+  if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
+  return text;
+}
+
+// The lines of a text file without their CR, numbered from 1; blank lines skipped.
+std::vector<std::pair<long, std::string>> text_lines(const std::string& text) {
+  std::vector<std::pair<long, std::string>> out;
+  std::istringstream in(text);
+  std::string line;
+  for (long no = 1; std::getline(in, line); ++no) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!trim(line).empty()) out.emplace_back(no, line);
+  }
+  return out;
+}
+
+void check_lon_lat(const std::string& path, const std::string& where, double lon, double lat) {
+  if (!(lon >= -180.0 && lon <= 180.0)) {
+    throw InputError(path, where + ": longitude " + format_number(lon), "must lie in [-180, 180]");
+  }
+  if (!(lat >= -90.0 && lat <= 90.0)) {
+    throw InputError(path, where + ": latitude " + format_number(lat), "must lie in [-90, 90]");
+  }
+}
+
+// One MAVLink mission item, as both the .plan and the WPL file state it.
+struct MavItem {
+  std::string where;  // "mission.items[3]" or "line 5"
+  int command = 0;
+  int frame = 0;
+  double lat = 0.0, lon = 0.0, alt = 0.0;
+};
+
+// The MAVLink item list -> waypoints, by the rules in the file comment. home_amsl_m: the file's
+// home altitude (nullopt when it states none).
+Mission take_items(const std::string& path, TrackFormat format, const std::vector<MavItem>& items,
+                   std::optional<double> home_amsl_m) {
+  Mission m;
+  m.format = format;
+  for (const MavItem& it : items) {
+    if (it.command == kMavCmdDoJump || it.command == kMavCmdDoReposition) {
+      throw InputError(path, it.where + ": command " + std::to_string(it.command),
+                       "changes the flown path (DO_JUMP / DO_REPOSITION); eval judges the "
+                       "straight legs between the waypoints in file order");
+    }
+    if (it.command >= kMavCmdFirstNonNav) continue;  // speed, camera, servo, ...: no position
+    if (it.command != kMavCmdNavWaypoint && it.command != kMavCmdNavTakeoff) {
+      throw InputError(path, it.where + ": command " + std::to_string(it.command),
+                       "only MAV_CMD_NAV_WAYPOINT (16) legs can be judged, and a "
+                       "MAV_CMD_NAV_TAKEOFF (22) before them; loiters, landings and return "
+                       "are not straight legs between positions");
+    }
+    double amsl = it.alt;
+    if (it.frame == kMavFrameGlobalRelativeAlt || it.frame == kMavFrameGlobalRelativeAltInt) {
+      if (!home_amsl_m) {
+        throw InputError(path, it.where + ": frame " + std::to_string(it.frame),
+                         "altitude relative to home, but the file states no home altitude");
+      }
+      amsl = it.alt + *home_amsl_m;
+    } else if (it.frame != kMavFrameGlobal && it.frame != kMavFrameGlobalInt) {
+      throw InputError(
+          path, it.where + ": frame " + std::to_string(it.frame),
+          it.frame == kMavFrameGlobalTerrainAlt || it.frame == kMavFrameGlobalTerrainAltInt
+              ? "terrain-following altitude follows the autopilot's terrain model, "
+                "not a fixed path; expected frame 0 or 5 (AMSL) or 3 or 6 (relative "
+                "to home)"
+              : "expected frame 0 or 5 (AMSL) or 3 or 6 (relative to home)");
+    }
+    if (it.command == kMavCmdNavTakeoff) {
+      if (!m.waypoints.empty()) {
+        throw InputError(path, it.where + ": command 22",
+                         "a take-off after the first waypoint is not a straight leg");
+      }
+      m.notes.push_back(it.where + ": take-off item (to " + format_fixed(amsl, 1) +
+                        " m AMSL) skipped; the legs start at the first waypoint");
+      continue;
+    }
+    check_lon_lat(path, it.where, it.lon, it.lat);
+    m.waypoints.push_back({it.lon, it.lat, amsl});
+  }
+  return m;
+}
+
+double json_number(const std::string& path, const json& v, const std::string& where) {
+  if (!v.is_number()) {
+    throw InputError(path, where + ": " + v.dump(),
+                     std::string("expected a number, got ") + v.type_name());
+  }
+  return v.get<double>();
+}
+
+int json_int(const std::string& path, const json& v, const std::string& where) {
+  if (!v.is_number_integer()) {
+    throw InputError(path, where + ": " + v.dump(), "expected an integer");
+  }
+  return v.get<int>();
+}
+
+const json& json_key(const std::string& path, const json& obj, const char* key,
+                     const std::string& where) {
+  if (!obj.is_object() || !obj.contains(key)) {
+    throw InputError(path, where + (where.empty() ? "" : ".") + key, "required key missing");
+  }
+  return obj[key];
+}
+
+Mission read_qgc(const std::string& path) {
+  const std::string text = read_all(path);
+  json plan;
+  try {
+    plan = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!plan.is_object() || plan.value("fileType", json()) != "Plan") {
+    throw InputError(path, "fileType", "expected a QGroundControl plan (fileType \"Plan\")");
+  }
+  const json& mission = json_key(path, plan, "mission", "");
+  const json& items = json_key(path, mission, "items", "mission");
+  if (!items.is_array()) throw InputError(path, "mission.items", "expected an array");
+  std::optional<double> home;
+  if (mission.contains("plannedHomePosition")) {
+    const json& h = mission["plannedHomePosition"];
+    if (!h.is_array() || h.size() != 3) {
+      throw InputError(path, "mission.plannedHomePosition", "expected [lat, lon, alt AMSL]");
+    }
+    home = json_number(path, h[2], "mission.plannedHomePosition[2]");
+  }
+  std::vector<MavItem> list;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string where = "mission.items[" + std::to_string(i) + "]";
+    const json& it = items[i];
+    const json& type = json_key(path, it, "type", where);
+    if (type != "SimpleItem") {
+      throw InputError(path, where + ".type: " + type.dump(),
+                       "only SimpleItem can be judged; a ComplexItem (survey, corridor scan, "
+                       "landing pattern) is expanded by QGroundControl, not stated in the file");
+    }
+    MavItem m;
+    m.where = where;
+    m.command = json_int(path, json_key(path, it, "command", where), where + ".command");
+    m.frame = json_int(path, json_key(path, it, "frame", where), where + ".frame");
+    const json& params = json_key(path, it, "params", where);
+    if (!params.is_array() || params.size() != 7) {
+      throw InputError(path, where + ".params", "expected 7 parameters");
+    }
+    if (m.command == kMavCmdNavTakeoff) {
+      // QGroundControl writes a multirotor take-off without a position (null lat/lon): it
+      // climbs over home. Only its altitude is reported.
+      m.alt = params[6].is_number() ? params[6].get<double>() : std::nan("");
+    } else if (m.command < kMavCmdFirstNonNav) {
+      m.lat = json_number(path, params[4], where + ".params[4]");
+      m.lon = json_number(path, params[5], where + ".params[5]");
+      m.alt = json_number(path, params[6], where + ".params[6]");
+    }
+    list.push_back(m);
+  }
+  return take_items(path, TrackFormat::qgc, list, home);
+}
+
+Mission read_wpl(const std::string& path) {
+  const auto lines = text_lines(read_all(path));
+  if (lines.empty() || !lines.front().second.starts_with("QGC WPL ")) {
+    throw InputError(path, "line 1", "expected the header \"QGC WPL 110\"");
+  }
+  std::optional<double> home;
+  std::vector<MavItem> list;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto& [no, line] = lines[k];
+    const std::string where = "line " + std::to_string(no);
+    std::istringstream in(line);
+    std::vector<std::string> f;
+    for (std::string w; in >> w;) f.push_back(w);
+    if (f.size() != 12) {
+      throw InputError(path, where + ": " + line,
+                       "expected 12 fields (INDEX CURRENT FRAME COMMAND P1..P4 LAT LON ALT "
+                       "AUTOCONTINUE), got " +
+                           std::to_string(f.size()));
+    }
+    double v[12];
+    for (int c = 0; c < 12; ++c) {
+      if (!parse_number(f[c], v[c])) {
+        throw InputError(path, where + ": field " + std::to_string(c + 1) + " \"" + f[c] + "\"",
+                         "is not a finite number");
+      }
+    }
+    MavItem m{where, static_cast<int>(v[3]), static_cast<int>(v[2]), v[8], v[9], v[10]};
+    // Item 0 is home (QGroundControl and Mission Planner write it so), stated AMSL.
+    if (static_cast<long>(v[0]) == 0) {
+      home = v[10];
+      continue;
+    }
+    list.push_back(m);
+  }
+  return take_items(path, TrackFormat::wpl, list, home);
+}
+
+Mission read_csv(const std::string& path) {
+  const auto lines = text_lines(read_all(path));
+  if (lines.empty())
+    throw InputError(path, "", "empty file; expected a header with lon, lat, alt_amsl_m");
+  const auto header = split_fields(lines.front().second);
+  int lon = -1, lat = -1, alt = -1;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    const std::string_view h = header[c];
+    int* slot = h == "lon" || h == "lon_deg" || h == "longitude"  ? &lon
+                : h == "lat" || h == "lat_deg" || h == "latitude" ? &lat
+                : h == "alt_amsl_m"                               ? &alt
+                                                                  : nullptr;
+    if (slot == nullptr) continue;  // agl_m, heading_deg, leg_length_m, anyone's extras
+    if (*slot >= 0) {
+      throw InputError(path, "line " + std::to_string(lines.front().first) + ": " + std::string(h),
+                       "column given twice");
+    }
+    *slot = static_cast<int>(c);
+  }
+  if (lon < 0 || lat < 0 || alt < 0) {
+    throw InputError(path,
+                     "line " + std::to_string(lines.front().first) + ": " + lines.front().second,
+                     "expected columns lon (or lon_deg), lat (or lat_deg) and alt_amsl_m "
+                     "(metres above mean sea level)");
+  }
+  Mission out;
+  out.format = TrackFormat::csv;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto& [no, line] = lines[k];
+    const std::string where = "line " + std::to_string(no);
+    const auto f = split_fields(line);
+    if (f.size() != header.size()) {
+      throw InputError(path, where + ": " + line,
+                       "expected " + std::to_string(header.size()) +
+                           " columns as the header, got " + std::to_string(f.size()));
+    }
+    MissionWaypoint w;
+    const std::pair<int, double*> cols[] = {
+        {lon, &w.lon_deg}, {lat, &w.lat_deg}, {alt, &w.alt_amsl_m}};
+    for (const auto& [c, dst] : cols) {
+      if (!parse_number(f[c], *dst)) {
+        throw InputError(
+            path, where + ": column " + std::string(header[c]) + " \"" + std::string(f[c]) + "\"",
+            "is not a finite number");
+      }
+    }
+    check_lon_lat(path, where, w.lon_deg, w.lat_deg);
+    out.waypoints.push_back(w);
+  }
+  return out;
+}
+
+Mission read_geojson(const std::string& path) {
+  GDALAllRegister();
+  // Errors go to the message, not to stderr; the handler is this call's only.
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  CPLErrorReset();
+  const char* const drivers[] = {"GeoJSON", nullptr};
+  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(
+      GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, drivers, nullptr, nullptr)));
+  if (!ds) {
+    const std::string why = CPLGetLastErrorMsg();
+    throw InputError(path, "", "cannot read as GeoJSON" + (why.empty() ? "" : ": " + why));
+  }
+  const char* rule =
+      "expected one Feature with a LineString of [lon, lat, alt AMSL] positions "
+      "(as `uavplan export --format geojson` writes)";
+  if (ds->GetLayerCount() != 1) {
+    throw InputError(path, std::to_string(ds->GetLayerCount()) + " layers", rule);
+  }
+  OGRLayer* layer = ds->GetLayer(0);
+  if (const OGRSpatialReference* srs = layer->GetSpatialRef();
+      srs != nullptr && !srs->IsGeographic()) {
+    throw InputError(path, "crs", "expected WGS 84 longitude/latitude (RFC 7946)");
+  }
+  const GIntBig count = layer->GetFeatureCount();
+  if (count != 1) throw InputError(path, std::to_string(count) + " features", rule);
+  layer->ResetReading();
+  std::unique_ptr<OGRFeature> feature(layer->GetNextFeature());
+  const OGRGeometry* g = feature ? feature->GetGeometryRef() : nullptr;
+  if (g == nullptr || wkbFlatten(g->getGeometryType()) != wkbLineString) {
+    throw InputError(path, g == nullptr ? "no geometry" : g->getGeometryName(), rule);
+  }
+  if (!g->Is3D())
+    throw InputError(path, "LineString", "its positions have no altitude; " + std::string(rule));
+  const OGRLineString* line = g->toLineString();
+  Mission out;
+  out.format = TrackFormat::geojson;
+  for (int i = 0; i < line->getNumPoints(); ++i) {
+    MissionWaypoint w{line->getX(i), line->getY(i), line->getZ(i)};
+    const std::string where = "coordinates[" + std::to_string(i) + "]";
+    if (!std::isfinite(w.alt_amsl_m))
+      throw InputError(path, where, "altitude is not a finite number");
+    check_lon_lat(path, where, w.lon_deg, w.lat_deg);
+    out.waypoints.push_back(w);
+  }
+  return out;
+}
+
+}  // namespace
+
+TrackFormat parse_track_format(const std::string& name) {
+  if (name == "xyz") return TrackFormat::xyz;
+  if (name == "csv") return TrackFormat::csv;
+  if (name == "qgc") return TrackFormat::qgc;
+  if (name == "wpl") return TrackFormat::wpl;
+  if (name == "geojson") return TrackFormat::geojson;
+  throw InputError("--format", name, "expected auto, xyz, csv, qgc, wpl or geojson");
+}
+
+const char* to_string(TrackFormat format) {
+  switch (format) {
+    case TrackFormat::xyz:
+      return "xyz";
+    case TrackFormat::csv:
+      return "csv";
+    case TrackFormat::qgc:
+      return "qgc";
+    case TrackFormat::wpl:
+      return "wpl";
+    case TrackFormat::geojson:
+      return "geojson";
+  }
+  return "?";
+}
+
+TrackFormat detect_track_format(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".plan") return TrackFormat::qgc;
+  if (ext == ".waypoints" || ext == ".wpl") return TrackFormat::wpl;
+  if (ext == ".geojson") return TrackFormat::geojson;
+  // The rest by content: .csv is a km trajectory or a lon/lat mission, .json and .txt may be any.
+  const std::string text = read_all(path);
+  const auto lines = text_lines(text);
+  const std::string first = lines.empty() ? "" : std::string(trim(lines.front().second));
+  if (first.starts_with("QGC WPL ")) return TrackFormat::wpl;
+  if (first.starts_with("{")) {
+    const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.value("fileType", json()) == "Plan") return TrackFormat::qgc;
+    if (j.is_object() && j.contains("type")) return TrackFormat::geojson;
+  } else if (!first.empty()) {
+    const auto f = split_fields(first);
+    if (f.size() == 3 && f[0] == "x" && f[1] == "y" && f[2] == "z") return TrackFormat::xyz;
+    for (std::string_view h : f) {
+      if (h == "lon" || h == "lon_deg" || h == "longitude") return TrackFormat::csv;
+    }
+  }
+  throw InputError(path, "",
+                   "cannot tell the format from the name or the content; give --format "
+                   "(xyz, csv, qgc, wpl or geojson)");
+}
+
+Mission read_mission(const std::string& path, TrackFormat format) {
+  Mission m;
+  switch (format) {
+    case TrackFormat::csv:
+      m = read_csv(path);
+      break;
+    case TrackFormat::qgc:
+      m = read_qgc(path);
+      break;
+    case TrackFormat::wpl:
+      m = read_wpl(path);
+      break;
+    case TrackFormat::geojson:
+      m = read_geojson(path);
+      break;
+    case TrackFormat::xyz:
+      throw InputError("--format", "xyz",
+                       "a km trajectory is read by read_trajectory_csv, not as a mission");
+  }
+  if (m.waypoints.size() < 2) {
+    throw InputError(path, std::to_string(m.waypoints.size()) + " waypoints",
+                     "a mission needs at least 2 waypoints (S and T)");
+  }
+  return m;
+}
+
+Trajectory mission_to_local(const Problem& problem, const Mission& mission) {
+  const GeoFrame* frame = problem.geo_frame();
+  if (frame == nullptr) {
+    throw InputError("--scenario", "",
+                     std::string("a ") + to_string(mission.format) +
+                         " mission is in lon/lat: it needs a geo scenario "
+                         "(terrain.kind \"geo_raster\")");
+  }
+  Trajectory nodes;
+  for (const MissionWaypoint& w : mission.waypoints) {
+    Vec3 p;
+    frame->to_local_km(w.lon_deg, w.lat_deg, p.x, p.y);
+    p.z = w.alt_amsl_m * 1e-3;
+    nodes.push_back(p);
+  }
+  return nodes;
+}
+
+}  // namespace uavplan
