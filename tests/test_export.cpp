@@ -499,4 +499,22 @@ TEST_F(Export, RelativeAltitudeRefusedWhereTheFormatHasNone) {
   }
 }
 
+// Format from the content when the extension does not say it (.json, .txt); --format overrides
+// and a wrong one is bad input naming the rule.
+TEST_F(Export, EvalDetectsTheFormatFromTheContent) {
+  ASSERT_EQ(run("export " + result_ + " --format qgc --out " + out("plan.json")), 0);
+  ASSERT_EQ(run("export " + result_ + " --format wpl --out " + out("wpl.txt")), 0);
+  ASSERT_EQ(run("export " + result_ + " --format geojson --out " + out("line.json")), 0);
+  for (const auto& [file, format] : std::vector<std::pair<std::string, std::string>>{
+           {"plan.json", "(qgc)"}, {"wpl.txt", "(wpl)"}, {"line.json", "(geojson)"}}) {
+    const CliRun r = run_capture(*dir_, "eval " + out(file) + " --scenario " + scenario_);
+    EXPECT_EQ(r.code, 0) << file << r.err;
+    EXPECT_NE(r.out.find(format), std::string::npos) << r.out;
+  }
+  const CliRun r =
+      run_capture(*dir_, "eval " + out("plan.json") + " --format wpl --scenario " + scenario_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("QGC WPL 110"), std::string::npos) << r.err;
+}
+
 }  // namespace
