@@ -362,7 +362,14 @@ int run_eval(const EvalArgs& args) {
   EvaluateOptions eval_options;
   eval_options.certified = args.certified;
   const Evaluation e = evaluate(problem, nodes, eval_options);
-  if (!args.out_json.empty()) write_json_file(args.out_json, evaluation_to_json(e));
+  if (!args.out_json.empty()) {
+    // What was judged, so that a script re-checking a mission sees a skipped take-off item too.
+    json j = evaluation_to_json(e);
+    j["input"] = {{"path", args.path},
+                  {"format", to_string(format)},
+                  {"notes", mission ? json(mission->notes) : json::array()}};
+    write_json_file(args.out_json, j);
+  }
 
   const Vec3& s = problem.start();
   const Vec3& t = problem.target();

@@ -321,8 +321,11 @@ TEST_F(Export, EvalReproducesThePlansEvaluation) {
     EXPECT_EQ(ev["feasible"], true) << format << ev["violations"].dump();
     ASSERT_TRUE(ev["cost"].is_number()) << format;
     EXPECT_NEAR(ev["cost"].get<double>(), cost, 1e-6 * cost) << format;
+    EXPECT_EQ(ev["input"]["format"], format.substr(0, format.find(' '))) << format;
     if (format.starts_with("qgc") || format.starts_with("wpl")) {
       EXPECT_NE(r.out.find("take-off item"), std::string::npos) << r.out;
+      ASSERT_EQ(ev["input"]["notes"].size(), 1u) << format;
+      EXPECT_NE(ev["input"]["notes"][0].get<std::string>().find("take-off"), std::string::npos);
     }
   }
   // The CSV header export wrote before (lon_deg, lat_deg) is still read.
