@@ -148,6 +148,7 @@ struct PlanArgs {
   std::string out_csv;
   std::string plot_dir;
   bool refine = false;
+  std::optional<double> refine_angle_margin_deg;  // RefineOptions::angle_margin_deg
   bool certified_edges = false;
   bool no_prune = false;
   bool quiet = false;
@@ -209,6 +210,8 @@ int run_plan(const PlanArgs& args) {
   problem_options.prune_unreachable = !args.no_prune;
   problem_options.progress = make_progress(args.quiet);
   const Problem problem = Problem::build(scenario, problem_options);
+  // Warnings go to stderr even with --quiet: they qualify the result, like errors do.
+  for (const std::string& w : problem.warnings()) std::cerr << "warning: " << w << '\n';
 
   PlanRequest request;
   request.seed = args.seed;
@@ -220,7 +223,12 @@ int run_plan(const PlanArgs& args) {
   // --refine: continuous refinement of the planner's trajectory (refine/refine.hpp); the result
   // file gains a "refinement" object and --csv writes the refined nodes.
   std::optional<RefineResult> refined;
-  if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes);
+  if (args.refine && !result.nodes.empty()) {
+    RefineOptions refine_options;
+    if (args.refine_angle_margin_deg)
+      refine_options.angle_margin_deg = *args.refine_angle_margin_deg;
+    refined = refine(problem, result.nodes, refine_options);
+  }
 
   if (!args.out_json.empty()) {
     json j = result_to_json(problem, result);
@@ -563,6 +571,9 @@ int run(int argc, char** argv) {
   plan_cmd->add_flag("--refine", plan.refine,
                      "Refine the planner's trajectory continuously (nodes off the lattice, NLopt "
                      "SLSQP) under every constraint with certified clearance; prints both costs");
+  plan_cmd->add_option("--refine-angle-margin-deg", plan.refine_angle_margin_deg,
+                       "With --refine: degrees the refined trajectory keeps inside every angle "
+                       "limit (turn, climb, dive); default 0.01");
 
   EvalArgs eval;
   auto* eval_cmd = app.add_subcommand(

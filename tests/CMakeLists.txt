@@ -37,7 +37,10 @@ target_include_directories(test_ga PRIVATE ${PROJECT_SOURCE_DIR}/src)
 uavplan_add_test(test_geo)
 uavplan_add_test(test_export)
 uavplan_add_test(test_threats)
-foreach(t test_geo test_export test_threats)
+# No silent weakening, errors in the user's own terms (lattice caps, boundary nodes, refinement
+# angle margin, geo keys, GDAL's reasons, S/T off the raster, terrain.crs).
+uavplan_add_test(test_weakening)
+foreach(t test_geo test_export test_threats test_weakening)
   target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
                                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
   add_dependencies(${t} uavplan_cli)

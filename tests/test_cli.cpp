@@ -248,6 +248,13 @@ TEST_F(Cli, ScenarioFileRoundTripPlansToSameCostAndCsvEvaluatesToIt) {
   EXPECT_NEAR(b.at("cost").get<double>(), cost, 1e-9);
   EXPECT_EQ(a.at("status"), "solved");
   EXPECT_EQ(a.at("problem").at("n"), 20);
+  // The paper lattice climbs at most atan(2 x 0.5 / 5.1) = 11.1 deg against theta_2 = 50 deg:
+  // plan says so on stderr, also with --quiet, and the result file keeps it.
+  EXPECT_NE(r.err.find("warning: the lattice caps the climb and dive at 11."), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("lattice.lambda_z >= "), std::string::npos) << r.err;
+  ASSERT_EQ(b.at("warnings").size(), 1u) << b.dump();
+  EXPECT_NE(r.err.find(b.at("warnings")[0].get<std::string>()), std::string::npos) << r.err;
 
   r = run_cli(dir_,
               "eval " + quote(csv) + " --scenario " + quote(scn) + " --json " + quote(e_json));

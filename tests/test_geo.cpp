@@ -191,9 +191,14 @@ TEST(GeoBadInput, MissingNotRasterNodataOutsideNameTheFile) {
   j["terrain"]["nodata"] = 250.0;
   EXPECT_EQ(input_error_of(j), "");
 
-  // A corridor that leaves the tile.
+  // An endpoint off the tile is named, with its edge (tests/test_weakening.cpp: the distance).
   e = input_error_of(geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.55, 40.10, -105.30,
                                   40.15, 3800));
+  EXPECT_NE(e.find("target: "), std::string::npos) << e;
+  EXPECT_NE(e.find("beyond its east edge"), std::string::npos) << e;
+  // Both endpoints on the tile, the corridor (600 m either side) across its south edge.
+  e = input_error_of(
+      geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.093, -105.47, 40.093, 3800));
   EXPECT_NE(e.find("not inside the raster"), std::string::npos) << e;
 }
 
@@ -254,7 +259,7 @@ TEST(GeoInfeasible, LowCeilingIsDiagnosed) {
   ASSERT_EQ(r.status, PlanStatus::infeasible);
   EXPECT_NE(r.message.find("plane"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("terrain (below terrain + clearance"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("z_max >= "), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("constraints.z_max_m >= "), std::string::npos) << r.message;
 }
 
 }  // namespace

@@ -149,7 +149,7 @@ TEST(GeoCli, InfeasibleExitsOneAndBadFilesExitTwo) {
   EXPECT_EQ(cli(dir, "plan --quiet --threads 1 --scenario " + dir.file("low.json"), err), 1);
   EXPECT_NE(err.find("no feasible trajectory: plane"), std::string::npos) << err;
   EXPECT_NE(err.find("terrain (below terrain + clearance"), std::string::npos) << err;
-  EXPECT_NE(err.find("z_max >= "), std::string::npos) << err;
+  EXPECT_NE(err.find("constraints.z_max_m >= "), std::string::npos) << err;
 
   const std::string missing = dir.file("missing.hgt");
   j["terrain"]["path"] = missing;

@@ -1,6 +1,7 @@
 // Geo-referenced raster -> local-frame RasterTerrain. Steps: open (a .zip through /vsizip/, PAM
-// off so that read-only data is never written to), find the CRS (an ESRI ASCII grid without .prj
-// whose corners are valid longitudes/latitudes is taken as WGS 84 geographic), read the source
+// off so that read-only data is never written to), find the CRS (the file's; else the scenario's
+// terrain.crs; else an ESRI ASCII grid without .prj whose corners are valid longitudes/latitudes
+// is taken as WGS 84 geographic), read the source
 // window that covers the region plus a margin for the bilinear kernel, apply the no-data policy
 // there, then warp that window with GDALReprojectImage (bilinear) onto the local grid.
 #include "uavplan/geo/geo_raster.hpp"
@@ -14,9 +15,10 @@
 #include <deque>
 #include <filesystem>
 #include <limits>
-#include <mutex>
+#include <optional>
 #include <vector>
 
+#include "terrain/detail/gdal_errors.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 
@@ -34,16 +36,9 @@ const char* to_string(NodataPolicy p) {
 
 namespace {
 
-constexpr double kEarthRadiusM = 6371008.8;  // mean radius; only used to size grid cells
+// Mean radius; only used to size grid cells and to say how far a point lies off the raster.
+constexpr double kEarthRadiusM = 6371008.8;
 constexpr double kUnset = -1e300;            // marks destination cells the warp did not write
-
-void register_gdal_once() {
-  static std::once_flag flag;
-  std::call_once(flag, [] {
-    GDALAllRegister();
-    CPLSetErrorHandler(CPLQuietErrorHandler);
-  });
-}
 
 [[noreturn]] void fail(const std::string& path, const std::string& rule) {
   throw InputError("terrain.path", path, rule);
@@ -60,7 +55,9 @@ struct NoPam {
   ~NoPam() { CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr); }
 };
 
-DatasetPtr open_raster(const std::string& path, std::string& opened) {
+// Opens the raster; errors (the scoped capture of the caller) give GDAL's own reason.
+DatasetPtr open_raster(const std::string& path, std::string& opened,
+                       const detail::GdalErrorCapture& errors) {
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!virtual_path && std::filesystem::is_directory(path)) fail(path, "is a directory");
@@ -68,8 +65,10 @@ DatasetPtr open_raster(const std::string& path, std::string& opened) {
   const bool zip = !virtual_path && path.size() > 4 &&
                    (path.ends_with(".zip") || path.ends_with(".ZIP"));
   if (zip) opened = "/vsizip/" + std::filesystem::absolute(path).string();
-  DatasetPtr ds(static_cast<GDALDataset*>(GDALOpenEx(opened.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY,
-                                                     nullptr, nullptr, nullptr)));
+  // GDAL_OF_VERBOSE_ERROR: a file no driver recognises says so, for the error below.
+  DatasetPtr ds(static_cast<GDALDataset*>(
+      GDALOpenEx(opened.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, nullptr,
+                 nullptr, nullptr)));
   if (!ds && zip) {
     // A zip with several members: open the first one GDAL reads as a raster.
     char** list = VSIReadDir(opened.c_str());
@@ -81,9 +80,76 @@ DatasetPtr open_raster(const std::string& path, std::string& opened) {
     }
     CSLDestroy(list);
   }
-  if (!ds) fail(path, std::string("not a raster GDAL can read: ") + CPLGetLastErrorMsg());
+  if (!ds) fail(path, "not a raster GDAL can read: " + errors.reason());
   if (ds->GetRasterCount() < 1) fail(path, "raster has no band");
   return ds;
+}
+
+// terrain.crs parsed the way GDAL tools read a user's CRS (EPSG code, WKT, PROJ string, ...),
+// without file or network access; InputError naming terrain.crs when OGR cannot read it.
+OGRSpatialReference parse_scenario_crs(const std::string& text) {
+  const detail::GdalErrorCapture errors;
+  OGRSpatialReference srs;
+  if (srs.SetFromUserInput(text.c_str(),
+                           OGRSpatialReference::SET_FROM_USER_INPUT_LIMITATIONS_get()) !=
+          OGRERR_NONE ||
+      srs.IsEmpty()) {
+    throw InputError("terrain.crs", "\"" + text + "\"",
+                     "not a coordinate reference system OGR can read (e.g. \"EPSG:4326\", WKT "
+                     "or a PROJ string): " +
+                         errors.reason());
+  }
+  return srs;
+}
+
+// The source's CRS: the file's own; else terrain.crs; else, for an ESRI ASCII grid whose corners
+// are valid longitudes and latitudes, geographic WGS 84. A file CRS that differs from terrain.crs
+// is refused: one of the two is wrong, and guessing which would plan over misplaced terrain.
+OGRSpatialReference source_crs(GDALDataset& ds, const double* gt, const std::string& path,
+                               const GeoRasterOptions& options, GeoRasterInfo& info) {
+  const int src_cols = ds.GetRasterXSize();
+  const int src_rows = ds.GetRasterYSize();
+  OGRSpatialReference src_srs;
+  std::optional<OGRSpatialReference> given;
+  if (!options.crs.empty()) given = parse_scenario_crs(options.crs);
+  if (const OGRSpatialReference* srs = ds.GetSpatialRef(); srs != nullptr && !srs->IsEmpty()) {
+    src_srs = *srs;
+    // Same CRS spelled another way (EPSG code, WKT, PROJ string; lat/lon or lon/lat order) is
+    // the same CRS.
+    const char* const same_options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES",
+                                        "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS", nullptr};
+    if (given && !src_srs.IsSame(&*given, same_options)) {
+      const char* name = src_srs.GetName();
+      throw InputError("terrain.crs", "\"" + options.crs + "\"",
+                       "differs from the CRS the raster " + path + " declares (" +
+                           (name ? name : "unnamed") +
+                           "); remove terrain.crs to use the file's, or correct the file");
+    }
+  } else if (given) {
+    src_srs = *given;
+    info.crs_from_scenario = true;
+  } else {
+    // An ESRI ASCII grid carries its CRS only in a side .prj file. Without one, corners that are
+    // valid longitudes and latitudes mean geographic WGS 84 (how SRTM-derived ASCII grids are
+    // distributed); anything else is refused rather than guessed.
+    const double x_lo = gt[0], x_hi = gt[0] + src_cols * gt[1];
+    const double y_a = gt[3], y_b = gt[3] + src_rows * gt[5];
+    const bool lonlat = gt[2] == 0.0 && gt[4] == 0.0 && x_lo >= -180.0 && x_hi <= 180.0 &&
+                        std::min(y_a, y_b) >= -90.0 && std::max(y_a, y_b) <= 90.0;
+    if (info.driver != "AAIGrid" || !lonlat) {
+      fail(path,
+           "raster has no coordinate reference system; give it one with terrain.crs "
+           "(e.g. \"EPSG:32613\")");
+    }
+    src_srs.SetWellKnownGeogCS("WGS84");
+    info.crs_assumed = true;
+  }
+  src_srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  char* proj4 = nullptr;
+  src_srs.exportToProj4(&proj4);
+  info.source_crs = proj4 ? proj4 : "";
+  CPLFree(proj4);
+  return src_srs;
 }
 
 // Metres per vertical unit of the band.
@@ -101,44 +167,97 @@ double vertical_unit_m(GDALRasterBand* band, const std::string& path) {
 
 }  // namespace
 
+void check_points_on_raster(const std::string& path, const GeoRasterOptions& options,
+                            const std::vector<GeoPoint>& points) {
+  const detail::GdalErrorCapture gdal_errors;
+  NoPam no_pam;
+  GeoRasterInfo info;
+  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors);
+  info.driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "?";
+  double gt[6];
+  if (ds->GetGeoTransform(gt) != CE_None)
+    fail(path, "raster has no geotransform (not geo-referenced)");
+  const OGRSpatialReference src_srs = source_crs(*ds, gt, path, options, info);
+  OGRSpatialReference wgs84;
+  wgs84.SetWellKnownGeogCS("WGS84");
+  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> to_src(
+      OGRCreateCoordinateTransformation(&wgs84, &src_srs));
+  std::unique_ptr<OGRCoordinateTransformation> to_wgs(
+      OGRCreateCoordinateTransformation(&src_srs, &wgs84));
+  if (!to_src || !to_wgs) fail(path, "PROJ cannot transform lon/lat into the raster's CRS");
+  double inv[6];
+  if (!GDALInvGeoTransform(gt, inv)) fail(path, "raster geotransform is not invertible");
+  const double cols = ds->GetRasterXSize(), rows = ds->GetRasterYSize();
+  // Pixel (p, l) -> lon/lat; false when PROJ cannot.
+  auto pixel_to_lonlat = [&](double p, double l, double& lon, double& lat) {
+    lon = gt[0] + p * gt[1] + l * gt[2];
+    lat = gt[3] + p * gt[4] + l * gt[5];
+    return to_wgs->Transform(1, &lon, &lat) != 0;
+  };
+  for (const GeoPoint& pt : points) {
+    const std::string where =
+        "lon_deg = " + format_number(pt.lon_deg) + ", lat_deg = " + format_number(pt.lat_deg);
+    double e = pt.lon_deg, n = pt.lat_deg;
+    if (!to_src->Transform(1, &e, &n)) {
+      throw InputError(pt.name, where, "cannot be projected into the CRS of the raster " + path);
+    }
+    const double p = inv[0] + e * inv[1] + n * inv[2];
+    const double l = inv[3] + e * inv[4] + n * inv[5];
+    // Bilinear heights exist between the outermost cell centres (pixel coordinates 0.5 from the
+    // border), as load_geo_raster requires.
+    const double pc = std::clamp(p, 0.5, cols - 0.5), lc = std::clamp(l, 0.5, rows - 0.5);
+    if (pc == p && lc == l) continue;
+    // Edges by the file's pixel axes: columns run east when gt[1] > 0, rows south when gt[5] < 0.
+    std::string edges;
+    auto add_edge = [&edges](const char* name) {
+      edges += (edges.empty() ? "" : " and ") + std::string(name);
+    };
+    if (p < 0.5) add_edge(gt[1] > 0 ? "west" : "east");
+    if (p > cols - 0.5) add_edge(gt[1] > 0 ? "east" : "west");
+    if (l < 0.5) add_edge(gt[5] < 0 ? "north" : "south");
+    if (l > rows - 0.5) add_edge(gt[5] < 0 ? "south" : "north");
+    double lon_c, lat_c;
+    std::string rule = "outside the raster " + path;
+    if (pixel_to_lonlat(pc, lc, lon_c, lat_c)) {
+      // Great-circle distance to the nearest covered point (mean Earth radius; metres matter
+      // here, not millimetres).
+      const double f1 = deg_to_rad(pt.lat_deg), f2 = deg_to_rad(lat_c);
+      const double df = f2 - f1, dl = deg_to_rad(lon_c - pt.lon_deg);
+      const double h = std::sin(df / 2) * std::sin(df / 2) +
+                       std::cos(f1) * std::cos(f2) * std::sin(dl / 2) * std::sin(dl / 2);
+      const double metres = 2.0 * kEarthRadiusM * std::asin(std::min(1.0, std::sqrt(h)));
+      rule += ": " + format_fixed(metres, 0) + " m beyond its " + edges + " edge";
+    } else {
+      rule += ", beyond its " + edges + " edge";
+    }
+    double lon0, lat0, lon1, lat1;
+    if (pixel_to_lonlat(0.5, 0.5, lon0, lat0) &&
+        pixel_to_lonlat(cols - 0.5, rows - 0.5, lon1, lat1)) {
+      rule += " (its cell centres span lon " + format_number(std::min(lon0, lon1)) + " .. " +
+              format_number(std::max(lon0, lon1)) + ", lat " + format_number(std::min(lat0, lat1)) +
+              " .. " + format_number(std::max(lat0, lat1)) + ")";
+    }
+    throw InputError(pt.name, where, rule);
+  }
+}
+
 RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
                               const Extent& region, const GeoRasterOptions& options,
                               GeoRasterInfo* info_out) {
-  register_gdal_once();
+  // GDAL's messages for this load, for the reasons of the errors below; the host program's own
+  // handler is never replaced.
+  const detail::GdalErrorCapture gdal_errors;
   NoPam no_pam;
   GeoRasterInfo info;
-  DatasetPtr ds = open_raster(path, info.opened_path);
+  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors);
   info.driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "?";
   const int src_cols = ds->GetRasterXSize();
   const int src_rows = ds->GetRasterYSize();
   double gt[6];
   if (ds->GetGeoTransform(gt) != CE_None) fail(path, "raster has no geotransform (not geo-referenced)");
 
-  OGRSpatialReference src_srs;
-  if (const OGRSpatialReference* srs = ds->GetSpatialRef(); srs != nullptr && !srs->IsEmpty()) {
-    src_srs = *srs;
-  } else {
-    // An ESRI ASCII grid carries its CRS only in a side .prj file. Without one, corners that are
-    // valid longitudes and latitudes mean geographic WGS 84 (how SRTM-derived ASCII grids are
-    // distributed); anything else is refused rather than guessed.
-    const double x_lo = gt[0], x_hi = gt[0] + src_cols * gt[1];
-    const double y_a = gt[3], y_b = gt[3] + src_rows * gt[5];
-    const bool lonlat = gt[2] == 0.0 && gt[4] == 0.0 && x_lo >= -180.0 && x_hi <= 180.0 &&
-                        std::min(y_a, y_b) >= -90.0 && std::max(y_a, y_b) <= 90.0;
-    if (info.driver != "AAIGrid" || !lonlat) {
-      fail(path, "raster has no coordinate reference system (a geo scenario needs one)");
-    }
-    src_srs.SetWellKnownGeogCS("WGS84");
-    info.crs_assumed = true;
-  }
-  src_srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  {
-    char* proj4 = nullptr;
-    src_srs.exportToProj4(&proj4);
-    info.source_crs = proj4 ? proj4 : "";
-    CPLFree(proj4);
-  }
-
+  const OGRSpatialReference src_srs = source_crs(*ds, gt, path, options, info);
   // Source cell size in metres, to choose the warped grid's step.
   if (src_srs.IsGeographic()) {
     const double m_per_deg = kEarthRadiusM * kPi / 180.0;
@@ -207,7 +326,7 @@ RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
   const double unit_m = vertical_unit_m(band, path);
   std::vector<double> win(static_cast<std::size_t>(ww) * wh);
   if (band->RasterIO(GF_Read, wx0, wy0, ww, wh, win.data(), ww, wh, GDT_Float64, 0, 0, nullptr) != CE_None) {
-    fail(path, std::string("read failed: ") + CPLGetLastErrorMsg());
+    fail(path, "read failed: " + gdal_errors.reason());
   }
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
@@ -287,7 +406,7 @@ RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
   dband->Fill(kUnset);
   if (GDALReprojectImage(src.get(), nullptr, dst.get(), nullptr, GRA_Bilinear, 0.0, 0.0, nullptr,
                          nullptr, nullptr) != CE_None) {
-    fail(path, std::string("warp into the local frame failed: ") + CPLGetLastErrorMsg());
+    fail(path, "warp into the local frame failed: " + gdal_errors.reason());
   }
   std::vector<double> z(static_cast<std::size_t>(cols) * rows);
   if (dband->RasterIO(GF_Read, 0, 0, cols, rows, z.data(), cols, rows, GDT_Float64, 0, 0, nullptr) != CE_None) {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <mutex>
 
+#include "terrain/detail/gdal_errors.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
@@ -44,23 +45,15 @@ std::string num(double v, int digits) {
   return buf;
 }
 
-void register_ogr_once() {
-  static std::once_flag flag;
-  std::call_once(flag, [] {
-    GDALAllRegister();
-    CPLSetErrorHandler(CPLQuietErrorHandler);
-  });
-}
-
 void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& out,
                     const char* driver_name, char** options, char** layer_options,
                     const std::string& name) {
-  register_ogr_once();
+  const detail::GdalErrorCapture gdal_errors;  // GDAL's reasons; the host's handler stays
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name);
   if (driver == nullptr) throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
   VSIUnlink(out.c_str());
   std::unique_ptr<GDALDataset> ds(driver->Create(out.c_str(), 0, 0, 0, GDT_Unknown, options));
-  if (!ds) throw InputError(out, "", std::string("cannot create: ") + CPLGetLastErrorMsg());
+  if (!ds) throw InputError(out, "", "cannot create: " + gdal_errors.reason());
   OGRSpatialReference wgs84;
   wgs84.SetWellKnownGeogCS("WGS84");
   wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);

@@ -64,7 +64,7 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
 
   const ObjectReader t = root.object("terrain");
-  t.allow_only({"kind", "path", "nodata", "cell_m"}, " for kind \"geo_raster\"");
+  t.allow_only({"kind", "path", "nodata", "cell_m", "crs"}, " for kind \"geo_raster\"");
   std::filesystem::path p(t.string("path"));
   if (!p.empty() && p.is_relative() && p.string().rfind("/vsi", 0) != 0) {
     p = std::filesystem::absolute(std::filesystem::path(base_dir.empty() ? "." : base_dir) / p)
@@ -87,6 +87,13 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
     }
   }
   g.raster.cell_m = optional_number(t, "cell_m");
+  if (t.find("crs") != nullptr) {
+    g.raster.crs = t.string("crs");
+    if (g.raster.crs.empty()) {
+      throw InputError(t.child("crs"), "\"\"",
+                       "must name a CRS (e.g. \"EPSG:32613\"), or be left out");
+    }
+  }
 
   const ObjectReader f = root.object("frame");
   f.allow_only({"stage_axis", "corridor_half_width_m", "margin_m"});
@@ -173,6 +180,7 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
     terrain["nodata"] = to_string(g.raster.nodata);
   }
   if (g.raster.cell_m) terrain["cell_m"] = *g.raster.cell_m;
+  if (!g.raster.crs.empty()) terrain["crs"] = g.raster.crs;
   json peaks = json::array();
   for (const GeoPeak& p : g.gaussian_peaks) {
     peaks.push_back({{"h_m", p.h_m},

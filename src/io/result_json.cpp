@@ -106,6 +106,8 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) 
       {"nodes", nodes},
       {"history", history},
       {"details", result.details.is_null() ? json::object() : result.details},
+      // What the user should hear before trusting the result (Problem::warnings).
+      {"warnings", problem.warnings()},
   };
   // Geo-referenced scenarios: the frame (so that `uavplan export` can invert it) and the nodes
   // in lon/lat/metres.

@@ -2,12 +2,14 @@
 // sample point; every interior node's turning angle; every node's altitude band; the endpoints'
 // placement. The comparisons are the same expressions the lattice uses (model/segment.hpp), so
 // a lattice edge and the evaluator never disagree.
+#include "uavplan/model/evaluator.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/model/evaluator.hpp"
+#include "uavplan/model/boundary.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
 
@@ -80,12 +82,14 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
     const Vec3& p = nodes[i];
     ev.min_altitude_km = std::min(ev.min_altitude_km, p.z);
     ev.max_altitude_km = std::max(ev.max_altitude_km, p.z);
-    if (!(p.z >= 0.0 && p.z <= c.z_max_km)) {
+    // The boundary rule (model/boundary.hpp): the lattice admits and snaps with the same one.
+    if (!within_bounds(p.z, 0.0, c.z_max_km)) {
       add({ConstraintKind::altitude, i, -1, p.z, p.z < 0.0 ? 0.0 : c.z_max_km,
            "node " + std::to_string(i) + " altitude " + fmt(p.z) + " km outside [0, " +
                fmt(c.z_max_km) + "]"});
     }
-    if (!extent.contains(p.x, p.y)) {
+    if (!within_bounds(p.x, extent.x_min_km, extent.x_max_km) ||
+        !within_bounds(p.y, extent.y_min_km, extent.y_max_km)) {
       off_map = true;
       add({ConstraintKind::off_map, i, -1, 0.0, 0.0,
            "node " + std::to_string(i) + " (" + fmt(p.x) + ", " + fmt(p.y) + ") is off the map"});
@@ -135,7 +139,11 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
       }
     }
     const int m = sample_intervals(horizontal_distance(a, b), step);
-    terrain_profile(terrain, a.x, a.y, b.x, b.y, m, ground);
+    // A node the boundary rule accepted just outside the map reads the terrain on its edge.
+    terrain_profile(terrain, snap_into(a.x, extent.x_min_km, extent.x_max_km),
+                    snap_into(a.y, extent.y_min_km, extent.y_max_km),
+                    snap_into(b.x, extent.x_min_km, extent.x_max_km),
+                    snap_into(b.y, extent.y_min_km, extent.y_max_km), m, ground);
     // The trajectory's endpoints S and T are placed clear by construction (spec section 2) and
     // are checked by the endpoint rule instead.
     const int s_first = i == 0 ? 1 : 0;

@@ -131,6 +131,10 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
   const double margin = g.margin_m * 1e-3, half = g.corridor_half_width_m * 1e-3;
   const Extent region{std::min(sx, tx) - margin, std::max(sx, tx) + margin,
                       std::min(sy, ty) - half, std::max(sy, ty) + half};
+  // S and T first: off the raster, the user hears which endpoint and how far, not a pixel range.
+  check_points_on_raster(g.raster_path, g.raster,
+                         {{"start", g.start.lon_deg, g.start.lat_deg},
+                          {"target", g.target.lon_deg, g.target.lat_deg}});
   auto raster = std::make_shared<RasterTerrain>(
       load_geo_raster(g.raster_path, *frame, region, g.raster, &out.raster));
 

@@ -5,6 +5,8 @@
 // live nodes (Lattice::live) are evaluated; on the paper preset that is half of them. Planes are
 // independent, so they are built in parallel; each plane's tables depend only on the plane, never
 // on the thread count.
+#include "uavplan/model/lattice.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -12,8 +14,8 @@
 
 #include "model/detail/clearance_walk.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/model/boundary.hpp"
 #include "uavplan/model/certified.hpp"
-#include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
 
@@ -46,6 +48,7 @@ struct LatticeBuilder {
   const Problem& problem;
   Lattice& lat;
   double h_y, h_z;
+  double y_lo, y_hi, z_hi;  // the map's y range and z_max: rows and levels are snapped into them
   bool certified;
   bool prune;
   CertifyOptions certify = [] {
@@ -53,6 +56,11 @@ struct LatticeBuilder {
     o.verdict_only = true;  // only the sign matters for an edge
     return o;
   }();
+
+  // Coordinates of row r and level j; the boundary rule (model/boundary.hpp) puts a multiple the
+  // tolerance admitted onto the bound, so no node lies outside what the evaluator accepts.
+  double row_y(int r) const { return snap_into(r * h_y, y_lo, y_hi); }
+  double level_z(int j) const { return snap_into(j * h_z, 0.0, z_hi); }
 
   void make_nodes() {
     const int n = problem.n();
@@ -74,10 +82,10 @@ struct LatticeBuilder {
       }
       const double x = problem.plane_x(k);
       for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
-        const double y = r * h_y;
+        const double y = row_y(r);
         const double ground = terrain.height_km(x, y) + sc.constraints.clearance_km;
         for (int j = 0; j <= lat.level_max_; ++j) {
-          const double z = j * h_z;
+          const double z = level_z(j);
           pl.nodes.push_back({x, y, z});
           pl.rows.push_back(r);
           pl.levels.push_back(j);
@@ -144,14 +152,14 @@ struct LatticeBuilder {
       pl.turn.assign(static_cast<std::size_t>(rows) * dy * dy, 0);
       const double x = problem.plane_x(k);
       for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
-        const Vec3 cur{x, r * h_y, 0.0};
+        const Vec3 cur{x, row_y(r), 0.0};
         for (int a = -ly; a <= ly; ++a) {
           const int prow = r - a;
-          const Vec3 pp = (k == 1) ? prev.nodes[0] : Vec3{problem.plane_x(k - 1), prow * h_y, 0.0};
+          const Vec3 pp = (k == 1) ? prev.nodes[0] : Vec3{problem.plane_x(k - 1), row_y(prow), 0.0};
           for (int b = -ly; b <= ly; ++b) {
             const int nrow = r + b;
             const Vec3 np =
-                (k + 1 == n - 1) ? next.nodes[0] : Vec3{problem.plane_x(k + 1), nrow * h_y, 0.0};
+                (k + 1 == n - 1) ? next.nodes[0] : Vec3{problem.plane_x(k + 1), row_y(nrow), 0.0};
             const bool ok = turn_angle_rad(pp, cur, np) <= max_turn;
             pl.turn[((r - lat.row_min_) * dy + (a + ly)) * dy + (b + ly)] = ok ? 1 : 0;
           }
@@ -240,7 +248,7 @@ struct LatticeBuilder {
             const int lo = std::max({0, lev - lz, next.live_level_lo});
             const int hi = std::min({lat.level_max_, lev + lz, next.live_level_hi});
             lowest = std::max(lo, std::min(known_clear, hi + 1));
-            while (lowest - 1 >= lo && line.clear(a.z, (lowest - 1) * h_z)) --lowest;
+            while (lowest - 1 >= lo && line.clear(a.z, level_z(lowest - 1))) --lowest;
             if (lowest <= hi) known_clear = lowest;
             if (lowest > hi) lowest = none;
           }
@@ -305,11 +313,19 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
     lat->decision_di_.push_back(d / (2 * lat->l_z_ + 1) - lat->l_y_);
     lat->decision_dj_.push_back(d % (2 * lat->l_z_ + 1) - lat->l_z_);
   }
-  lat->row_min_ = static_cast<int>(std::ceil(ext.y_min_km / h_y - 1e-9));
-  lat->row_max_ = static_cast<int>(std::floor(ext.y_max_km / h_y + 1e-9));
-  lat->level_max_ = static_cast<int>(std::floor(sc.constraints.z_max_km / h_z + 1e-9));
+  lat->row_min_ = first_multiple_index(ext.y_min_km, h_y);
+  lat->row_max_ = last_multiple_index(ext.y_max_km, h_y);
+  lat->level_max_ = last_multiple_index(sc.constraints.z_max_km, h_z);
 
-  LatticeBuilder b{problem, *lat, h_y, h_z, options.certified_edges, options.prune_unreachable};
+  LatticeBuilder b{problem,
+                   *lat,
+                   h_y,
+                   h_z,
+                   ext.y_min_km,
+                   ext.y_max_km,
+                   sc.constraints.z_max_km,
+                   options.certified_edges,
+                   options.prune_unreachable};
   b.make_nodes();
   const int n = problem.n();
   std::vector<LatticeBuilder::PlaneCounts> counts(n);

@@ -1,13 +1,16 @@
 // From a validated Scenario to the concrete Problem: terrain, endpoint placement (spec section
 // 2), lattice geometry (spec section 4) and the shared lattice tables.
+#include "uavplan/model/problem.hpp"
+
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/model/boundary.hpp"
 #include "uavplan/model/geo_resolve.hpp"
 #include "uavplan/model/lattice.hpp"
-#include "uavplan/model/problem.hpp"
 
 namespace uavplan {
 
@@ -30,8 +33,9 @@ std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario) {
 double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constraints& c,
                         double h_z_km) {
   const double z = terrain.height_km(e.x_km, e.y_km) + std::max(e.agl_km, c.clearance_km);
-  // The tolerance keeps an altitude that is already a multiple of h_z (up to rounding) in place.
-  return std::ceil(z / h_z_km - 1e-9) * h_z_km;
+  // The boundary rule keeps an altitude that is already a multiple of h_z (up to rounding) in
+  // place.
+  return first_multiple_index(z, h_z_km) * h_z_km;
 }
 
 const Lattice& Problem::lattice() const {
@@ -61,16 +65,90 @@ void check_on_map(const Extent& e, const Endpoint& p, const std::string& which) 
 
 Vec3 place(const Terrain& t, const Endpoint& e, const Scenario& s, const std::string& which) {
   const double z = place_endpoint_z(t, e, s.constraints, s.lattice.h_z_km);
-  if (z > s.constraints.z_max_km + 1e-12) {
-    throw InputError(which, "placed at z = " + format_number(z) + " km",
-                     "above constraints.z_max_km = " + format_number(s.constraints.z_max_km) +
-                         " (terrain " + format_number(t.height_km(e.x_km, e.y_km)) +
-                         " km + max(agl_km, clearance_km), raised to a multiple of h_z_km)");
+  const double z_max = s.constraints.z_max_km;
+  if (!within_bounds(z, -Lattice::kInfinity, z_max)) {
+    // Named in the user's own keys and units (a geo scenario's are metres AMSL).
+    const std::string agl = s.geo ? which + ".alt_m" : which + ".agl_km";
+    throw InputError(which, "placed at z = " + user_length(s, z),
+                     "above " + length_key(s, LengthField::z_max) + " = " + user_length(s, z_max) +
+                         " (terrain " + user_length(s, t.height_km(e.x_km, e.y_km)) + " + max(" +
+                         agl + ", " + length_key(s, LengthField::clearance) +
+                         "), raised to a multiple of " + length_key(s, LengthField::h_z) + ")");
   }
-  return {e.x_km, e.y_km, z};
+  return {e.x_km, e.y_km, snap_into(z, 0.0, z_max)};
+}
+
+// v rounded up to a multiple of quantum: a suggested setting must suffice, not fall just short.
+// The last rounding to 1e-9 removes the binary noise of k * quantum (12.732000000000001), so
+// the value prints as the user would type it.
+double round_up(double v, double quantum) {
+  return std::round(std::ceil(v / quantum - 1e-9) * quantum * 1e9) / 1e9;
+}
+
+// The lattice's reach against the aircraft's limits (LatticeCap; docs/model.md, "Lattice
+// settings that cap the aircraft"). A move changes the level by at most l_z over at least the
+// plane spacing dx, and the heading by at most atan(l_y h_y / dx) either side of the plane
+// normal, so between two moves the turn is at most twice that.
+std::vector<LatticeCap> find_lattice_caps(const Scenario& s, double dx, int l_y, int l_z) {
+  const LatticeSpec& ls = s.lattice;
+  const Constraints& c = s.constraints;
+  const double step_quantum_km = s.geo ? 1e-5 : 1e-3;  // suggested steps: to 1 cm or 1 m
+  std::vector<LatticeCap> caps;
+  // One angle limit against the lattice's reach through perturbation `l` of step `h`; `half`:
+  // the limit is reached by two moves (the turn), so each must reach half of it.
+  auto check = [&](LatticeCap::Kind kind, const std::string& key, double limit_deg, int l, double h,
+                   const std::string& lambda_key, const std::string& step_key, const char* what,
+                   bool half) {
+    const double per_move = std::atan(l * h / dx);
+    const double expressible = rad_to_deg(half ? 2.0 * per_move : per_move);
+    if (!(expressible < limit_deg - 1e-9)) return;
+    const double need_tan = std::tan(deg_to_rad(half ? 0.5 * limit_deg : limit_deg));
+    // Perturbation that reaches the limit, and the lambda giving it (l = round(lambda dx / h_x)).
+    const int l_needed = static_cast<int>(std::ceil(need_tan * dx / h - 1e-9));
+    LatticeCap cap;
+    cap.kind = kind;
+    cap.limit_key = key;
+    cap.limit_deg = limit_deg;
+    cap.expressible_deg = expressible;
+    cap.lambda_key = lambda_key;
+    cap.lambda_needed = round_up(l_needed * ls.h_x_km / dx, 1e-3);
+    cap.step_key = step_key;
+    cap.step_needed = round_up(need_tan * dx / l, step_quantum_km);
+    std::ostringstream os;
+    os.precision(4);
+    os << "the lattice caps the " << what << " at " << expressible << " deg, below " << key << " = "
+       << format_number(limit_deg) << ": " << (half ? "two moves" : "a move") << " of at most " << l
+       << (half ? " rows of " : " levels of ") << step_key << " = " << user_length(s, h)
+       << " per plane spacing of " << user_length(s, round_up(dx, step_quantum_km))
+       << " cannot express more; " << lambda_key << " >= " << format_number(cap.lambda_needed)
+       << " (now " << format_number(half ? ls.lambda_y : ls.lambda_z) << ") or " << step_key
+       << " >= " << user_length(s, cap.step_needed) << " would";
+    cap.message = os.str();
+    caps.push_back(std::move(cap));
+  };
+  const std::string h_y_key = length_key(s, LengthField::h_y);
+  const std::string h_z_key = length_key(s, LengthField::h_z);
+  if (c.max_dive_deg) {
+    check(LatticeCap::Kind::climb, "constraints.max_climb_deg", c.max_climb_deg, l_z, ls.h_z_km,
+          "lattice.lambda_z", h_z_key, "climb", false);
+    check(LatticeCap::Kind::dive, "constraints.max_dive_deg", *c.max_dive_deg, l_z, ls.h_z_km,
+          "lattice.lambda_z", h_z_key, "dive", false);
+  } else {
+    check(LatticeCap::Kind::climb, "constraints.max_climb_deg", c.max_climb_deg, l_z, ls.h_z_km,
+          "lattice.lambda_z", h_z_key, "climb and dive", false);
+  }
+  check(LatticeCap::Kind::turn, "constraints.max_turn_deg", c.max_turn_deg, l_y, ls.h_y_km,
+        "lattice.lambda_y", h_y_key, "turn", true);
+  return caps;
 }
 
 }  // namespace
+
+std::vector<std::string> Problem::warnings() const {
+  std::vector<std::string> out;
+  for (const LatticeCap& cap : lattice_caps_) out.push_back(cap.message);
+  return out;
+}
 
 Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
   input.validate();
@@ -100,18 +178,24 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
   } else {
     p.n_ = static_cast<int>(std::lround(span / ls.h_x_km)) + 1;
     if (p.n_ < 3) {
-      throw InputError("lattice.h_x_km", format_number(ls.h_x_km),
-                       "gives n = " + std::to_string(p.n_) +
-                           " planes from S to T; need at least 3 (set a smaller step or lattice.n)");
+      throw InputError(
+          length_key(scenario, LengthField::h_x), user_length_number(scenario, ls.h_x_km),
+          "gives n = " + std::to_string(p.n_) + " planes over the " + user_length(scenario, span) +
+              " from S to T; need at least 3 (set a smaller step or lattice.n)");
     }
   }
   const double dx = span / (p.n_ - 1);
   // Spec section 4: lambda is per h_x of forward travel, so manoeuvres survive a change of n.
   p.l_y_ = std::max(1, static_cast<int>(std::lround(ls.lambda_y * dx / ls.h_x_km)));
   p.l_z_ = std::max(1, static_cast<int>(std::lround(ls.lambda_z * dx / ls.h_x_km)));
-  if (std::ceil(extent.y_min_km / ls.h_y_km - 1e-9) > std::floor(extent.y_max_km / ls.h_y_km + 1e-9)) {
-    throw InputError("lattice.h_y_km", format_number(ls.h_y_km),
-                     "no multiple of h_y lies inside the map's y range");
+  p.lattice_caps_ = find_lattice_caps(scenario, dx, p.l_y_, p.l_z_);
+  if (first_multiple_index(extent.y_min_km, ls.h_y_km) >
+      last_multiple_index(extent.y_max_km, ls.h_y_km)) {
+    throw InputError(length_key(scenario, LengthField::h_y),
+                     user_length_number(scenario, ls.h_y_km),
+                     "no multiple of it lies inside the map's y range [" +
+                         user_length(scenario, extent.y_min_km) + ", " +
+                         user_length(scenario, extent.y_max_km) + "]");
   }
 
   if (options.build_lattice) {

@@ -26,6 +26,40 @@ Scenario Scenario::paper() {
   return s;
 }
 
+std::string length_key(const Scenario& s, LengthField field) {
+  const bool geo = s.geo.has_value();
+  auto key = [geo](const char* section, const char* name) {
+    return std::string(section) + "." + name + (geo ? "_m" : "_km");
+  };
+  switch (field) {
+    case LengthField::h_x:
+      return key("lattice", "h_x");
+    case LengthField::h_y:
+      return key("lattice", "h_y");
+    case LengthField::h_z:
+      return key("lattice", "h_z");
+    case LengthField::min_segment:
+      return key("constraints", "min_segment");
+    case LengthField::clearance:
+      return key("constraints", "clearance");
+    case LengthField::z_max:
+      return key("constraints", "z_max");
+    case LengthField::sampling_step:
+      return key("constraints", "sampling_step");
+  }
+  return "?";
+}
+
+std::string user_length_number(const Scenario& s, double km) {
+  if (!s.geo) return format_number(km);
+  // Metres to the micrometre: km * 1e3 would print 0.1 km as 100.00000000000001 m.
+  return format_number(std::round(km * 1e9) / 1e6);
+}
+
+std::string user_length(const Scenario& s, double km) {
+  return user_length_number(s, km) + (s.geo ? " m" : " km");
+}
+
 namespace {
 
 void require(bool ok, const std::string& field, double value, const std::string& rule) {

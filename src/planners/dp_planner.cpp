@@ -24,6 +24,44 @@ namespace {
 // removes, and the smallest change of clearance or z_max that would make the plane passable where
 // one can be read off the tables (spec: "no feasible trajectory: ..." with the reason). Lengths
 // are printed in km, and also in metres for a geo-referenced scenario.
+// Whether a segment steeper than any lattice move (a level change beyond l_z, within the
+// aircraft's climb and dive limits) from a reachable node of plane k - 1 to a node of plane k
+// passes every segment constraint (length, climb/dive, no-fly, clearance at the spec's samples,
+// with the evaluator's primitives). True means the lattice's climb cap, not the terrain, is what
+// closes plane k: a planner with finer levels or a larger lambda_z could pass. The turning angle
+// is not considered (it needs the predecessor; the message says so).
+bool steeper_move_passes(const Problem& problem, const Lattice& lat, int k,
+                         const std::vector<double>& f_prev, int dy) {
+  const Constraints& c = problem.scenario().constraints;
+  const ClimbLimit climb(c);
+  const std::vector<NoFlyCylinder>& cylinders = problem.scenario().threats.no_fly_cylinders;
+  const bool first = k - 1 == 0, last = k == lat.planes() - 1;
+  std::vector<double> ground;
+  for (int u = 0; u < lat.plane_size(k - 1); ++u) {
+    bool reachable = false;
+    for (int a = 0; a < dy && !reachable; ++a) reachable = std::isfinite(f_prev[u * dy + a]);
+    if (!reachable) continue;
+    const Vec3& p = lat.node(k - 1, u);
+    const int row = lat.row(k - 1, u), lev = lat.level(k - 1, u);
+    for (int v = 0; v < lat.plane_size(k); ++v) {
+      if (std::abs(lat.row(k, v) - row) > lat.l_y()) continue;
+      if (std::abs(lat.level(k, v) - lev) <= lat.l_z()) continue;  // a lattice move: tabled
+      if (!lat.node_clear(k, v)) continue;
+      const Vec3& q = lat.node(k, v);
+      if (distance(p, q) < c.min_segment_km || !climb.allows(p, q)) continue;
+      if (!cylinders.empty() && first_cylinder_hit(p, q, cylinders) >= 0) continue;
+      const int m = sample_intervals(horizontal_distance(p, q), c.sampling_step_km);
+      terrain_profile(problem.terrain(), p.x, p.y, q.x, q.y, m, ground);
+      bool clear = true;
+      for (int s = first ? 1 : 0; s <= (last ? m - 1 : m) && clear; ++s) {
+        clear = sample_altitude(p.z, q.z, s, m) >= ground[s] + c.clearance_km;
+      }
+      if (clear) return true;
+    }
+  }
+  return false;
+}
+
 std::string diagnose(const Problem& problem, const Lattice& lat, int k,
                      const std::vector<double>& f_prev, int dy) {
   const Scenario& sc = problem.scenario();
@@ -50,6 +88,8 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
     if (geo) os << " (" << std::lround(km * 1000.0) << " m)";
     return os.str();
   };
+  const std::string z_max_key = length_key(sc, LengthField::z_max);
+  const std::string clearance_key = length_key(sc, LengthField::clearance);
   long clearance = 0, min_seg = 0, climb = 0, dive = 0, threat = 0, no_node = 0, turn = 0,
        pruned = 0;
   // Largest clearance that some candidate edge failing only clearance would still meet.
@@ -133,17 +173,34 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
      << ", outside the perturbation limits, altitude band or map edge " << no_node
      << ", into nodes from which T is out of reach within the perturbation limits " << pruned
      << ".";
+  // The lattice's own limits first: when its steps cap the climb or dive below the aircraft's
+  // and a steeper segment would pass, the steps are what closes the plane, not the terrain.
+  const std::vector<LatticeCap>& caps = problem.lattice_caps();
+  bool vertical_cap = false;
+  for (const LatticeCap& cap : caps) vertical_cap |= cap.kind != LatticeCap::Kind::turn;
+  const bool cap_binds = vertical_cap && steeper_move_passes(problem, lat, k, f_prev, dy);
+  if (cap_binds) {
+    os << " A segment steeper than the lattice's moves, within the aircraft's limits, would "
+          "pass here (its turning angle not considered): the lattice settings, not the terrain, "
+          "close this plane.";
+  }
+  for (const LatticeCap& cap : caps) {
+    if (cap.kind == LatticeCap::Kind::turn || cap_binds) {
+      os << " Note: " << cap.message << " express it.";
+    }
+  }
   // Smallest changes, where the tables give them.
-  if (!is_target && below == lat.plane_size(k) && std::isfinite(zmax_needed)) {
-    os << " Every node of the plane is below terrain + clearance: z_max >= " << len(zmax_needed)
-       << " (now " << len(c.z_max_km) << ")";
-    if (clearance_possible >= 0.0) os << " or clearance <= " << len(clearance_possible);
+  if (!cap_binds && !is_target && below == lat.plane_size(k) && std::isfinite(zmax_needed)) {
+    os << " Every node of the plane is below terrain + clearance: " << z_max_key
+       << " >= " << len(zmax_needed) << " (now " << len(c.z_max_km) << ")";
+    if (clearance_possible >= 0.0)
+      os << " or " << clearance_key << " <= " << len(clearance_possible);
     os << " would give it a clear node.";
   }
-  if (std::isfinite(best_edge_clearance) && best_edge_clearance >= 0.0 &&
+  if (!cap_binds && std::isfinite(best_edge_clearance) && best_edge_clearance >= 0.0 &&
       best_edge_clearance < c.clearance_km) {
-    os << " A clearance of " << len(best_edge_clearance)
-       << " (now " << len(c.clearance_km)
+    os << " " << clearance_key << " = " << len(best_edge_clearance) << " (now "
+       << len(c.clearance_km)
        << ") would let a candidate segment pass the terrain check (its turning angle not "
           "considered).";
   }

@@ -62,6 +62,10 @@ void RefineOptions::validate() const {
   if (!(time_limit_s > 0.0)) {
     throw InputError("refine.time_limit_s", format_number(time_limit_s), "must be > 0");
   }
+  if (!(angle_margin_deg >= 0.0) || !std::isfinite(angle_margin_deg)) {
+    throw InputError("refine.angle_margin_deg", format_number(angle_margin_deg),
+                     "must be >= 0 degrees and finite");
+  }
 }
 
 double margin_curvature(const Terrain& terrain, double r_min) {
@@ -219,6 +223,20 @@ nlohmann::json refine_result_to_json(const RefineResult& r) {
 
 RefineResult refine(const Problem& problem, const Trajectory& start, const RefineOptions& options) {
   options.validate();
+  {
+    // The margin must leave every angle limit a positive room to fly in.
+    const Constraints& c = problem.scenario().constraints;
+    const std::pair<const char*, double> limits[] = {{"constraints.max_turn_deg", c.max_turn_deg},
+                                                     {"constraints.max_climb_deg", c.max_climb_deg},
+                                                     {"constraints.max_dive_deg", c.dive_deg()}};
+    for (const auto& [key, limit] : limits) {
+      if (!(options.angle_margin_deg < limit)) {
+        throw InputError("refine.angle_margin_deg", format_number(options.angle_margin_deg),
+                         std::string("must be smaller than every angle limit; ") + key + " = " +
+                             format_number(limit));
+      }
+    }
+  }
   if (start.size() < 3) {
     throw InputError("refine.start", std::to_string(start.size()) + " nodes",
                      "a trajectory needs an interior node to refine");
@@ -259,7 +277,8 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
       const double remaining = options.time_limit_s - watch.seconds();
       if (remaining <= 0.0) break;
       ++out.rounds;
-      const RefineModel model(problem, current, options.move_x, step, curvature, options.screen_km);
+      const RefineModel model(problem, current, options.move_x, step, curvature, options.screen_km,
+                              options.angle_margin_deg);
       nlopt::opt opt(nlopt_algorithm(options.algorithm), model.variables());
       if (options.algorithm == RefineAlgorithm::auglag) {
         nlopt::opt local(nlopt::LD_LBFGS, model.variables());
@@ -329,7 +348,8 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
       if (search.candidates.empty() && r != nlopt::MAXEVAL_REACHED) {
         // The solver converged without finding a better point that satisfies the model; more
         // rounds would repeat it unless points were screened out (then re-screen at its end).
-        const RefineModel full(problem, last, options.move_x, step, curvature);
+        const RefineModel full(problem, last, options.move_x, step, curvature, RefineModel::kInf,
+                               options.angle_margin_deg);
         std::vector<double> c(full.constraints());
         if (full.constraints(last, c.data(), nullptr) <= RefineModel::kAccept) break;
       }
@@ -337,7 +357,8 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
         // Candidates satisfied the screened model but failed verification: either a screened-
         // out point (the full model says so) or a dip between the points (raster kinks, eq. 1
         // near the origin), which denser points remove.
-        const RefineModel full(problem, *rejected, options.move_x, step, curvature);
+        const RefineModel full(problem, *rejected, options.move_x, step, curvature,
+                               RefineModel::kInf, options.angle_margin_deg);
         std::vector<double> c(full.constraints());
         if (full.constraints(*rejected, c.data(), nullptr) <= RefineModel::kAccept) step *= 0.5;
       }

@@ -1,27 +1,18 @@
 // Raster DEM through GDAL: the first band is read once into memory (km), then interpolated
 // bilinearly between cell centres. The extent is the rectangle of cell centres, so every point
 // of it has four neighbours; no-data cells are rejected at load time.
+#include "uavplan/terrain/raster_terrain.hpp"
+
 #include <gdal_priv.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
 
+#include "terrain/detail/gdal_errors.hpp"
 #include "uavplan/core/error.hpp"
-#include "uavplan/terrain/raster_terrain.hpp"
 
 namespace uavplan {
-
-namespace {
-void register_gdal_once() {
-  static std::once_flag flag;
-  std::call_once(flag, [] {
-    GDALAllRegister();
-    CPLSetErrorHandler(CPLQuietErrorHandler);
-  });
-}
-}  // namespace
 
 RasterTerrain::RasterTerrain(int cols, int rows, double x0_km, double y0_km, double cell_x_km,
                              double cell_y_km, std::vector<double> heights_km, std::string source)
@@ -57,7 +48,8 @@ RasterTerrain::RasterTerrain(int cols, int rows, double x0_km, double y0_km, dou
 }
 
 RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& options) {
-  register_gdal_once();
+  // GDAL's messages for this file, for the reasons below (the host's handler stays in place).
+  const detail::GdalErrorCapture gdal_errors;
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) {
     throw InputError("terrain.path", path, "file does not exist");
@@ -65,8 +57,7 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
   std::unique_ptr<GDALDataset> ds(
       static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
   if (!ds) {
-    throw InputError("terrain.path", path,
-                     std::string("not a raster GDAL can read: ") + CPLGetLastErrorMsg());
+    throw InputError("terrain.path", path, "not a raster GDAL can read: " + gdal_errors.reason());
   }
   if (ds->GetRasterCount() < 1) throw InputError("terrain.path", path, "raster has no band");
   double gt[6];
@@ -82,7 +73,7 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
   std::vector<double> raw(static_cast<std::size_t>(cols) * rows);
   if (band->RasterIO(GF_Read, 0, 0, cols, rows, raw.data(), cols, rows, GDT_Float64, 0, 0) !=
       CE_None) {
-    throw InputError("terrain.path", path, std::string("read failed: ") + CPLGetLastErrorMsg());
+    throw InputError("terrain.path", path, "read failed: " + gdal_errors.reason());
   }
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);

@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/terrain/raster_terrain.hpp"
@@ -21,6 +22,10 @@ struct GeoRasterOptions {
   NodataPolicy nodata = NodataPolicy::error;
   double fill_value_m = 0.0;      // NodataPolicy::fill_value
   std::optional<double> cell_m;   // grid step of the warped grid; unset: the source's
+  // CRS for a raster whose file has none (terrain.crs): any string OGR's SetFromUserInput reads
+  // without file or network access (EPSG:32613, WKT, a PROJ string). Empty: none given. A file
+  // that declares a different CRS is refused (InputError naming terrain.crs).
+  std::string crs;
 };
 
 struct GeoRasterInfo {
@@ -28,6 +33,7 @@ struct GeoRasterInfo {
   std::string driver;       // GDAL driver short name
   std::string source_crs;   // the source's CRS as a PROJ string
   bool crs_assumed = false; // no CRS in the file; lon/lat WGS 84 assumed (ASCII grid rule)
+  bool crs_from_scenario = false;  // no CRS in the file; terrain.crs used
   double source_cell_m = 0.0;
   double cell_m = 0.0;      // the warped grid's step
   long nodata_filled = 0;   // source cells filled by the policy
@@ -37,6 +43,20 @@ struct GeoRasterInfo {
 // Throws InputError (field "terrain.path", value = the file) for a missing file, a file that is
 // not a raster, a raster without CRS, a region the raster does not cover, or a no-data cell
 // under NodataPolicy::error (naming the cell).
+// A named lon/lat point (WGS 84) the raster must cover, e.g. the start of a mission.
+struct GeoPoint {
+  std::string name;  // the scenario key it comes from: "start", "target"
+  double lon_deg = 0.0;
+  double lat_deg = 0.0;
+};
+
+// Throws InputError (field = the point's name, value = its lon/lat) for the first point outside
+// the rectangle of the raster's cell centres (where bilinear heights exist), saying beyond which
+// edge and by how many metres; also every error of opening the raster and finding its CRS that
+// load_geo_raster would give. Cheap: reads the raster's header only.
+void check_points_on_raster(const std::string& path, const GeoRasterOptions& options,
+                            const std::vector<GeoPoint>& points);
+
 RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
                               const Extent& region_km, const GeoRasterOptions& options,
                               GeoRasterInfo* info = nullptr);

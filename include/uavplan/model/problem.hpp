@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/model/scenario.hpp"
@@ -26,6 +27,22 @@ struct ProblemOptions {
   bool prune_unreachable = true;
   // Progress of the lattice build (LatticeOptions::progress); may be empty.
   std::function<void(double fraction, const std::string& what)> progress = {};
+};
+
+// An aircraft limit the lattice cannot express: the steepest climb or dive a lattice move makes,
+// atan(l_z h_z / dx), or the largest turn between two moves, 2 atan(l_y h_y / dx) (dx the plane
+// spacing), lies below the scenario's limit, so no lattice planner can use the aircraft's full
+// manoeuvre. Keys are the user's own (lattice.h_z_km, or lattice.h_z_m for a geo scenario).
+struct LatticeCap {
+  enum class Kind { climb, dive, turn } kind = Kind::climb;
+  std::string limit_key;  // "constraints.max_climb_deg", ... (climb/dive: one key if shared)
+  double limit_deg = 0.0;
+  double expressible_deg = 0.0;  // what the lattice's moves reach
+  std::string lambda_key;        // "lattice.lambda_z" or "lattice.lambda_y"
+  double lambda_needed = 0.0;    // smallest lambda that expresses the limit (steps unchanged)
+  std::string step_key;          // "lattice.h_z_km" / "lattice.h_y_m" ...
+  double step_needed = 0.0;      // smallest step (km) that expresses it (lambda unchanged)
+  std::string message;           // the warning sentence, in the user's keys and units
 };
 
 class Problem {
@@ -50,6 +67,12 @@ class Problem {
   const GeoFrame* geo_frame() const { return geo_frame_.get(); }
   std::shared_ptr<const GeoFrame> geo_frame_ptr() const { return geo_frame_; }
   const GeoRasterInfo& geo_raster_info() const { return geo_raster_info_; }
+  // The aircraft limits the lattice's steps cannot express (empty when it expresses them all).
+  const std::vector<LatticeCap>& lattice_caps() const { return lattice_caps_; }
+  // Everything about the problem the user should hear before trusting a result: one sentence
+  // each (the lattice caps' messages). `plan` prints them to stderr and the result file keeps
+  // them under "warnings".
+  std::vector<std::string> warnings() const;
 
  private:
   Problem() = default;
@@ -64,6 +87,7 @@ class Problem {
   double lattice_build_seconds_ = 0.0;
   std::shared_ptr<const GeoFrame> geo_frame_;
   GeoRasterInfo geo_raster_info_;
+  std::vector<LatticeCap> lattice_caps_;
 };
 
 // Altitude of an endpoint: terrain + max(agl, clearance), raised to the next multiple of h_z.

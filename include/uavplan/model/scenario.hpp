@@ -76,4 +76,16 @@ struct Scenario {
   void validate() const;
 };
 
+// The length fields a message may have to name. A geo scenario spells them in metres under
+// other keys (lattice.h_z_m, constraints.clearance_m, ...), and its user must read those, never
+// the km keys it is converted into.
+enum class LengthField { h_x, h_y, h_z, min_segment, clearance, z_max, sampling_step };
+// The field's JSON key in the user's own layout: "lattice.h_z_km", or "lattice.h_z_m" for a geo
+// scenario.
+std::string length_key(const Scenario& s, LengthField field);
+// A length in the user's own unit, with the unit: "0.2 km", or "200 m" for a geo scenario.
+std::string user_length(const Scenario& s, double km);
+// The number alone in that unit (km, or metres for a geo scenario), for InputError values.
+std::string user_length_number(const Scenario& s, double km);
+
 }  // namespace uavplan

@@ -41,6 +41,11 @@ struct RefineOptions {
   double validation_step_km = 0.01;  // the finer sampled check every accepted point passes
   double relative_tolerance = 1e-9;  // NLopt ftol_rel
   double time_limit_s = 5.0;         // wall-time budget of the whole refinement
+  // Degrees kept inside every angle limit (turn, climb, dive): the refined trajectory's angles
+  // are at most limit - margin (up to the solver's tolerance, docs/refinement.md), so a check
+  // in another projection or after rounding waypoints does not find 45.0000 deg against 45.
+  // 0 puts the refined angles on the limits. Must be smaller than every angle limit.
+  double angle_margin_deg = 0.01;
   // Throws InputError naming the bad field ("refine.<field>").
   void validate() const;
 };

@@ -43,8 +43,9 @@ class RefineModel {
 
   // Clearance points whose margin at base exceeds screen_km are left out (inf: all kept); the
   // caller re-screens at the next iterate and verifies every accepted point in full.
+  // angle_margin_deg (RefineOptions) is taken off every angle limit before the slacks.
   RefineModel(const Problem& problem, const Trajectory& base, bool move_x, double sample_step_km,
-              double curvature, double screen_km = kInf)
+              double curvature, double screen_km = kInf, double angle_margin_deg = 0.0)
       : problem_(problem),
         terrain_(problem.terrain()),
         base_(base),
@@ -54,11 +55,11 @@ class RefineModel {
         curvature_(curvature) {
     const Constraints& c = problem.scenario().constraints;
     min_len_ = c.min_segment_km * (1.0 + kRelSlack);
-    tan_climb_ =
-        c.max_climb_deg < 90.0 ? std::tan(deg_to_rad(c.max_climb_deg)) * (1.0 - kRelSlack) : kInf;
-    tan_dive_ =
-        c.dive_deg() < 90.0 ? std::tan(deg_to_rad(c.dive_deg())) * (1.0 - kRelSlack) : kInf;
-    cos_turn_ = std::cos(deg_to_rad(c.max_turn_deg)) + kRelSlack;
+    const double climb_deg = c.max_climb_deg - angle_margin_deg;
+    const double dive_deg = c.dive_deg() - angle_margin_deg;
+    tan_climb_ = climb_deg < 90.0 ? std::tan(deg_to_rad(climb_deg)) * (1.0 - kRelSlack) : kInf;
+    tan_dive_ = dive_deg < 90.0 ? std::tan(deg_to_rad(dive_deg)) * (1.0 - kRelSlack) : kInf;
+    cos_turn_ = std::cos(deg_to_rad(c.max_turn_deg - angle_margin_deg)) + kRelSlack;
     clearance_ = c.clearance_km + kClearSlack;
     w_ = problem.scenario().cost;
     for (int i = 0; i + 1 < n_; ++i) {
