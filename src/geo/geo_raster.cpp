@@ -96,8 +96,8 @@ OGRSpatialReference parse_scenario_crs(const std::string& text) {
       srs.IsEmpty()) {
     throw InputError("terrain.crs", "\"" + text + "\"",
                      "not a coordinate reference system OGR can read (e.g. \"EPSG:4326\", WKT "
-                     "or a PROJ string): " +
-                         errors.reason());
+                     "or a PROJ string)" +
+                         (errors.any() ? ": " + errors.reason() : ""));
   }
   return srs;
 }
@@ -119,10 +119,12 @@ OGRSpatialReference source_crs(GDALDataset& ds, const double* gt, const std::str
     const char* const same_options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES",
                                         "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS", nullptr};
     if (given && !src_srs.IsSame(&*given, same_options)) {
-      const char* name = src_srs.GetName();
+      char* proj4 = nullptr;
+      src_srs.exportToProj4(&proj4);
+      const std::string declared = proj4 ? proj4 : "";
+      CPLFree(proj4);
       throw InputError("terrain.crs", "\"" + options.crs + "\"",
-                       "differs from the CRS the raster " + path + " declares (" +
-                           (name ? name : "unnamed") +
+                       "differs from the CRS the raster " + path + " declares (" + declared +
                            "); remove terrain.crs to use the file's, or correct the file");
     }
   } else if (given) {
@@ -196,8 +198,9 @@ void check_points_on_raster(const std::string& path, const GeoRasterOptions& opt
     return to_wgs->Transform(1, &lon, &lat) != 0;
   };
   for (const GeoPoint& pt : points) {
-    const std::string where =
-        "lon_deg = " + format_number(pt.lon_deg) + ", lat_deg = " + format_number(pt.lat_deg);
+    // Degrees to 1e-7 (about 1 cm): enough to recognise a point, without binary noise.
+    auto deg = [](double v) { return format_number(std::round(v * 1e7) / 1e7); };
+    const std::string where = "lon_deg = " + deg(pt.lon_deg) + ", lat_deg = " + deg(pt.lat_deg);
     double e = pt.lon_deg, n = pt.lat_deg;
     if (!to_src->Transform(1, &e, &n)) {
       throw InputError(pt.name, where, "cannot be projected into the CRS of the raster " + path);
@@ -234,9 +237,9 @@ void check_points_on_raster(const std::string& path, const GeoRasterOptions& opt
     double lon0, lat0, lon1, lat1;
     if (pixel_to_lonlat(0.5, 0.5, lon0, lat0) &&
         pixel_to_lonlat(cols - 0.5, rows - 0.5, lon1, lat1)) {
-      rule += " (its cell centres span lon " + format_number(std::min(lon0, lon1)) + " .. " +
-              format_number(std::max(lon0, lon1)) + ", lat " + format_number(std::min(lat0, lat1)) +
-              " .. " + format_number(std::max(lat0, lat1)) + ")";
+      rule += " (its cell centres span lon " + deg(std::min(lon0, lon1)) + " .. " +
+              deg(std::max(lon0, lon1)) + ", lat " + deg(std::min(lat0, lat1)) + " .. " +
+              deg(std::max(lat0, lat1)) + ")";
     }
     throw InputError(pt.name, where, rule);
   }

@@ -122,7 +122,7 @@ std::vector<LatticeCap> find_lattice_caps(const Scenario& s, double dx, int l_y,
        << " per plane spacing of " << user_length(s, round_up(dx, step_quantum_km))
        << " cannot express more; " << lambda_key << " >= " << format_number(cap.lambda_needed)
        << " (now " << format_number(half ? ls.lambda_y : ls.lambda_z) << ") or " << step_key
-       << " >= " << user_length(s, cap.step_needed) << " would";
+       << " >= " << user_length(s, cap.step_needed) << " would express it";
     cap.message = os.str();
     caps.push_back(std::move(cap));
   };

@@ -186,7 +186,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
   }
   for (const LatticeCap& cap : caps) {
     if (cap.kind == LatticeCap::Kind::turn || cap_binds) {
-      os << " Note: " << cap.message << " express it.";
+      os << " Note: " << cap.message << ".";
     }
   }
   // Smallest changes, where the tables give them.

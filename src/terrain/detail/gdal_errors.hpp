@@ -31,6 +31,8 @@ class GdalErrorCapture {
   GdalErrorCapture(const GdalErrorCapture&) = delete;
   GdalErrorCapture& operator=(const GdalErrorCapture&) = delete;
 
+  // Whether GDAL said anything (a failure or a warning) since construction.
+  bool any() const { return !failures_.empty() || !warnings_.empty(); }
   // GDAL's failure messages since construction, joined by "; " (its warnings when it gave no
   // failure); a fixed text when it said nothing at all, so a message never ends empty.
   std::string reason() const {
