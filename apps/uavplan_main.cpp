@@ -203,6 +203,10 @@ int run_plan(const PlanArgs& args) {
   const std::unique_ptr<Planner> planner = make_planner(args.algo, options);
   // A missing matplotlib should fail before the planning, not after it.
   if (!args.plot_dir.empty()) find_plot_environment();
+  // Likewise a bad refinement option (its limits against the scenario are checked by refine()).
+  RefineOptions refine_options;
+  if (args.refine_angle_margin_deg) refine_options.angle_margin_deg = *args.refine_angle_margin_deg;
+  refine_options.validate();
   const int threads = resolve_threads(args.threads);
   ProblemOptions problem_options;
   problem_options.threads = threads;
@@ -223,12 +227,7 @@ int run_plan(const PlanArgs& args) {
   // --refine: continuous refinement of the planner's trajectory (refine/refine.hpp); the result
   // file gains a "refinement" object and --csv writes the refined nodes.
   std::optional<RefineResult> refined;
-  if (args.refine && !result.nodes.empty()) {
-    RefineOptions refine_options;
-    if (args.refine_angle_margin_deg)
-      refine_options.angle_margin_deg = *args.refine_angle_margin_deg;
-    refined = refine(problem, result.nodes, refine_options);
-  }
+  if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes, refine_options);
 
   if (!args.out_json.empty()) {
     json j = result_to_json(problem, result);

@@ -10,9 +10,12 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 #include <ogr_spatialref.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 
 #include "geo_test_util.hpp"
@@ -286,6 +289,20 @@ TEST(RefineMargin, BadMarginNamesTheField) {
   }
 }
 
+TEST(RefineMargin, CommandLineRefusesABadMarginBeforePlanning) {
+  uavplan_test::TempDir dir("margin_cli");
+  const std::string err = dir.file("err.txt");
+  const std::string cmd = std::string("'") + UAVPLAN_CLI +
+                          "' plan --quiet --refine --refine-angle-margin-deg -1 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(has(text, "refine.angle_margin_deg: -1")) << text;
+  EXPECT_FALSE(has(text, "warning:")) << "refused after building the problem: " << text;
+}
+
 // ----- geo errors in geo terms ------------------------------------------------------------------
 
 template <typename Edit>
@@ -481,6 +498,7 @@ TEST(TerrainCrs, GivesARasterWithoutCrsOne) {
     EXPECT_TRUE(has(problem.geo_raster_info().source_crs, "+zone=13")) << crs;
     const PlanResult r = run_dp(problem);
     EXPECT_EQ(r.status, PlanStatus::solved) << crs << ": " << r.message;
+    EXPECT_EQ(result_to_json(problem, r).at("geo").at("raster").at("crs_from_scenario"), true);
   }
   // The scenario writer keeps the key.
   EXPECT_EQ(scenario_to_json(scenario_from_json(j))["terrain"]["crs"].get<std::string>(),

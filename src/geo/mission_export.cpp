@@ -92,6 +92,7 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
             {"driver", r.driver},
             {"source_crs", r.source_crs},
             {"crs_assumed_wgs84", r.crs_assumed},
+            {"crs_from_scenario", r.crs_from_scenario},
             {"source_cell_m", r.source_cell_m},
             {"cell_m", r.cell_m},
             {"nodata_filled", r.nodata_filled}}},
