@@ -149,6 +149,7 @@ struct PlanArgs {
   std::string out_csv;
   std::string plot_dir;
   bool refine = false;
+  std::optional<double> refine_angle_margin_deg;  // RefineOptions::angle_margin_deg
   bool certified_edges = false;
   bool no_prune = false;
   bool quiet = false;
@@ -203,6 +204,10 @@ int run_plan(const PlanArgs& args) {
   const std::unique_ptr<Planner> planner = make_planner(args.algo, options);
   // A missing matplotlib should fail before the planning, not after it.
   if (!args.plot_dir.empty()) find_plot_environment();
+  // Likewise a bad refinement option (its limits against the scenario are checked by refine()).
+  RefineOptions refine_options;
+  if (args.refine_angle_margin_deg) refine_options.angle_margin_deg = *args.refine_angle_margin_deg;
+  refine_options.validate();
   const int threads = resolve_threads(args.threads);
   ProblemOptions problem_options;
   problem_options.threads = threads;
@@ -210,6 +215,8 @@ int run_plan(const PlanArgs& args) {
   problem_options.prune_unreachable = !args.no_prune;
   problem_options.progress = make_progress(args.quiet);
   const Problem problem = Problem::build(scenario, problem_options);
+  // Warnings go to stderr even with --quiet: they qualify the result, like errors do.
+  for (const std::string& w : problem.warnings()) std::cerr << "warning: " << w << '\n';
 
   PlanRequest request;
   request.seed = args.seed;
@@ -222,7 +229,7 @@ int run_plan(const PlanArgs& args) {
   // trajectory is then the one reported: the result file's top level, --csv and --plot carry
   // it, and the planner's lattice path is kept under "lattice_path".
   std::optional<RefineResult> refined;
-  if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes);
+  if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes, refine_options);
   const RefineResult* reported_refined = refined ? &*refined : nullptr;
   const Trajectory& reported_nodes = refined ? refined->nodes : result.nodes;
 
@@ -637,6 +644,9 @@ int run(int argc, char** argv) {
   plan_cmd->add_flag("--refine", plan.refine,
                      "Refine the planner's trajectory continuously (nodes off the lattice, NLopt "
                      "SLSQP) under every constraint with certified clearance; prints both costs");
+  plan_cmd->add_option("--refine-angle-margin-deg", plan.refine_angle_margin_deg,
+                       "With --refine: degrees the refined trajectory keeps inside every angle "
+                       "limit (turn, climb, dive); default 0.01");
 
   EvalArgs eval;
   auto* eval_cmd = app.add_subcommand(

@@ -15,6 +15,7 @@
 
 #include "geo/detail/mavlink.hpp"
 #include "io/detail/geo_scenario_json.hpp"
+#include "terrain/detail/gdal_errors.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
@@ -43,14 +44,6 @@ std::string num(double v, int digits) {
   return buf;
 }
 
-void register_ogr_once() {
-  static std::once_flag flag;
-  std::call_once(flag, [] {
-    GDALAllRegister();
-    CPLSetErrorHandler(CPLQuietErrorHandler);
-  });
-}
-
 // What a GeoJSON feature's properties and a KML placemark carry besides the line: the
 // result's status and verdict, and (forced export only) the warning that it must not be flown.
 struct LineLabel {
@@ -63,12 +56,12 @@ struct LineLabel {
 void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& out,
                     const char* driver_name, char** options, char** layer_options,
                     const LineLabel& label) {
-  register_ogr_once();
+  const detail::GdalErrorCapture gdal_errors;  // GDAL's reasons; the host's handler stays
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name);
   if (driver == nullptr) throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
   VSIUnlink(out.c_str());
   std::unique_ptr<GDALDataset> ds(driver->Create(out.c_str(), 0, 0, 0, GDT_Unknown, options));
-  if (!ds) throw InputError(out, "", std::string("cannot create: ") + CPLGetLastErrorMsg());
+  if (!ds) throw InputError(out, "", "cannot create: " + gdal_errors.reason());
   OGRSpatialReference wgs84;
   wgs84.SetWellKnownGeogCS("WGS84");
   wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -119,6 +112,7 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
             {"driver", r.driver},
             {"source_crs", r.source_crs},
             {"crs_assumed_wgs84", r.crs_assumed},
+            {"crs_from_scenario", r.crs_from_scenario},
             {"source_cell_m", r.source_cell_m},
             {"cell_m", r.cell_m},
             {"nodata_filled", r.nodata_filled}}},

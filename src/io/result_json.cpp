@@ -114,6 +114,8 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result,
       {"nodes", points(reported)},
       {"history", history},
       {"details", result.details.is_null() ? json::object() : result.details},
+      // What the user should hear before trusting the result (Problem::warnings).
+      {"warnings", problem.warnings()},
   };
   if (refined != nullptr) {
     out["lattice_path"] = {{"nodes", points(result.nodes)},
