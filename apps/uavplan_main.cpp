@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -23,7 +25,9 @@
 #include <thread>
 #include <vector>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/experiment/experiment.hpp"
 #include "uavplan/experiment/plot.hpp"
@@ -60,6 +64,63 @@ CLI::Validator at_least(int min) {
         return v >= min ? "" : "must be >= " + std::to_string(min);
       },
       ">= " + std::to_string(min));
+}
+
+// [min, max] with both bounds in the message (CLI11's Range prints them, but as 300-digit
+// numbers for "no bound").
+CLI::Validator in_range(long long min, long long max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  return CLI::Validator(
+      [min, max, range](std::string& text) -> std::string {
+        long long v = 0;
+        if (!CLI::detail::lexical_cast(text, v)) return "expected an integer in " + range;
+        return v >= min && v <= max ? "" : "must be in " + range;
+      },
+      range);
+}
+
+// A seed is any integer in [0, 2^64 - 1], written in decimal; "-1" and 2^64 are refused
+// rather than wrapped or saturated to 2^64 - 1.
+CLI::Validator seed_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto res = std::from_chars(text.data(), end, v);
+        if (text.empty() || res.ec != std::errc() || res.ptr != end) {
+          return "expected an integer in [0, 18446744073709551615] (2^64 - 1)";
+        }
+        return "";
+      },
+      "0..2^64-1");
+}
+
+// --max-memory: bytes, or K/M/G/T (powers of 1024); parse_memory_size's rule in the message.
+CLI::Validator memory_size() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          parse_memory_size(text, "--max-memory");
+        } catch (const InputError& e) {
+          return e.rule();
+        }
+        return "";
+      },
+      "SIZE");
+}
+
+void add_memory_option(CLI::App* cmd, std::string& out) {
+  cmd->add_option("--max-memory", out,
+                  "Memory limit for every input-sized allocation (terrain grid, lattice tables, "
+                  "planner tables and populations), checked before allocating: bytes or K, M, "
+                  "G, T (powers of 1024). Default: half of the physical memory (" +
+                      format_bytes(static_cast<double>(default_memory_limit_bytes())) + " here)")
+      ->type_name("SIZE")
+      ->check(memory_size());
+}
+
+std::uint64_t memory_limit(const std::string& text) {
+  return text.empty() ? 0 : parse_memory_size(text, "--max-memory");
 }
 
 // Where the scenario comes from; shared by every subcommand that needs one.
@@ -151,6 +212,7 @@ struct PlanArgs {
   bool certified_edges = false;
   bool no_prune = false;
   bool quiet = false;
+  std::string max_memory;
 };
 
 // --opt values are JSON when they parse as JSON, so that numbers and booleans arrive typed;
@@ -167,7 +229,9 @@ json planner_options(const PlanArgs& args) {
       throw InputError("--opt", opt,
                        key == "q" && args.q ? "q is already given by --q" : "key given twice");
     }
-    json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+    JsonReadOptions read;
+    read.discard_syntax_errors = true;
+    json value = read_json(text, "--opt " + key, read);
     options[key] = value.is_discarded() ? json(text) : value;
   }
   return options;
@@ -208,12 +272,14 @@ int run_plan(const PlanArgs& args) {
   problem_options.certified_edges = args.certified_edges;
   problem_options.prune_unreachable = !args.no_prune;
   problem_options.progress = make_progress(args.quiet);
+  problem_options.max_memory_bytes = memory_limit(args.max_memory);
   const Problem problem = Problem::build(scenario, problem_options);
 
   PlanRequest request;
   request.seed = args.seed;
   request.threads = threads;
   request.time_limit_s = args.time_limit_s;
+  request.max_memory_bytes = problem_options.max_memory_bytes;
   request.progress = make_progress(args.quiet);
   const PlanResult result = planner->plan(problem, request);
   if (request.progress) request.progress(1.0, "");
@@ -312,6 +378,7 @@ struct EvalArgs {
   std::string csv;
   std::string out_json;
   bool certified = false;
+  std::string max_memory;
 };
 
 int run_eval(const EvalArgs& args) {
@@ -321,6 +388,7 @@ int run_eval(const EvalArgs& args) {
   // The evaluator needs the terrain and the placed endpoints, not the lattice tables.
   ProblemOptions options;
   options.build_lattice = false;
+  options.max_memory_bytes = memory_limit(args.max_memory);
   const Problem problem = Problem::build(scenario, options);
   EvaluateOptions eval_options;
   eval_options.certified = args.certified;
@@ -329,6 +397,13 @@ int run_eval(const EvalArgs& args) {
 
   const Vec3& s = problem.start();
   const Vec3& t = problem.target();
+  // With a node off the map the evaluator stops before the segments: the segment metrics were
+  // not measured, and printing the evaluator's zeros would read as measurements.
+  bool off_map = false;
+  for (const Violation& v : e.violations) off_map = off_map || v.kind == ConstraintKind::off_map;
+  auto metric = [off_map](double v, int digits) {
+    return off_map ? std::string("n/a (a node is off the map)") : format_fixed(v, digits);
+  };
   std::cout << "scenario          " << scenario.name << " (" << problem.terrain().describe()
             << ")\n"
             << "endpoints         S = (" << format_number(s.x) << ", " << format_number(s.y) << ", "
@@ -337,14 +412,15 @@ int run_eval(const EvalArgs& args) {
             << "trajectory        " << args.csv << ", " << nodes.size() << " nodes\n"
             << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
             << "cost              " << format_fixed(e.cost, 4)
-            << (e.feasible ? ""
-                           : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
+            << (e.feasible
+                    ? ""
+                    : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
             << '\n'
-            << "length_km         " << format_fixed(e.length_km, 3) << '\n'
-            << "min_segment_km    " << format_fixed(e.min_segment_km, 3) << '\n'
-            << "max_turn_deg      " << format_fixed(e.max_turn_deg, 2) << '\n'
-            << "max_climb_deg     " << format_fixed(e.max_climb_deg, 2) << '\n'
-            << "min_clearance_km  " << format_fixed(e.min_clearance_km, 3) << '\n'
+            << "length_km         " << metric(e.length_km, 3) << '\n'
+            << "min_segment_km    " << metric(e.min_segment_km, 3) << '\n'
+            << "max_turn_deg      " << metric(e.max_turn_deg, 2) << '\n'
+            << "max_climb_deg     " << metric(e.max_climb_deg, 2) << '\n'
+            << "min_clearance_km  " << metric(e.min_clearance_km, 3) << '\n'
             << "altitude_km       " << format_fixed(e.min_altitude_km, 3) << " .. "
             << format_fixed(e.max_altitude_km, 3) << '\n'
             << "samples_checked   " << e.samples_checked << '\n'
@@ -382,6 +458,7 @@ struct ExperimentArgs {
   ExperimentOptions options;
   bool no_plots = false;
   bool quiet = false;
+  std::string max_memory;
 };
 
 std::string duration(double s) {
@@ -424,6 +501,7 @@ std::function<void(const ExperimentProgress&)> make_experiment_progress(bool qui
 
 int run_experiment_cmd(ExperimentArgs& args) {
   ExperimentOptions& o = args.options;
+  o.max_memory_bytes = memory_limit(args.max_memory);
   o.scenario = load_scenario(args.scenario);
   o.scenario_label = args.scenario.file.empty()
                          ? args.scenario.preset
@@ -509,14 +587,16 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember(algo_names));
   plan_cmd->add_option("--seed", plan.seed, "Seed of every random engine the planner uses")
       ->type_name("S")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(seed_value());
   plan_cmd
       ->add_option("--threads", plan.threads,
                    "Worker threads for the lattice build and the planner; 0 = all hardware "
                    "threads. Results do not depend on it")
       ->type_name("T")
       ->capture_default_str()
-      ->check(at_least(0));
+      ->check(in_range(0, kMaxThreads));
+  add_memory_option(plan_cmd, plan.max_memory);
   plan_cmd
       ->add_option("--time-limit", plan.time_limit_s,
                    "Wall-time budget of the planner in seconds (default: none); a planner "
@@ -578,6 +658,7 @@ int run(int argc, char** argv) {
                      "Also certify clearance over the whole continuous segments (not only the "
                      "samples) and report the certified minimum margin; the verdict stays the "
                      "sampled one");
+  add_memory_option(eval_cmd, eval.max_memory);
 
   auto* planners_cmd = app.add_subcommand("planners", "List the planners --algo accepts.");
 
@@ -604,14 +685,16 @@ int run(int argc, char** argv) {
       ->check(at_least(1));
   exp_cmd->add_option("--seed", exp.options.seed, "Base seed; run i uses derive_seed(S, {i})")
       ->type_name("S")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(seed_value());
   exp_cmd
       ->add_option("--threads", exp.options.threads,
                    "Threads per run (lattice build and planner); runs go one at a time. 1 "
                    "keeps the time ratios between planners fair")
       ->type_name("T")
       ->capture_default_str()
-      ->check(at_least(1));
+      ->check(in_range(1, kMaxThreads));
+  add_memory_option(exp_cmd, exp.max_memory);
   exp_cmd->add_option("--out", exp.options.out_dir, "Output directory (created)")
       ->type_name("DIR")
       ->capture_default_str();
@@ -730,6 +813,12 @@ int main(int argc, char** argv) {
   } catch (const ToolError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kExitTool;
+  } catch (const std::bad_alloc&) {
+    // Every input-sized allocation is estimated and checked first (core/budget.hpp); one that
+    // still fails is an input too large for this machine rather than a bug.
+    std::cerr << "error: out of memory: the input needs more memory than is available; lower "
+                 "the lattice or population sizes, or set a --max-memory the machine can hold\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << '\n';
     return kExitInternal;

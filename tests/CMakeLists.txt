@@ -48,3 +48,11 @@ uavplan_add_test(test_experiment)
 target_include_directories(test_experiment PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_experiment PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_experiment uavplan_cli)
+
+# Bounded resources and numbers that cannot overflow: memory estimates and the limit, count
+# rules, finite terrain, exceptions out of parallel regions, JSON depth and range, CLI ranges.
+uavplan_add_test(test_limits)
+target_include_directories(test_limits PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(test_limits PRIVATE UAVPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+                                               UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
+add_dependencies(test_limits uavplan_cli)

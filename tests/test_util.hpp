@@ -1,12 +1,16 @@
 // Small helpers shared by the test files: a fresh temporary directory per test that is removed
-// afterwards, writing a text file in one call, and a plan request with a seed and threads.
+// afterwards, writing and reading a text file in one call, running the built `uavplan` binary
+// (where UAVPLAN_CLI names it) and a plan request with a seed and threads.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -51,6 +55,41 @@ inline void write_text(const std::string& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path);
   out << text;
 }
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Single-quoted for /bin/sh.
+inline std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+#ifdef UAVPLAN_CLI
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs `uavplan ARGS` with stdout and stderr captured in files of dir.
+inline CliRun run_cli(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd =
+      quote(UAVPLAN_CLI) + " " + args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+#endif
 
 inline uavplan::PlanRequest plan_request(std::uint64_t seed, int threads) {
   uavplan::PlanRequest r;

@@ -10,7 +10,9 @@
 #include <set>
 #include <sstream>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/core/random.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
@@ -39,6 +41,10 @@ void ExperimentOptions::validate() const {
     if (q < 1) throw InputError("--stages-q", std::to_string(q), "every q must be >= 1");
   }
   if (table4_q < 1) throw InputError("--table4-q", std::to_string(table4_q), "must be >= 1");
+  if (threads > kMaxThreads) {
+    throw InputError("--threads", std::to_string(threads),
+                     "must be in [1, " + std::to_string(kMaxThreads) + "]");
+  }
   if (!(dp_time_limit_s > 0.0) || !std::isfinite(dp_time_limit_s)) {
     throw InputError("--dp-time-limit", format_number(dp_time_limit_s), "must be > 0 seconds");
   }
@@ -217,9 +223,11 @@ std::uint64_t Context::run_seed(int run) const {
   return derive_seed(options_.seed, {static_cast<std::uint64_t>(run)});
 }
 
-std::unique_ptr<Problem> Context::build_problem(const Scenario& scenario) const {
+std::unique_ptr<Problem> Context::build_problem(const Scenario& scenario, double held_bytes) const {
   ProblemOptions po;
   po.threads = options_.threads;
+  const double limit = static_cast<double>(resolve_memory_limit(options_.max_memory_bytes));
+  po.max_memory_bytes = static_cast<std::uint64_t>(std::max(1.0, limit - held_bytes));
   return std::make_unique<Problem>(Problem::build(scenario, po));
 }
 
@@ -280,6 +288,7 @@ std::vector<std::size_t> Context::run_jobs(const std::vector<Job>& jobs) {
     request.seed = run_seed(job.run);
     request.threads = options_.threads;
     request.time_limit_s = job.time_limit_s;
+    request.max_memory_bytes = options_.max_memory_bytes;
     RunRecord rec;
     rec.experiment = experiment_;
     rec.scenario = options_.scenario_label;

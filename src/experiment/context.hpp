@@ -82,7 +82,9 @@ class Context {
   std::string figure_base(const std::string& stem) const;  // without extension
 
   std::uint64_t run_seed(int run) const;
-  std::unique_ptr<Problem> build_problem(const Scenario& scenario) const;
+  // held_bytes: memory already held by problems the caller keeps alive; the memory limit
+  // (ExperimentOptions::max_memory_bytes) covers them and this one together.
+  std::unique_ptr<Problem> build_problem(const Scenario& scenario, double held_bytes = 0.0) const;
 
   // Starts an experiment (for progress): `total` runs are expected (an estimate is fine).
   void begin(const std::string& experiment, long total);

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "experiment/context.hpp"
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/model/lattice.hpp"
@@ -78,10 +79,18 @@ void table2(Context& ctx) {
     std::unique_ptr<Problem> problem;
   };
   std::vector<Entry> entries;
+  double held = 0.0;  // every n's lattice is alive until the last run
   for (int n : o.table2_n) {
     Scenario s = o.scenario;
     s.lattice.n = n;
-    entries.push_back({n, "n=" + std::to_string(n), ctx.build_problem(s)});
+    try {
+      entries.push_back({n, "n=" + std::to_string(n), ctx.build_problem(s, held)});
+    } catch (const MemoryLimitError& e) {
+      throw MemoryLimitError("--table2-n", std::to_string(n),
+                             "table2 holds the lattices of every n at once (" + format_bytes(held) +
+                                 " for the ones before this); " + e.what());
+    }
+    held += static_cast<double>(entries.back().problem->lattice().stats().memory_bytes);
   }
   const std::vector<Config> configs = {kDp, kGa};
   ctx.begin("table2", static_cast<long>(runs) * entries.size() * configs.size());
@@ -336,7 +345,12 @@ void table4(Context& ctx) {
   const int runs = o.runs_or(100);
   const std::string variant = "table4";
   std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
-  const int q = std::min(o.table4_q, problem->n() - 1);
+  if (o.table4_q > problem->n() - 1) {
+    throw InputError("--table4-q", std::to_string(o.table4_q),
+                     "must be in [1, n - 1 = " + std::to_string(problem->n() - 1) +
+                         "] for this scenario (one lattice edge per stage at least)");
+  }
+  const int q = o.table4_q;
   const std::vector<Config> configs = {kDp, kGa, dpga(q, false), dpga(q, true)};
   ctx.begin("table4", static_cast<long>(runs) * configs.size());
   std::vector<Job> jobs;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
@@ -148,6 +149,23 @@ nlohmann::json terrain_grid_json(const Problem& problem, int samples) {
 nlohmann::json trajectory_plot_json(const Problem& problem,
                                     const std::vector<NamedTrajectory>& trajectories,
                                     double step_km) {
+  // The profile's size follows the path's length (a node 1e6 km away is 2e7 samples): said
+  // before it is built. Five JSON numbers per sample, each up to twice its size while the
+  // arrays grow.
+  double samples = 0.0;
+  for (const NamedTrajectory& tr : trajectories) {
+    for (std::size_t i = 0; i + 1 < tr.nodes.size(); ++i) {
+      samples +=
+          std::max(1.0, std::ceil(horizontal_distance(tr.nodes[i], tr.nodes[i + 1]) / step_km));
+    }
+  }
+  check_memory(MemoryEstimate{}.add(samples, 5.0 * 2.0 * sizeof(json)), 0,
+               "figure profile (" + format_number(samples) + " terrain samples under the path)",
+               "the trajectory's length (nodes far off the map?)");
+  if (!(samples <= kMaxIndexCount)) {
+    throw InputError("nodes", format_number(samples) + " profile samples",
+                     "too many to plot; at most " + format_number(kMaxIndexCount));
+  }
   json out = terrain_grid_json(problem);
   json list = json::array();
   for (const NamedTrajectory& tr : trajectories) {
@@ -162,7 +180,7 @@ nlohmann::json trajectory_plot_json(const Problem& problem,
       const Vec3& a = tr.nodes[i];
       const Vec3& b = tr.nodes[i + 1];
       const double h = horizontal_distance(a, b);
-      const int m = std::max(1, static_cast<int>(std::ceil(h / step_km)));
+      const int m = static_cast<int>(std::max(1.0, std::ceil(h / step_km)));  // checked above
       for (int s = (i == 0 ? 0 : 1); s <= m; ++s) {
         const double u = static_cast<double>(s) / m;
         const Vec3 p = a + (b - a) * u;

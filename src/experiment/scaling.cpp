@@ -139,15 +139,13 @@ void scaling(Context& ctx) {
       ProblemOptions geo;
       geo.build_lattice = false;
       const Problem shape = Problem::build(s, geo);
-      const Extent e = shape.terrain().extent();
-      const double hy = s.lattice.h_y_km, hz = s.lattice.h_z_km;
-      const double rows =
-          std::floor(e.y_max_km / hy + 1e-9) - std::ceil(e.y_min_km / hy - 1e-9) + 1;
-      const double levels = std::floor(s.constraints.z_max_km / hz + 1e-9) + 1;
-      const double decisions = (2.0 * shape.l_y() + 1) * (2.0 * shape.l_z() + 1);
-      // 9 bytes (cost, status) per decision of every node: an upper bound, as only live nodes
-      // have table rows.
-      const double est_mb = shape.n() * rows * levels * decisions * 9.0 / 1e6;
+      const LatticeShape dims =
+          make_lattice_shape(shape.scenario(), shape.terrain().extent(), shape.start(),
+                             shape.target(), shape.n(), shape.l_y(), shape.l_z());
+      const double rows = dims.row_max - dims.row_min + 1.0, levels = dims.levels;
+      LatticeOptions lo;
+      lo.threads = o.threads;
+      const double est_mb = estimate_lattice_memory(dims, lo).bytes / 1e6;
       if (est_mb > o.max_lattice_mb) {
         stop = "r = " + std::to_string(r) + " would need about " + fmt(est_mb, 0) +
                " MB of lattice tables, over --max-lattice-mb = " + fmt(o.max_lattice_mb, 0);

@@ -155,12 +155,16 @@ RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
   // Destination grid: cell centres at x0 + c * cell, y0 + r * cell, covering the region.
   const double cell_km = info.cell_m * 1e-3;
   const double x0 = region.x_min_km, y0 = region.y_min_km;
-  const int cols = std::max(2, static_cast<int>(std::ceil((region.x_max_km - x0) / cell_km - 1e-9)) + 1);
-  const int rows = std::max(2, static_cast<int>(std::ceil((region.y_max_km - y0) / cell_km - 1e-9)) + 1);
-  if (static_cast<double>(cols) * rows > 4e7) {
-    fail(path, "the warped grid would have " + std::to_string(cols) + " x " + std::to_string(rows) +
-                   " cells; choose a coarser terrain.cell_m or a smaller corridor");
+  // Counted in double and checked before the cast: a tiny cell_m must not wrap to a 2 x 2 grid.
+  const double cols_d = std::max(2.0, std::ceil((region.x_max_km - x0) / cell_km - 1e-9) + 1.0);
+  const double rows_d = std::max(2.0, std::ceil((region.y_max_km - y0) / cell_km - 1e-9) + 1.0);
+  if (!(cols_d * rows_d <= 4e7)) {
+    fail(path, "the warped grid would have " + format_number(cols_d) + " x " +
+                   format_number(rows_d) +
+                   " cells (more than 4e7) at terrain.cell_m = " + format_number(info.cell_m) +
+                   "; choose a coarser terrain.cell_m or a smaller corridor");
   }
+  const int cols = static_cast<int>(cols_d), rows = static_cast<int>(rows_d);
 
   // Source window: the destination's cell-centre rectangle traced in source pixel coordinates.
   std::unique_ptr<OGRCoordinateTransformation> to_src(

@@ -127,14 +127,7 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
 
   const ObjectReader l = root.object("lattice");
   l.allow_only({"n", "h_x_m", "h_y_m", "h_z_m", "lambda_y", "lambda_z"});
-  if (const json* n = l.find("n"); n != nullptr && *n != "auto") {
-    const char* rule = "expected an integer >= 3 or \"auto\"";
-    if (!n->is_number_integer() || n->get<long long>() > std::numeric_limits<int>::max() ||
-        n->get<long long>() < std::numeric_limits<int>::min()) {
-      throw InputError(l.child("n"), quote_value(*n), rule);
-    }
-    s.lattice.n = static_cast<int>(n->get<long long>());
-  }
+  s.lattice.n = read_plane_count(l);
   g.h_x_m = l.number("h_x_m");
   g.h_y_m = l.number("h_y_m");
   g.h_z_m = l.number("h_z_m");

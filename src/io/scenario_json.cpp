@@ -11,6 +11,7 @@
 #include <limits>
 #include <set>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "io/detail/geo_scenario_json.hpp"
@@ -106,19 +107,7 @@ Endpoint read_endpoint(const ObjectReader& r) {
 LatticeSpec read_lattice(const ObjectReader& r) {
   r.allow_only({"n", "h_x_km", "h_y_km", "h_z_km", "lambda_y", "lambda_z"});
   LatticeSpec l;
-  if (const json* n = r.find("n"); n != nullptr && *n != "auto") {
-    // A float such as 20.0 is refused too: the plane count is a count, and accepting 20.5
-    // by truncation would be a silent default of exactly the kind this reader avoids.
-    const char* rule = "expected an integer >= 3 or \"auto\"";
-    if (!n->is_number_integer()) throw InputError(r.child("n"), quote_value(*n), rule);
-    // The lower bound is validate()'s; only what cannot be represented is refused here.
-    constexpr int kMax = std::numeric_limits<int>::max();
-    const bool fits = n->is_number_unsigned()
-                          ? n->get<unsigned long long>() <= static_cast<unsigned long long>(kMax)
-                          : n->get<long long>() >= std::numeric_limits<int>::min();
-    if (!fits) throw InputError(r.child("n"), quote_value(*n), rule);
-    l.n = static_cast<int>(n->get<long long>());
-  }
+  l.n = detail::read_plane_count(r);
   l.h_x_km = r.number("h_x_km");
   l.h_y_km = r.number("h_y_km");
   l.h_z_km = r.number("h_z_km");
@@ -145,26 +134,6 @@ Constraints read_constraints(const ObjectReader& r) {
 CostWeights read_cost(const ObjectReader& r) {
   r.allow_only({"w1", "w2"});
   return {r.number("w1"), r.number("w2")};
-}
-
-// nlohmann keeps the last of duplicate keys without a word; in a hand-edited scenario a
-// duplicate is almost always an edit that did not take effect, so it is refused.
-json parse_rejecting_duplicates(std::istream& in) {
-  std::vector<std::set<std::string>> keys_per_object;
-  json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::object_start) {
-      keys_per_object.emplace_back();
-    } else if (event == json::parse_event_t::object_end) {
-      keys_per_object.pop_back();
-    } else if (event == json::parse_event_t::key) {
-      const auto& key = parsed.get_ref<const std::string&>();
-      if (!keys_per_object.back().insert(key).second) {
-        throw InputError("scenario", "\"" + key + "\"", "duplicate key in the same object");
-      }
-    }
-    return true;
-  };
-  return json::parse(in, cb);
 }
 
 }  // namespace
@@ -247,6 +216,14 @@ Scenario scenario_from_json(const nlohmann::json& j, const std::string& base_dir
     return g;
   }
   const ObjectReader root(j, "");
+  // Checked before the keys: a misspelt kind ("geo-raster") would otherwise be reported as the
+  // geo layout's keys ("frame") being unknown.
+  if (const json* t = root.find("terrain"); t != nullptr && t->is_object()) {
+    if (auto k = t->find("kind"); k != t->end() && !(*k == "sine" || *k == "raster")) {
+      throw InputError("terrain.kind", quote_value(*k),
+                       "unknown kind; known: \"sine\", \"raster\", \"geo_raster\"");
+    }
+  }
   root.allow_only(
       {"name", "terrain", "threats", "start", "target", "lattice", "constraints", "cost"});
   Scenario s;
@@ -264,15 +241,63 @@ Scenario scenario_from_json(const nlohmann::json& j, const std::string& base_dir
   return s;
 }
 
-Scenario load_scenario_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError("scenario", path, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("scenario", path, "cannot open file (missing or unreadable)");
-  json j;
+namespace {
+
+// Parses with a callback that keeps the key path (for messages), counts the nesting depth and,
+// when asked, refuses duplicate keys. nlohmann keeps the last of duplicate keys without a word;
+// in a hand-edited scenario a duplicate is almost always an edit that did not take effect.
+template <class Input>
+json read_json_impl(Input&& input, const std::string& field, const JsonReadOptions& options) {
+  std::vector<std::set<std::string>> keys_per_object;
+  std::vector<std::string> path;  // one entry per open object ("key") or array ("[]")
+  auto where = [&] {
+    std::string out;
+    for (const std::string& p : path) {
+      if (p == "[]") {
+        out += "[...]";
+      } else if (!p.empty()) {
+        out += (out.empty() ? "" : ".") + p;
+      }
+    }
+    return out;
+  };
+  json::parser_callback_t cb = [&](int depth, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) {
+      if (depth >= kMaxJsonDepth) {
+        const std::string at = where();
+        throw InputError(field, at.empty() ? "" : "at " + at,
+                         "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+      }
+      const bool object = event == json::parse_event_t::object_start;
+      if (object) keys_per_object.emplace_back();
+      path.push_back(object ? "" : "[]");
+    } else if (event == json::parse_event_t::object_end ||
+               event == json::parse_event_t::array_end) {
+      if (event == json::parse_event_t::object_end) keys_per_object.pop_back();
+      path.pop_back();
+    } else if (event == json::parse_event_t::key) {
+      const auto& key = parsed.get_ref<const std::string&>();
+      if (options.reject_duplicate_keys && !keys_per_object.back().insert(key).second) {
+        throw InputError(field, "\"" + key + "\"", "duplicate key in the same object");
+      }
+      path.back() = key;
+    }
+    return true;
+  };
   try {
-    j = parse_rejecting_duplicates(in);
+    return json::parse(std::forward<Input>(input), cb,
+                       /*allow_exceptions=*/!options.discard_syntax_errors);
+  } catch (const json::out_of_range& e) {
+    // 406: a number literal beyond the range of a double (1e999); the callback's path says
+    // which key it belongs to.
+    std::string what = e.what();
+    std::string token;
+    if (auto a = what.find('\''), b = what.rfind('\''); a != what.npos && b > a) {
+      token = what.substr(a + 1, std::min<std::size_t>(b - a - 1, 40));
+    }
+    const std::string at = where();
+    throw InputError(at.empty() ? field : at, token,
+                     "number out of range: its magnitude exceeds the largest double (1.8e308)");
   } catch (const json::parse_error& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: ...";
     // the bracketed id means nothing to a user, the position does.
@@ -280,9 +305,29 @@ Scenario load_scenario_file(const std::string& path) {
     if (auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 && pos != what.npos) {
       what = what.substr(pos + 2);
     }
-    throw InputError("scenario", path,
-                     "invalid JSON: " + what + " (byte " + std::to_string(e.byte) + ")");
+    throw InputError(field, "", "invalid JSON: " + what + " (byte " + std::to_string(e.byte) + ")");
   }
+}
+
+}  // namespace
+
+json read_json(std::istream& in, const std::string& field, const JsonReadOptions& options) {
+  return read_json_impl(in, field, options);
+}
+
+json read_json(const std::string& text, const std::string& field, const JsonReadOptions& options) {
+  return read_json_impl(text, field, options);
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError("scenario", path, "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("scenario", path, "cannot open file (missing or unreadable)");
+  JsonReadOptions read;
+  read.reject_duplicate_keys = true;
+  const json j = read_json(in, "scenario " + path, read);
   const fs::path parent = fs::path(path).parent_path();
   Scenario s = scenario_from_json(j, parent.empty() ? "." : parent.string());
   if (j.find("name") == j.end()) s.name = fs::path(path).stem().string();

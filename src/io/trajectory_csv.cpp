@@ -6,8 +6,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -35,12 +37,24 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   return fields;
 }
 
-bool parse_number(std::string_view text, double& out) {
+// Why a field is not a number, or "" when it is one. A literal that underflows a double (1e-400)
+// is its nearest double (0 or a subnormal), as the JSON reader takes it; one that overflows
+// (1e999) is refused as out of range, not called "not finite".
+std::string parse_number(std::string_view text, double& out) {
   // from_chars rejects a leading '+', which hand-written files do contain.
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  if (text.empty()) return false;
+  if (text.empty()) return "is empty; expected a number";
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return ec == std::errc() && ptr == text.data() + text.size() && std::isfinite(out);
+  if (ptr != text.data() + text.size()) return "is not a number";
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars leaves out unset; strtod gives the rounded value (0 or +-HUGE_VAL).
+    const std::string copy(text);
+    out = std::strtod(copy.c_str(), nullptr);
+    if (std::isfinite(out)) return "";
+    return "is out of range: its magnitude exceeds the largest double (1.8e308)";
+  }
+  if (ec != std::errc()) return "is not a number";
+  return std::isfinite(out) ? "" : "is not a finite number";
 }
 
 }  // namespace
@@ -81,10 +95,10 @@ Trajectory read_trajectory_csv(const std::string& path) {
     }
     double v[3];
     for (int c = 0; c < 3; ++c) {
-      if (!parse_number(fields[c], v[c])) {
-        throw InputError(path, where,
-                         std::string("column ") + "xyz"[c] + ": \"" + std::string(fields[c]) +
-                             "\" is not a finite number");
+      if (const std::string why = parse_number(fields[c], v[c]); !why.empty()) {
+        throw InputError(
+            path, where,
+            std::string("column ") + "xyz"[c] + ": \"" + std::string(fields[c]) + "\" " + why);
       }
     }
     nodes.push_back({v[0], v[1], v[2]});

@@ -5,15 +5,18 @@
 // live nodes (Lattice::live) are evaluated; on the paper preset that is half of them. Planes are
 // independent, so they are built in parallel; each plane's tables depend only on the plane, never
 // on the thread count.
+#include "uavplan/model/lattice.hpp"
+
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <mutex>
 #include <thread>
 
 #include "model/detail/clearance_walk.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/certified.hpp"
-#include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
 
@@ -73,6 +76,13 @@ struct LatticeBuilder {
         continue;
       }
       const double x = problem.plane_x(k);
+      // Reserved so that the arrays hold exactly what estimate_lattice_memory counts.
+      const std::size_t count =
+          static_cast<std::size_t>(lat.row_max_ - lat.row_min_ + 1) * (lat.level_max_ + 1);
+      pl.nodes.reserve(count);
+      pl.rows.reserve(count);
+      pl.levels.reserve(count);
+      pl.clear.reserve(count);
       for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
         const double y = r * h_y;
         const double ground = terrain.height_km(x, y) + sc.constraints.clearance_km;
@@ -103,11 +113,19 @@ struct LatticeBuilder {
           row_hi = endpoint ? pl.rows[0] : lat.row_max_;
       int lev_lo = endpoint ? pl.levels[0] : 0, lev_hi = endpoint ? pl.levels[0] : lat.level_max_;
       if (prune) {
-        const int to_s = k, to_t = n - 1 - k;
-        row_lo = std::max({row_lo, s.rows[0] - lat.l_y_ * to_s, t.rows[0] - lat.l_y_ * to_t});
-        row_hi = std::min({row_hi, s.rows[0] + lat.l_y_ * to_s, t.rows[0] + lat.l_y_ * to_t});
-        lev_lo = std::max({lev_lo, s.levels[0] - lat.l_z_ * to_s, t.levels[0] - lat.l_z_ * to_t});
-        lev_hi = std::min({lev_hi, s.levels[0] + lat.l_z_ * to_s, t.levels[0] + lat.l_z_ * to_t});
+        // In 64 bits (l_y * k can exceed an int); each bound is then clamped into the int
+        // range of the plane's rows and levels, or leaves an empty range.
+        const long long to_s = k, to_t = n - 1 - k, ly = lat.l_y_, lz = lat.l_z_;
+        auto lo = [](long long a, long long b, long long c) {
+          return static_cast<int>(std::min<long long>(std::max({a, b, c}), INT_MAX));
+        };
+        auto hi = [](long long a, long long b, long long c) {
+          return static_cast<int>(std::max<long long>(std::min({a, b, c}), INT_MIN));
+        };
+        row_lo = lo(row_lo, s.rows[0] - ly * to_s, t.rows[0] - ly * to_t);
+        row_hi = hi(row_hi, s.rows[0] + ly * to_s, t.rows[0] + ly * to_t);
+        lev_lo = lo(lev_lo, s.levels[0] - lz * to_s, t.levels[0] - lz * to_t);
+        lev_hi = hi(lev_hi, s.levels[0] + lz * to_s, t.levels[0] + lz * to_t);
       }
       pl.live_row_lo = row_lo;
       pl.live_row_hi = row_hi;
@@ -292,12 +310,89 @@ struct LatticeBuilder {
   }
 };
 
+LatticeShape make_lattice_shape(const Scenario& sc, const Extent& ext, const Vec3& start,
+                                const Vec3& target, double n, double l_y, double l_z) {
+  const double h_y = sc.lattice.h_y_km, h_z = sc.lattice.h_z_km;
+  LatticeShape s;
+  s.planes = n;
+  s.row_min = std::ceil(ext.y_min_km / h_y - 1e-9);
+  s.row_max = std::floor(ext.y_max_km / h_y + 1e-9);
+  s.levels = std::floor(sc.constraints.z_max_km / h_z + 1e-9) + 1.0;
+  s.l_y = l_y;
+  s.l_z = l_z;
+  // As make_nodes places the endpoints.
+  s.start_row = std::clamp(std::round(start.y / h_y), s.row_min, s.row_max);
+  s.start_level = std::round(start.z / h_z);
+  s.target_row = std::clamp(std::round(target.y / h_y), s.row_min, s.row_max);
+  s.target_level = std::round(target.z / h_z);
+  // Every node lies on the map, so no line between two of them is longer than its diagonal.
+  s.max_line_km = std::hypot(ext.x_max_km - ext.x_min_km, ext.y_max_km - ext.y_min_km);
+  s.sampling_step_km = sc.constraints.sampling_step_km;
+  return s;
+}
+
+std::string lattice_size_keys(bool geo) {
+  return geo ? "lattice.h_y_m, lattice.h_z_m, lattice.lambda_y, lattice.lambda_z, lattice.n or "
+               "lattice.h_x_m, constraints.z_max_m or frame.corridor_half_width_m"
+             : "lattice.h_y_km, lattice.h_z_km, lattice.lambda_y, lattice.lambda_z, lattice.n or "
+               "lattice.h_x_km, constraints.z_max_km or the map's y extent";
+}
+
+MemoryEstimate estimate_lattice_memory(const LatticeShape& s, const LatticeOptions& options) {
+  MemoryEstimate e;
+  const double n = s.planes;
+  const double rows = std::max(0.0, s.row_max - s.row_min + 1.0);
+  const double per_plane = rows * s.levels;  // nodes of an interior plane
+  const double dy = 2.0 * s.l_y + 1.0, decisions = dy * (2.0 * s.l_z + 1.0);
+  const double interior = std::max(0.0, n - 2.0);
+  e.add(n, 512.0);  // a Plane each (vector headers, ranges) and its PlaneCounts
+  // Nodes: position, row, level, clear flag, table slot (slot on every plane but the last).
+  e.add(interior * per_plane, sizeof(Vec3) + 2 * sizeof(int) + 1 + sizeof(int));
+  e.add(2.0, sizeof(Vec3) + 3 * sizeof(int) + 1);
+  e.add(interior * rows, dy * dy);  // turn tables
+  e.add(decisions, 2 * sizeof(int));
+  // Per worker, one clearance line buffer of m + 1 doubles (detail::LineClearance); m never
+  // exceeds kMaxSampleIntervals (sample_intervals refuses more).
+  const double workers = std::clamp(static_cast<double>(options.threads), 1.0, std::max(1.0, n));
+  const double m = std::min(std::ceil(s.max_line_km / s.sampling_step_km), kMaxSampleIntervals);
+  e.add(workers, (m + 2.0) * sizeof(double));
+  // Edge tables (cost + status per decision) for the live nodes of planes 0..n-2. Without
+  // pruning (or past 1e7 planes, where the loop below would cost time and the node arrays alone
+  // are gigabytes) every node counts as live: still an upper bound.
+  const double entry = sizeof(double) + sizeof(EdgeStatus);
+  if (!options.prune_unreachable || !(n <= 1e7)) {
+    e.add(1.0 + interior * per_plane, decisions * entry);
+    return e;
+  }
+  // Exact live nodes per plane (LatticeBuilder::set_live_ranges), plane by plane.
+  double live = 1.0;  // S
+  for (double k = 1.0; k + 1.0 < n; k += 1.0) {
+    const double to_s = k, to_t = n - 1.0 - k;
+    const double r_lo =
+        std::max({s.row_min, s.start_row - s.l_y * to_s, s.target_row - s.l_y * to_t});
+    const double r_hi =
+        std::min({s.row_max, s.start_row + s.l_y * to_s, s.target_row + s.l_y * to_t});
+    const double v_lo =
+        std::max({0.0, s.start_level - s.l_z * to_s, s.target_level - s.l_z * to_t});
+    const double v_hi =
+        std::min({s.levels - 1.0, s.start_level + s.l_z * to_s, s.target_level + s.l_z * to_t});
+    live += std::max(0.0, r_hi - r_lo + 1.0) * std::max(0.0, v_hi - v_lo + 1.0);
+  }
+  e.add(live, decisions * entry);
+  return e;
+}
+
 std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
                                               const LatticeOptions& options) {
   Stopwatch watch;
-  auto lat = std::make_shared<Lattice>();
   const Scenario& sc = problem.scenario();
   const Extent ext = problem.terrain().extent();
+  check_memory(
+      estimate_lattice_memory(make_lattice_shape(sc, ext, problem.start(), problem.target(),
+                                                 problem.n(), problem.l_y(), problem.l_z()),
+                              options),
+      options.max_memory_bytes, "lattice tables", lattice_size_keys(sc.geo.has_value()));
+  auto lat = std::make_shared<Lattice>();
   const double h_y = sc.lattice.h_y_km, h_z = sc.lattice.h_z_km;
   lat->l_y_ = problem.l_y();
   lat->l_z_ = problem.l_z();
@@ -317,14 +412,17 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
   // Planes finish in any order on several threads; the report is serialised and counts them.
   std::mutex progress_mutex;
   int planes_done = 0;
+  ParallelErrors errors;  // an exception in a worker is rethrown here, not std::terminate
   auto build = [&](int k) {
-    counts[k] = b.build_plane(k);
-    if (!options.progress) return;
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    ++planes_done;
-    options.progress(static_cast<double>(planes_done) / n,
-                     "lattice: " + std::to_string(planes_done) + " of " + std::to_string(n) +
-                         " planes");
+    errors.run(k, [&] {
+      counts[k] = b.build_plane(k);
+      if (!options.progress) return;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++planes_done;
+      options.progress(
+          static_cast<double>(planes_done) / n,
+          "lattice: " + std::to_string(planes_done) + " of " + std::to_string(n) + " planes");
+    });
   };
   if (workers == 1) {
     for (int k = 0; k < n; ++k) build(k);
@@ -337,6 +435,7 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
     }
     for (auto& t : pool) t.join();
   }
+  errors.rethrow();
 
   LatticeStats& st = lat->stats_;
   for (int k = 0; k < n; ++k) {
@@ -346,9 +445,11 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
     st.edges += counts[k].edges;
     st.feasible_edges += counts[k].feasible;
     st.pruned_edges += counts[k].pruned;
-    st.memory_bytes += p.nodes.size() * (sizeof(Vec3) + 2 * sizeof(int) + 1) +
-                       p.slot.size() * sizeof(int) +
-                       p.edge_cost.size() * (sizeof(double) + sizeof(EdgeStatus)) + p.turn.size();
+    // Capacities, not sizes: what the arrays hold (estimate_lattice_memory bounds this).
+    st.memory_bytes += p.nodes.capacity() * sizeof(Vec3) + p.rows.capacity() * sizeof(int) +
+                       p.levels.capacity() * sizeof(int) + p.clear.capacity() +
+                       p.slot.capacity() * sizeof(int) + p.edge_cost.capacity() * sizeof(double) +
+                       p.edge_status.capacity() * sizeof(EdgeStatus) + p.turn.capacity();
   }
   st.build_seconds = watch.seconds();
   return lat;

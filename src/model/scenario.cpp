@@ -1,9 +1,11 @@
 // The paper preset (Tables 1 and 3, plus spec section 2 for what the paper omits) and the
 // per-field rules of a scenario. Field names in errors are the JSON paths of io/scenario_json.
+#include "uavplan/model/scenario.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/model/scenario.hpp"
 
 namespace uavplan {
 
@@ -47,6 +49,29 @@ void angle(const std::string& field, double v) {
   require(v > 0.0 && v < 180.0, field, v, "must lie in the open interval (0, 180) degrees");
 }
 
+// Eq. 1 must be finite everywhere in the map: each term is bounded by its coefficient, and its
+// argument (x + a, d r, f r with r = sqrt(x^2 + y^2) up to the farthest corner) must not
+// overflow, or sin and cos of it are NaN and S and T would be placed at NaN.
+void check_sine_finite(const SineTerrainParams& p, const Extent& e) {
+  const double ax = std::max(std::abs(e.x_min_km), std::abs(e.x_max_km));
+  const double ay = std::max(std::abs(e.y_min_km), std::abs(e.y_max_km));
+  const double r_max = std::sqrt(ax * ax + ay * ay);  // as height_km computes r
+  const std::string rule = "the terrain must be finite everywhere in the map";
+  require(std::isfinite(r_max), "terrain.extent_km", std::max(ax, ay),
+          "x^2 + y^2 overflows a double at the map's corner; " + rule);
+  require(std::isfinite(ax + std::abs(p.a)), "terrain.a", p.a, "x + a overflows; " + rule);
+  require(
+      std::isfinite(p.d * r_max), "terrain.d", p.d,
+      "d r overflows at r = " + format_number(r_max) + " km (the map's farthest corner); " + rule);
+  require(
+      std::isfinite(p.f * r_max), "terrain.f", p.f,
+      "f r overflows at r = " + format_number(r_max) + " km (the map's farthest corner); " + rule);
+  const double bound =
+      1.0 + std::abs(p.b) + std::abs(p.c) + std::abs(p.e) + std::abs(p.f) + std::abs(p.g);
+  require(std::isfinite(bound), "terrain.b", p.b,
+          "the sum of the coefficients |b| + |c| + |e| + |f| + |g| overflows; " + rule);
+}
+
 }  // namespace
 
 void Scenario::validate() const {
@@ -71,6 +96,7 @@ void Scenario::validate() const {
     finite("terrain.extent_km.y_max", e.y_max_km);
     require(e.x_max_km > e.x_min_km, "terrain.extent_km.x_max", e.x_max_km, "must be > x_min");
     require(e.y_max_km > e.y_min_km, "terrain.extent_km.y_max", e.y_max_km, "must be > y_min");
+    check_sine_finite(p, e);
   } else {
     if (terrain.raster_path.empty()) throw InputError("terrain.path", "", "must name a raster file");
     positive("terrain.xy_to_km", terrain.raster.xy_to_km);

@@ -1,8 +1,10 @@
 // Per-segment quantities of spec section 3; see the header for why they live in one place.
+#include "uavplan/model/segment.hpp"
+
 #include <algorithm>
 #include <cmath>
 
-#include "uavplan/model/segment.hpp"
+#include "uavplan/core/error.hpp"
 
 namespace uavplan {
 
@@ -83,7 +85,15 @@ double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 int sample_intervals(double horizontal_km, double step_km) {
-  return std::max(1, static_cast<int>(std::ceil(horizontal_km / step_km)));
+  const double m = std::ceil(horizontal_km / step_km);
+  if (!(m <= kMaxSampleIntervals)) {
+    throw InputError("constraints.sampling_step_km", format_number(step_km),
+                     "a segment of " + format_number(horizontal_km) + " km would need " +
+                         format_number(m) + " sampling intervals; at most " +
+                         std::to_string(static_cast<long>(kMaxSampleIntervals)) +
+                         " per segment: use a larger step");
+  }
+  return std::max(1, static_cast<int>(m));
 }
 
 void terrain_profile(const Terrain& terrain, double ax, double ay, double bx, double by, int m,

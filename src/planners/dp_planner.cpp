@@ -32,15 +32,18 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
   const bool geo = sc.geo.has_value();
   // Before any constraint: can the lattice's moves span S to T at all?
   const int last = lat.planes() - 1;
-  const int drow = std::abs(lat.row(last, 0) - lat.row(0, 0));
-  const int dlevel = std::abs(lat.level(last, 0) - lat.level(0, 0));
-  if (drow > lat.l_y() * last || dlevel > lat.l_z() * last) {
+  // In 64 bits: rows span up to 2^32 and l_y * (n - 1) can exceed an int.
+  const long long drow = std::llabs(static_cast<long long>(lat.row(last, 0)) - lat.row(0, 0));
+  const long long dlevel = std::llabs(static_cast<long long>(lat.level(last, 0)) - lat.level(0, 0));
+  const long long span_rows = static_cast<long long>(lat.l_y()) * last;
+  const long long span_levels = static_cast<long long>(lat.l_z()) * last;
+  if (drow > span_rows || dlevel > span_levels) {
     std::ostringstream os;
     os << "no feasible trajectory: T cannot be reached from S within the perturbation limits, "
           "whatever the terrain: "
        << last << " moves of at most l_y = " << lat.l_y() << " rows and l_z = " << lat.l_z()
-       << " levels span " << lat.l_y() * last << " rows and " << lat.l_z() * last
-       << " levels, but S and T are " << drow << " rows and " << dlevel
+       << " levels span " << span_rows << " rows and " << span_levels << " levels, but S and T are "
+       << drow << " rows and " << dlevel
        << " levels apart (raise lattice.lambda_y / lambda_z or n).";
     return os.str();
   }
@@ -163,6 +166,12 @@ PlanResult DpPlanner::plan(const Problem& problem, const PlanRequest& request) c
   constexpr double inf = Lattice::kInfinity;
 
   // f[k][u * dy + a]: cheapest cost from S to node u of plane k arriving with row offset a - ly.
+  MemoryEstimate need;
+  for (int k = 0; k < n; ++k)
+    need.add(static_cast<double>(lat.plane_size(k)) * dy, sizeof(double) + sizeof(int));
+  check_memory(need.add(n, 2 * sizeof(std::vector<double>)), request.max_memory_bytes,
+               "dp: cost and back-pointer tables",
+               lattice_size_keys(problem.geo_frame() != nullptr));
   std::vector<std::vector<double>> f(n);
   std::vector<std::vector<int>> back(n);
   for (int k = 0; k < n; ++k) {

@@ -20,6 +20,7 @@
 #include "planners/detail/segment_ga.hpp"
 #include "planners/detail/stage_bounds.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/core/random.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/lattice.hpp"
@@ -107,6 +108,35 @@ std::vector<int> keep_pareto(const std::vector<double>& f, const std::vector<dou
   return kept;
 }
 
+// Upper bound of what plan() allocates for stage boundaries b: the reach tables, every
+// boundary's states, and the largest stage's working set.
+MemoryEstimate dpga_memory(const DpgaOptions& options, const Lattice& lat,
+                           const std::vector<int>& b, const detail::GaParams& params, int threads) {
+  const double dy = detail::offset_count(lat);
+  const double pairs = static_cast<double>(options.max_states) * options.max_targets;
+  MemoryEstimate e = detail::reach_memory(lat);
+  double stage_max = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double states = lat.plane_size(b[i]) * dy;
+    const double len = i == 0 ? 1.0 : b[i] - b[i - 1] + 1.0;
+    // Boundary i: its index and at most one state (with its segment) per (node, offset).
+    e.add(states, sizeof(int) + sizeof(State) + len * sizeof(int));
+    if (i == 0) continue;
+    // Stage i, freed before the next: forward marks, screening scores, the reach mask, the
+    // (source, target) pairs, every run's result and the populations of the runs in flight.
+    MemoryEstimate st;
+    for (int k = b[i - 1]; k <= b[i]; ++k) st.add(lat.plane_size(k) * dy, 1.0);
+    st.add(lat.plane_size(b[i - 1]) * dy + lat.plane_size(b[i]), 4 * sizeof(double));
+    st.add(detail::reach_mask_memory(lat, b[i - 1], b[i], options.max_targets));
+    st.add(pairs, 2 * sizeof(int) + sizeof(detail::SegmentResult));
+    st.add(detail::segment_ga_memory(lat, 0.0, params.generations, len, true).bytes, pairs);
+    st.add(detail::segment_ga_memory(lat, params.population, params.generations, len, true).bytes,
+           std::min<double>(threads, pairs));
+    stage_max = std::max(stage_max, st.bytes);
+  }
+  return e.add(stage_max, 1.0);
+}
+
 }  // namespace
 
 void DpgaOptions::validate() const {
@@ -190,6 +220,10 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
   for (int i = 0; i < q; ++i) b[i] = i * p;
   b[q] = n - 1;
 
+  check_memory(dpga_memory(options_, lat, b, params, threads), request.max_memory_bytes,
+               "dpga: stage tables and GA populations",
+               "options.stage_population, options.stage_generations, options.max_states, "
+               "options.max_targets (or the lattice's size)");
   const auto reach = detail::reach_to_target(lat);
   const detail::StageBounds bounds(problem);
 
@@ -330,21 +364,25 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
       std::vector<detail::SegmentResult> res(runs);
       const bool to_target = k1 == n - 1;
       const int inner = runs == 1 ? threads : 1;
+      ParallelErrors errors;
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1) if (threads > 1 && runs > 1)
       for (int r = 0; r < runs; ++r) {
-        detail::Segment seg;
-        seg.k0 = k0;
-        seg.k1 = k1;
-        seg.u0 = src[pairs[r].s].node;
-        seg.a0 = src[pairs[r].s].a;
-        seg.u1 = targets[pairs[r].t];
-        seg.target = pairs[r].t;
-        res[r] = detail::run_segment_ga(
-            lat, seg, mask, reach[k1].data(), params,
-            derive_seed(request.seed,
-                        {static_cast<std::uint64_t>(i - 1), static_cast<std::uint64_t>(r)}),
-            inner, !to_target, control);
+        errors.run(r, [&] {
+          detail::Segment seg;
+          seg.k0 = k0;
+          seg.k1 = k1;
+          seg.u0 = src[pairs[r].s].node;
+          seg.a0 = src[pairs[r].s].a;
+          seg.u1 = targets[pairs[r].t];
+          seg.target = pairs[r].t;
+          res[r] = detail::run_segment_ga(
+              lat, seg, mask, reach[k1].data(), params,
+              derive_seed(request.seed,
+                          {static_cast<std::uint64_t>(i - 1), static_cast<std::uint64_t>(r)}),
+              inner, !to_target, control);
+        });
       }
+      errors.rethrow();
       // eq. 8, in run order.
       long stage_evals = 0;
       for (int r = 0; r < runs; ++r) {

@@ -8,6 +8,7 @@
 
 #include "planners/detail/options_json.hpp"
 #include "planners/detail/segment_ga.hpp"
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/random.hpp"
 #include "uavplan/core/timer.hpp"
@@ -42,6 +43,11 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
   PlanResult result = make_result(*this, request);
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
+  // Before anything is allocated: the population and the reachability mask.
+  check_memory(detail::segment_ga_memory(lat, options_.population, options_.generations, n, false)
+                   .add(detail::reach_mask_memory(lat, 0, n - 1, 1)),
+               request.max_memory_bytes, "ga: population and reachability tables",
+               "options.population, options.generations (or the lattice's size)");
   const detail::ReachMask mask(lat, 0, n - 1, {0}, nullptr);
   detail::GaParams params{
       options_.population,           options_.generations,     options_.crossover_probability,

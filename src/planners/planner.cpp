@@ -2,7 +2,10 @@
 #include "uavplan/planners/planner.hpp"
 
 #include <cmath>
+#include <string>
 
+#include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/model/problem.hpp"
 
 namespace uavplan {
@@ -17,6 +20,10 @@ const char* to_string(PlanStatus status) {
 }
 
 PlanResult make_result(const Planner& planner, const PlanRequest& request) {
+  if (request.threads > kMaxThreads) {
+    throw InputError("threads", std::to_string(request.threads),
+                     "must be at most " + std::to_string(kMaxThreads));
+  }
   PlanResult result;
   result.planner = planner.name();
   result.options = planner.options_json();

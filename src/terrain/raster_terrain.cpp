@@ -1,6 +1,8 @@
 // Raster DEM through GDAL: the first band is read once into memory (km), then interpolated
 // bilinearly between cell centres. The extent is the rectangle of cell centres, so every point
 // of it has four neighbours; no-data cells are rejected at load time.
+#include "uavplan/terrain/raster_terrain.hpp"
+
 #include <gdal_priv.h>
 
 #include <algorithm>
@@ -8,8 +10,8 @@
 #include <filesystem>
 #include <mutex>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
-#include "uavplan/terrain/raster_terrain.hpp"
 
 namespace uavplan {
 
@@ -56,7 +58,8 @@ RasterTerrain::RasterTerrain(int cols, int rows, double x0_km, double y0_km, dou
   slope_bound_ = std::sqrt(gx * gx + gy * gy);
 }
 
-RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& options) {
+RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& options,
+                                  std::uint64_t max_memory_bytes) {
   register_gdal_once();
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) {
@@ -78,6 +81,11 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
   }
   const int cols = ds->GetRasterXSize();
   const int rows = ds->GetRasterYSize();
+  // The header's size, before the body is read: the read buffer and the heights.
+  check_memory(MemoryEstimate{}.add(2.0 * cols * rows, sizeof(double)), max_memory_bytes,
+               "terrain raster " + path + " (" + std::to_string(cols) + " x " +
+                   std::to_string(rows) + " cells)",
+               "the raster's size (crop it, e.g. gdal_translate -projwin)");
   GDALRasterBand* band = ds->GetRasterBand(1);
   std::vector<double> raw(static_cast<std::size_t>(cols) * rows);
   if (band->RasterIO(GF_Read, 0, 0, cols, rows, raw.data(), cols, rows, GDT_Float64, 0, 0) !=
@@ -98,7 +106,14 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
                          "no-data value at cell (column " + std::to_string(c) + ", row " +
                              std::to_string(src) + ")");
       }
-      z[static_cast<std::size_t>(r) * cols + c] = v * options.z_to_km;
+      const double z_km = v * options.z_to_km;
+      if (!std::isfinite(z_km)) {
+        throw InputError("terrain.z_to_km", format_number(options.z_to_km),
+                         "the cell value " + format_number(v) +
+                             " times z_to_km is not a finite "
+                             "number; the terrain must be finite everywhere in the map");
+      }
+      z[static_cast<std::size_t>(r) * cols + c] = z_km;
     }
   }
   const double cell_x = std::abs(gt[1]) * options.xy_to_km;
@@ -107,6 +122,13 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
   const double x0 = (gt[0] + 0.5 * gt[1]) * options.xy_to_km;
   const double y0 =
       (north_up ? gt[3] + (rows - 0.5) * gt[5] : gt[3] + 0.5 * gt[5]) * options.xy_to_km;
+  for (const double v :
+       {cell_x, cell_y, x0, y0, x0 + (cols - 1) * cell_x, y0 + (rows - 1) * cell_y}) {
+    if (!std::isfinite(v)) {
+      throw InputError("terrain.xy_to_km", format_number(options.xy_to_km),
+                       "the raster's extent times xy_to_km is not finite");
+    }
+  }
   return RasterTerrain(cols, rows, x0, y0, cell_x, cell_y, std::move(z), path);
 }
 

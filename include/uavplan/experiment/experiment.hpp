@@ -48,6 +48,9 @@ struct ExperimentOptions {
   int max_r = 8;
   int scaling_runs = 3;  // GA and DPGA runs per size (the DP is deterministic: one run)
   double max_lattice_mb = 3072.0;
+  // Memory limit in bytes for each problem's tables and each run (core/budget.hpp); 0 = the
+  // default, half of the physical memory. table2 counts the problems it holds together.
+  std::uint64_t max_memory_bytes = 0;
   bool plots = true;      // false: data and report only (no python3 needed)
   std::string plots_dir;  // scripts/plots; empty = found next to the executable or the source
   std::function<void(const ExperimentProgress&)> progress;

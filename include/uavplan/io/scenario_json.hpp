@@ -3,13 +3,31 @@
 // silently. The one optional key is lattice.n ("auto" or absent: derived from h_x).
 #pragma once
 
-#include <string>
-
+#include <istream>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "uavplan/model/scenario.hpp"
 
 namespace uavplan {
+
+// Most nesting levels (objects and arrays) a JSON input may have. A scenario nests 4 deep and a
+// result file 6; refusing deeper input while parsing means no value deep enough to overflow the
+// stack when printed (json::dump recurses) is ever built.
+constexpr int kMaxJsonDepth = 64;
+
+struct JsonReadOptions {
+  bool reject_duplicate_keys = false;  // a duplicate key is InputError instead of "last wins"
+  bool discard_syntax_errors = false;  // invalid JSON: return a discarded value, do not throw
+};
+
+// Parses JSON text. Errors are InputError(field, ...): invalid JSON with its position, nesting
+// past kMaxJsonDepth, a number that overflows a double ("number out of range", naming the key
+// path where it sits, e.g. "constraints.z_max_km"), and a duplicate key when asked.
+nlohmann::json read_json(std::istream& in, const std::string& field,
+                         const JsonReadOptions& options = {});
+nlohmann::json read_json(const std::string& text, const std::string& field,
+                         const JsonReadOptions& options = {});
 
 // Keys in the order of the README's scenario file reference (ordered_json), so that
 // `uavplan scenario > my.json` reads like the documentation.

@@ -12,11 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/vec3.hpp"
 
 namespace uavplan {
 
 class Problem;
+struct Scenario;
+struct Extent;
 
 // Why an edge is absent; kept per edge so that "no feasible trajectory" can say why.
 // max_climb covers dives too unless constraints.max_dive_deg is given; then a descending edge
@@ -35,6 +38,9 @@ struct LatticeOptions {
   // Skip the edges of nodes no S-T path can visit (EdgeStatus::pruned). No planner's result can
   // change: every S-T path uses live nodes only. It halves the tables on the paper preset.
   bool prune_unreachable = true;
+  // Memory limit in bytes for the tables (core/budget.hpp); 0 = the default. build() throws
+  // MemoryLimitError before allocating when estimate_lattice_memory exceeds it.
+  std::uint64_t max_memory_bytes = 0;
   // Called (never concurrently) after each plane's tables are built, with the fraction of planes
   // done; may be empty. The tables do not depend on it.
   std::function<void(double fraction, const std::string& what)> progress = {};
@@ -49,6 +55,28 @@ struct LatticeStats {
   std::size_t memory_bytes = 0;
   double build_seconds = 0.0;
 };
+
+// The sizes a lattice will have, in double so that no product of them wraps: planes, the row
+// range [row_min, row_max], levels 0..levels - 1, the perturbation limits, the endpoints' row and
+// level (which fix the live ranges) and the longest horizontal line a clearance buffer covers.
+struct LatticeShape {
+  double planes = 0.0, row_min = 0.0, row_max = 0.0, levels = 0.0, l_y = 1.0, l_z = 1.0;
+  double start_row = 0.0, start_level = 0.0, target_row = 0.0, target_level = 0.0;
+  double max_line_km = 0.0, sampling_step_km = 1.0;
+};
+
+// The shape of the lattice of a scenario whose km fields are resolved (Problem's scenario), on
+// the terrain extent, with S and T placed, n planes and limits l_y, l_z (all before any cast).
+LatticeShape make_lattice_shape(const Scenario& scenario, const Extent& extent, const Vec3& start,
+                                const Vec3& target, double n, double l_y, double l_z);
+
+// An upper bound of the bytes Lattice::build allocates for this shape: node arrays, table slots,
+// edge cost and status tables of the live nodes (or all nodes without pruning), turn tables,
+// per-worker clearance buffers. Tested against the built tables' capacities.
+MemoryEstimate estimate_lattice_memory(const LatticeShape& shape, const LatticeOptions& options);
+
+// The scenario keys that drive the lattice's size, for memory messages.
+std::string lattice_size_keys(bool geo);
 
 class Lattice {
  public:

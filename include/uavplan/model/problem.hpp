@@ -3,6 +3,7 @@
 // lattice's shared edge tables built once for every planner.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -24,6 +25,9 @@ struct ProblemOptions {
   bool certified_edges = false;
   // Leave out the edges of nodes no S-T path can visit (LatticeOptions::prune_unreachable).
   bool prune_unreachable = true;
+  // Memory limit in bytes for the terrain grid and the lattice tables (core/budget.hpp); 0 = the
+  // default, half of the physical memory. Past it Problem::build throws MemoryLimitError.
+  std::uint64_t max_memory_bytes = 0;
   // Progress of the lattice build (LatticeOptions::progress); may be empty.
   std::function<void(double fraction, const std::string& what)> progress = {};
 };
@@ -71,7 +75,9 @@ double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constra
                         double h_z_km);
 
 // Loads the terrain of a scenario (sine, raster, or a geo raster warped into its frame) with its
-// threats folded in (eq. 3).
-std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario);
+// threats folded in (eq. 3). A raster grid is checked against max_memory_bytes (0 = default,
+// core/budget.hpp) before it is read.
+std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario,
+                                            std::uint64_t max_memory_bytes = 0);
 
 }  // namespace uavplan

@@ -54,7 +54,15 @@ int first_cylinder_hit(const Vec3& a, const Vec3& b, const std::vector<NoFlyCyli
 // Angle between the horizontal projections of a->b and b->c, radians in [0, pi].
 double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c);
 
-// Number of sampling intervals m = ceil(horizontal length / step), at least 1.
+// Most sampling intervals one segment may have: the sample buffers (m + 1 doubles per line)
+// stay under 80 MB and every sample index is an int. Problem::build refuses a sampling step
+// that would exceed it across the map's diagonal.
+constexpr double kMaxSampleIntervals = 1e7;
+
+// Number of sampling intervals m = ceil(horizontal length / step), at least 1. Throws
+// InputError naming constraints.sampling_step_km when m would exceed kMaxSampleIntervals (or
+// the length is not finite): a count that wrapped would leave one sample per segment and let a
+// path through the terrain pass.
 int sample_intervals(double horizontal_km, double step_km);
 
 // Horizontal position of sample s of m on the line a -> b: a + (b - a) * s / m.

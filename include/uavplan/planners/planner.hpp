@@ -25,6 +25,10 @@ struct PlanRequest {
   std::uint64_t seed = 1;  // every stochastic planner draws only from engines seeded by this
   int threads = 1;         // results must not depend on it
   double time_limit_s = std::numeric_limits<double>::infinity();
+  // Memory limit in bytes for the planner's own tables and populations (core/budget.hpp); 0 =
+  // the default, half of the physical memory. Past it plan() throws MemoryLimitError before
+  // allocating.
+  std::uint64_t max_memory_bytes = 0;
   // Called now and then on long runs with a fraction done in [0, 1]; may be empty.
   std::function<void(double fraction, const std::string& what)> progress;
 };

@@ -3,6 +3,7 @@
 // xy_to_km and z_to_km (e.g. 0.001 for metres); geo-referencing comes with the real-terrain work.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,10 @@ class RasterTerrain final : public Terrain {
  public:
   // Throws InputError (field "terrain.path") when the file is missing, not a raster, or holds
   // no-data cells.
-  static RasterTerrain load(const std::string& path, const RasterOptions& options);
+  // The grid (read buffer and heights, 16 bytes per cell) is checked against max_memory_bytes
+  // (0 = default, core/budget.hpp) before it is allocated.
+  static RasterTerrain load(const std::string& path, const RasterOptions& options,
+                            std::uint64_t max_memory_bytes = 0);
   // Grid given directly: heights_km row-major, row 0 at y = y0_km (south), column 0 at x0_km.
   RasterTerrain(int cols, int rows, double x0_km, double y0_km, double cell_x_km,
                 double cell_y_km, std::vector<double> heights_km, std::string source);

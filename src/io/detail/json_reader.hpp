@@ -4,10 +4,11 @@
 #pragma once
 
 #include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/core/error.hpp"
 
@@ -16,9 +17,20 @@ namespace uavplan::detail {
 using nlohmann::json;
 
 // Error messages quote the offending JSON value; a whole sub-object would drown the message.
+// Bounded work whatever the value: a long string is cut before it is escaped, and a large
+// array or object is named by its size instead of being dumped.
 inline std::string quote_value(const json& j) {
   constexpr std::size_t kMax = 60;
-  std::string s = j.dump();
+  std::string s;
+  if (j.is_string()) {
+    const std::string& text = j.get_ref<const std::string&>();
+    s = json(text.substr(0, kMax)).dump(-1, ' ', false, json::error_handler_t::replace);
+  } else if (j.is_structured() && j.size() > 8) {
+    s = std::string(j.is_array() ? "an array of " : "an object of ") + std::to_string(j.size()) +
+        (j.is_array() ? " elements" : " keys");
+  } else {
+    s = j.dump(-1, ' ', false, json::error_handler_t::replace);
+  }
   if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
   return s;
 }
@@ -96,5 +108,22 @@ class ObjectReader {
   const json& j_;
   std::string path_;
 };
+
+// lattice.n of either layout: absent or "auto" (derived from h_x), else an integer that fits an
+// int; the lower bound (>= 3) is Scenario::validate's. A float such as 20.0 is refused too: the
+// plane count is a count, and accepting 20.5 by truncation would be a silent default of exactly
+// the kind these readers avoid. The value is echoed as given (2^64 - 1, not -1).
+inline std::optional<int> read_plane_count(const ObjectReader& r) {
+  const json* n = r.find("n");
+  if (n == nullptr || *n == "auto") return std::nullopt;
+  const char* rule = "expected an integer in [3, 2147483647] or \"auto\"";
+  if (!n->is_number_integer()) throw InputError(r.child("n"), quote_value(*n), rule);
+  constexpr long long kMax = std::numeric_limits<int>::max();
+  const bool fits = n->is_number_unsigned()
+                        ? n->get<unsigned long long>() <= static_cast<unsigned long long>(kMax)
+                        : n->get<long long>() >= std::numeric_limits<int>::min();
+  if (!fits) throw InputError(r.child("n"), quote_value(*n), rule);
+  return static_cast<int>(n->get<long long>());
+}
 
 }  // namespace uavplan::detail

@@ -8,9 +8,12 @@
 #include "planners/detail/segment_ga.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
+#include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/core/random.hpp"
 
 namespace uavplan::detail {
@@ -50,7 +53,11 @@ class SegmentGa {
         dy_(2 * lat.l_y() + 1) {
     src_prev_row_ = lat.row(seg.k0, seg.u0) - (seg.a0 - ly_);
     if (lat.decisions() > kMaxDecisions) {
-      throw std::runtime_error("segment GA: more than 1024 decisions per node");
+      throw InputError(
+          "lattice.lambda_y",
+          std::to_string(lat.decisions()) + " decisions per node ((2 l_y + 1)(2 l_z + 1))",
+          "the GA and DPGA planners handle at most " + std::to_string(kMaxDecisions) +
+              "; lower lattice.lambda_y or lattice.lambda_z, or use --algo dp");
     }
   }
 
@@ -192,13 +199,17 @@ class SegmentGa {
       return res;
     }
 
+    ParallelErrors errors;
 #pragma omp parallel for num_threads(threads) schedule(static) if (parallel)
     for (int c = 0; c < m; ++c) {
-      Rng rng(derive_seed(stream, {0, static_cast<std::uint64_t>(c)}));
-      int* child = &pop[static_cast<std::size_t>(c) * len_];
-      random_walk(rng, child);  // cannot fail: the source reaches the target
-      fit[c] = evaluate(child);
+      errors.run(c, [&] {
+        Rng rng(derive_seed(stream, {0, static_cast<std::uint64_t>(c)}));
+        int* child = &pop[static_cast<std::size_t>(c) * len_];
+        random_walk(rng, child);  // cannot fail: the source reaches the target
+        fit[c] = evaluate(child);
+      });
     }
+    errors.rethrow();
     res.evaluations += m;
     record(res, pop, fit, 0, m, track);
     res.history.push_back(best_of(fit).cost);
@@ -222,20 +233,23 @@ class SegmentGa {
       }
 #pragma omp parallel for num_threads(threads) schedule(static) if (parallel)
       for (int c = elites; c < m; ++c) {
-        Rng rng(
-            derive_seed(stream, {static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(c)}));
-        const int pa = tournament(rng, fit);
-        const int pb = tournament(rng, fit);
-        int* child = &next_pop[static_cast<std::size_t>(c) * len_];
-        const int* a = &pop[static_cast<std::size_t>(pa) * len_];
-        if (rng.uniform() < p_.crossover_probability) {
-          crossover(rng, a, &pop[static_cast<std::size_t>(pb) * len_], child);
-        } else {
-          std::copy_n(a, len_, child);
-        }
-        if (rng.uniform() < p_.mutation_probability) mutate(rng, child);
-        next_fit[c] = evaluate(child);
+        errors.run(c, [&] {
+          Rng rng(
+              derive_seed(stream, {static_cast<std::uint64_t>(g), static_cast<std::uint64_t>(c)}));
+          const int pa = tournament(rng, fit);
+          const int pb = tournament(rng, fit);
+          int* child = &next_pop[static_cast<std::size_t>(c) * len_];
+          const int* a = &pop[static_cast<std::size_t>(pa) * len_];
+          if (rng.uniform() < p_.crossover_probability) {
+            crossover(rng, a, &pop[static_cast<std::size_t>(pb) * len_], child);
+          } else {
+            std::copy_n(a, len_, child);
+          }
+          if (rng.uniform() < p_.mutation_probability) mutate(rng, child);
+          next_fit[c] = evaluate(child);
+        });
       }
+      errors.rethrow();
       res.evaluations += m - elites;
       pop.swap(next_pop);
       fit.swap(next_fit);
@@ -295,6 +309,39 @@ class SegmentGa {
 };
 
 }  // namespace
+
+MemoryEstimate segment_ga_memory(const Lattice& lat, double population, double generations,
+                                 double planes, bool track_arrivals) {
+  MemoryEstimate e;
+  e.add(2.0 * population * planes, sizeof(int));  // pop, next_pop
+  e.add(2.0 * population, sizeof(Fitness));       // fit, next_fit
+  e.add(population, sizeof(int));                 // order
+  e.add(2.0 * (generations + 1.0), sizeof(double));
+  e.add(planes, sizeof(int));  // the result's path
+  if (track_arrivals)
+    e.add(offset_count(lat), sizeof(double) + sizeof(std::vector<int>) + planes * sizeof(int));
+  return e;
+}
+
+MemoryEstimate reach_memory(const Lattice& lat) {
+  MemoryEstimate e;
+  for (int k = 0; k < lat.planes(); ++k) {
+    e.add(static_cast<double>(lat.plane_size(k)) * offset_count(lat) +
+              sizeof(std::vector<std::uint8_t>),
+          1.0);
+  }
+  return e;
+}
+
+MemoryEstimate reach_mask_memory(const Lattice& lat, int k0, int k1, double targets) {
+  const double words = std::max(1.0, std::ceil(targets / 64.0));
+  MemoryEstimate e;
+  for (int k = k0; k <= k1; ++k) {
+    e.add(static_cast<double>(lat.plane_size(k)) * offset_count(lat) * words,
+          sizeof(std::uint64_t));
+  }
+  return e;
+}
 
 std::vector<std::vector<std::uint8_t>> reach_to_target(const Lattice& lat) {
   const int n = lat.planes();

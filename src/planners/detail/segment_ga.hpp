@@ -13,6 +13,7 @@
 #include <limits>
 #include <vector>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/lattice.hpp"
 
@@ -95,6 +96,16 @@ struct SegmentResult {
   std::vector<double> arrival_cost;
   std::vector<std::vector<int>> arrival_path;
 };
+
+// Upper bound of the bytes one run_segment_ga call allocates: two populations of `population`
+// paths of `planes` nodes, their fitness, the sort order, the history of generations + 1 costs
+// (push_back: up to twice that) and, when tracking arrivals, a path per arrival offset.
+MemoryEstimate segment_ga_memory(const Lattice& lat, double population, double generations,
+                                 double planes, bool track_arrivals);
+// Upper bound of reach_to_target's tables (a byte per state) and of a ReachMask over planes
+// k0..k1 for `targets` targets (a bit per target per state, in 64-bit words).
+MemoryEstimate reach_memory(const Lattice& lat);
+MemoryEstimate reach_mask_memory(const Lattice& lat, int k0, int k1, double targets);
 
 // Runs the GA on one segment. Randomness comes only from `stream` (derived per stage and run by
 // the caller), sub-divided per (generation, individual), so `threads` changes nothing but speed.
