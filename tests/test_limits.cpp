@@ -541,6 +541,10 @@ TEST_F(LimitsCli, Table4StagesOutOfRangeAreRefusedNotClamped) {
                                quote(dir_.file("t4")));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "--table4-q: 1000: must be in [1, n - 1 = 19]")) << r.err;
+  const CliRun s = run_cli(dir_, "experiment scaling --table4-q 1000 --no-plots --quiet --out " +
+                                     quote(dir_.file("sc")));
+  EXPECT_EQ(s.code, 2) << s.err;
+  EXPECT_TRUE(contains(s.err, "--table4-q: 1000")) << s.err;
 }
 
 TEST_F(LimitsCli, OffMapNodesPrintNoMetrics) {

@@ -231,6 +231,13 @@ std::unique_ptr<Problem> Context::build_problem(const Scenario& scenario, double
   return std::make_unique<Problem>(Problem::build(scenario, po));
 }
 
+void Context::require_table4_q(const Problem& problem) const {
+  if (options_.table4_q <= problem.n() - 1) return;
+  throw InputError("--table4-q", std::to_string(options_.table4_q),
+                   "must be in [1, n - 1 = " + std::to_string(problem.n() - 1) +
+                       "] for this scenario (one lattice edge per stage at least)");
+}
+
 void Context::begin(const std::string& experiment, long total) {
   experiment_ = experiment;
   ++experiment_index_;

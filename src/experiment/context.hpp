@@ -85,6 +85,8 @@ class Context {
   // held_bytes: memory already held by problems the caller keeps alive; the memory limit
   // (ExperimentOptions::max_memory_bytes) covers them and this one together.
   std::unique_ptr<Problem> build_problem(const Scenario& scenario, double held_bytes = 0.0) const;
+  // --table4-q must fit the problem (q <= n - 1): refused with the allowed range, not clamped.
+  void require_table4_q(const Problem& problem) const;
 
   // Starts an experiment (for progress): `total` runs are expected (an estimate is fine).
   void begin(const std::string& experiment, long total);

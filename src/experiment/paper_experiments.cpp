@@ -345,11 +345,7 @@ void table4(Context& ctx) {
   const int runs = o.runs_or(100);
   const std::string variant = "table4";
   std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
-  if (o.table4_q > problem->n() - 1) {
-    throw InputError("--table4-q", std::to_string(o.table4_q),
-                     "must be in [1, n - 1 = " + std::to_string(problem->n() - 1) +
-                         "] for this scenario (one lattice edge per stage at least)");
-  }
+  ctx.require_table4_q(*problem);
   const int q = o.table4_q;
   const std::vector<Config> configs = {kDp, kGa, dpga(q, false), dpga(q, true)};
   ctx.begin("table4", static_cast<long>(runs) * configs.size());

@@ -152,6 +152,7 @@ void scaling(Context& ctx) {
         break;
       }
       std::unique_ptr<Problem> problem = ctx.build_problem(s);
+      if (r == 1) ctx.require_table4_q(*problem);  // n only grows with r
       const std::string variant = "sweep " + sw.key + " r=" + std::to_string(r);
       const int q = std::min(o.table4_q, problem->n() - 1);
       const Config dpga{"dpga", json{{"q", q}}, "DPGA q=" + std::to_string(q)};
