@@ -71,3 +71,10 @@ endif()
 add_test(NAME consumer_add_subdirectory
          COMMAND ${CMAKE_COMMAND} --fresh -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer/subproject
                  -B ${CMAKE_CURRENT_BINARY_DIR}/subproject -DUAVPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+# Bounded resources and numbers that cannot overflow: memory estimates and the limit, count
+# rules, finite terrain, exceptions out of parallel regions, JSON depth and range, CLI ranges.
+uavplan_add_test(test_limits)
+target_include_directories(test_limits PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(test_limits PRIVATE UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+                                               UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
+add_dependencies(test_limits uavplan_cli)

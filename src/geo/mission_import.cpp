@@ -222,7 +222,7 @@ Mission read_wpl(const std::string& path) {
     }
     double v[12];
     for (int c = 0; c < 12; ++c) {
-      if (!parse_number(f[c], v[c])) {
+      if (!parse_number(f[c], v[c]).empty()) {
         throw InputError(path, where + ": field " + std::to_string(c + 1) + " \"" + f[c] + "\"",
                          "is not a finite number");
       }
@@ -278,7 +278,7 @@ Mission read_csv(const std::string& path) {
     const std::pair<int, double*> cols[] = {
         {lon, &w.lon_deg}, {lat, &w.lat_deg}, {alt, &w.alt_amsl_m}};
     for (const auto& [c, dst] : cols) {
-      if (!parse_number(f[c], *dst)) {
+      if (!parse_number(f[c], *dst).empty()) {
         throw InputError(
             path, where + ": column " + std::string(header[c]) + " \"" + std::string(f[c]) + "\"",
             "is not a finite number");

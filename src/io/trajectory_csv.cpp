@@ -5,8 +5,10 @@
 #include "uavplan/io/trajectory_csv.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -54,10 +56,10 @@ Trajectory read_trajectory_csv(const std::string& path) {
     }
     double v[3];
     for (int c = 0; c < 3; ++c) {
-      if (!parse_number(fields[c], v[c])) {
-        throw InputError(path, where,
-                         std::string("column ") + "xyz"[c] + ": \"" + std::string(fields[c]) +
-                             "\" is not a finite number");
+      if (const std::string why = parse_number(fields[c], v[c]); !why.empty()) {
+        throw InputError(
+            path, where,
+            std::string("column ") + "xyz"[c] + ": \"" + std::string(fields[c]) + "\" " + why);
       }
     }
     nodes.push_back({v[0], v[1], v[2]});

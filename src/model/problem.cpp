@@ -6,15 +6,19 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/boundary.hpp"
 #include "uavplan/model/geo_resolve.hpp"
 #include "uavplan/model/lattice.hpp"
+#include "uavplan/model/segment.hpp"
 
 namespace uavplan {
 
-std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario) {
+std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario,
+                                            std::uint64_t max_memory_bytes) {
   if (scenario.geo) return resolve_geo_scenario(scenario).terrain;
   if (scenario.terrain.kind == TerrainKind::sine) {
     // Eq. 3 always: with no peaks z2 is the empty sum 0, so the paper's map is max(z1, 0).
@@ -23,7 +27,7 @@ std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario) {
         scenario.threats);
   }
   auto raster = std::make_shared<RasterTerrain>(
-      RasterTerrain::load(scenario.terrain.raster_path, scenario.terrain.raster));
+      RasterTerrain::load(scenario.terrain.raster_path, scenario.terrain.raster, max_memory_bytes));
   // A measured elevation model is used as it is (ground below sea level stays below 0) unless
   // threat peaks are added to it.
   if (scenario.threats.empty()) return raster;
@@ -163,6 +167,29 @@ void check_user_terrain(const Terrain& t) {
   }
 }
 
+// A count derived from input lengths must fit the int index arithmetic of the lattice.
+void check_count(double count, const std::string& field, double value, const std::string& what) {
+  if (count <= kMaxIndexCount) return;
+  throw InputError(field, format_number(value),
+                   "gives " + format_number(count) + " " + what + "; at most " +
+                       format_number(kMaxIndexCount) + " are supported");
+}
+
+// The longest segment any node pair on the map can form is its diagonal; its sample count
+// bounds every segment's (sample_intervals), so no planner or evaluator call can overflow it.
+void check_sampling(const Extent& e, const Scenario& scenario) {
+  const double step_km = scenario.constraints.sampling_step_km;
+  const double diagonal_km = std::hypot(e.x_max_km - e.x_min_km, e.y_max_km - e.y_min_km);
+  const double m = std::ceil(diagonal_km / step_km);
+  if (m <= kMaxSampleIntervals) return;
+  throw InputError(length_key(scenario, LengthField::sampling_step),
+                   user_length_number(scenario, step_km),
+                   "a segment across the map's diagonal (" + format_number(diagonal_km) +
+                       " km) would need " + format_number(m) + " sampling intervals; at most " +
+                       std::to_string(static_cast<long>(kMaxSampleIntervals)) +
+                       " per segment: use a larger step");
+}
+
 }  // namespace
 
 std::vector<std::string> Problem::warnings() const {
@@ -190,6 +217,10 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
                      "takes its terrain from its DEM (terrain.path)");
   }
   input.validate();
+  if (options.threads > kMaxThreads) {
+    throw InputError("threads", std::to_string(options.threads),
+                     "must be at most " + std::to_string(kMaxThreads));
+  }
   Problem p;
   if (input.geo) {
     // The one conversion from degrees and metres into the km model (docs/real-terrain.md).
@@ -203,7 +234,7 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
     // Eq. 3 over a caller's surface too, as make_terrain does over a raster: the scenario's peaks
     // mean the same whatever the ground under them.
     if (!user_terrain) {
-      p.terrain_ = make_terrain(input);
+      p.terrain_ = make_terrain(input, options.max_memory_bytes);
     } else if (input.threats.empty()) {
       p.terrain_ = std::move(user_terrain);
     } else {
@@ -218,40 +249,76 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
   p.target_ = place(*p.terrain_, scenario.target, scenario, "target");
 
   const LatticeSpec& ls = scenario.lattice;
+  const bool geo = input.geo.has_value();
   const double span = scenario.target.x_km - scenario.start.x_km;
-  if (ls.n) {
-    p.n_ = *ls.n;
-  } else {
-    p.n_ = static_cast<int>(std::lround(span / ls.h_x_km)) + 1;
-    if (p.n_ < 3) {
-      throw InputError(
-          length_key(scenario, LengthField::h_x), user_length_number(scenario, ls.h_x_km),
-          "gives n = " + std::to_string(p.n_) + " planes over the " + user_length(scenario, span) +
-              " from S to T; need at least 3 (set a smaller step or lattice.n)");
-    }
+  // Sizes in double first: a tiny step must give a message, not an overflowing cast.
+  const double n = ls.n ? *ls.n : std::round(span / ls.h_x_km) + 1.0;
+  if (n < 3) {
+    throw InputError(
+        length_key(scenario, LengthField::h_x), user_length_number(scenario, ls.h_x_km),
+        "gives n = " + format_number(n) + " planes over the " + user_length(scenario, span) +
+            " from S to T; need at least 3 (set a smaller step or lattice.n)");
   }
-  const double dx = span / (p.n_ - 1);
+  const double dx = span / (n - 1);
   // Spec section 4: lambda is per h_x of forward travel, so manoeuvres survive a change of n.
-  p.l_y_ = std::max(1, static_cast<int>(std::lround(ls.lambda_y * dx / ls.h_x_km)));
-  p.l_z_ = std::max(1, static_cast<int>(std::lround(ls.lambda_z * dx / ls.h_x_km)));
-  p.lattice_caps_ = find_lattice_caps(scenario, dx, p.l_y_, p.l_z_);
-  if (first_multiple_index(extent.y_min_km, ls.h_y_km) >
-      last_multiple_index(extent.y_max_km, ls.h_y_km)) {
+  const double l_y = std::max(1.0, std::round(ls.lambda_y * dx / ls.h_x_km));
+  const double l_z = std::max(1.0, std::round(ls.lambda_z * dx / ls.h_x_km));
+  const double row_lo = first_multiple(extent.y_min_km, ls.h_y_km);
+  const double row_hi = last_multiple(extent.y_max_km, ls.h_y_km);
+  if (row_lo > row_hi) {
     throw InputError(length_key(scenario, LengthField::h_y),
                      user_length_number(scenario, ls.h_y_km),
                      "no multiple of it lies inside the map's y range [" +
                          user_length(scenario, extent.y_min_km) + ", " +
                          user_length(scenario, extent.y_max_km) + "]");
   }
+  LatticeOptions lo;
+  lo.threads = options.threads;
+  lo.certified_edges = options.certified_edges;
+  lo.prune_unreachable = options.prune_unreachable;
+  lo.max_memory_bytes = options.max_memory_bytes;
+  lo.progress = options.progress;
+  // The memory a lattice needs is said before any count limit, so that an over-large lattice is
+  // refused with its estimate.
+  if (options.build_lattice) {
+    check_memory(estimate_lattice_memory(
+                     make_lattice_shape(scenario, extent, p.start_, p.target_, n, l_y, l_z), lo),
+                 options.max_memory_bytes, "lattice tables", lattice_size_keys(geo));
+  }
+  check_sampling(extent, scenario);
+  check_count(n, length_key(scenario, LengthField::h_x), geo ? input.geo->h_x_m : ls.h_x_km, "planes from S to T");
+  p.n_ = static_cast<int>(n);
+  // The decisions per node, (2 l_y + 1)(2 l_z + 1), index the edge tables in int.
+  check_count((2.0 * l_y + 1.0) * (2.0 * l_z + 1.0), "lattice.lambda_y", ls.lambda_y,
+              "decisions per node ((2 l_y + 1)(2 l_z + 1), with lattice.lambda_z)");
+  p.l_y_ = static_cast<int>(l_y);
+  p.l_z_ = static_cast<int>(l_z);
+  p.lattice_caps_ = find_lattice_caps(scenario, dx, p.l_y_, p.l_z_);
+  // Rows and levels are ints in the lattice (absolute row i: y = i h_y); the nodes of a plane
+  // are indexed in int too. Evaluation alone needs neither (a z_max of 1e308 is a valid ceiling).
+  if (options.build_lattice) {
+    // A row plus a move (edge_target: row + di) stays an int too.
+    check_count(std::max(std::abs(row_lo), std::abs(row_hi)) + l_y, length_key(scenario, LengthField::h_y),
+                geo ? input.geo->h_y_m : ls.h_y_km,
+                "as the row index of the map's edge (plus l_y)");
+    const double levels = last_multiple(scenario.constraints.z_max_km, ls.h_z_km) + 1.0;
+    check_count(levels, length_key(scenario, LengthField::h_z), geo ? input.geo->h_z_m : ls.h_z_km,
+                "altitude levels up to " + length_key(scenario, LengthField::z_max));
+    // The turn table of a plane is indexed in int: rows x (2 l_y + 1)^2 entries.
+    check_count((row_hi - row_lo + 1.0) * (2.0 * l_y + 1.0) * (2.0 * l_y + 1.0),
+                length_key(scenario, LengthField::h_y), geo ? input.geo->h_y_m : ls.h_y_km,
+                "turn table entries per plane (rows x (2 l_y + 1)^2, with lattice.lambda_y)");
+    check_count((row_hi - row_lo + 1.0) * levels, length_key(scenario, LengthField::h_y),
+                geo ? input.geo->h_y_m : ls.h_y_km,
+                "nodes per plane (rows x levels, with " + length_key(scenario, LengthField::h_z) + " and " +
+                    length_key(scenario, LengthField::z_max) + ")");
+  }
 
   if (options.build_lattice) {
     Stopwatch watch;
-    LatticeOptions lo;
-    lo.threads = options.threads;
-    lo.certified_edges = options.certified_edges;
-    lo.prune_unreachable = options.prune_unreachable;
-    lo.progress = options.progress;
-    p.lattice_ = Lattice::build(p, lo);
+    // A bad_alloc the estimate did not foresee (memory taken by others) names what failed.
+    p.lattice_ =
+        allocating("lattice tables", lattice_size_keys(geo), [&] { return Lattice::build(p, lo); });
     p.lattice_build_seconds_ = watch.seconds();
   }
   return p;

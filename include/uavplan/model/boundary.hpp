@@ -18,11 +18,19 @@ inline constexpr double kBoundaryToleranceKm = 1e-9;
 
 // Smallest i with i * step >= lo_km, and largest i with i * step <= hi_km, each up to the
 // tolerance (a multiple within it of the bound counts as on the bound).
+// In double, so that a count can be checked against the int range before it is cast.
+inline double first_multiple(double lo_km, double step_km) {
+  return std::ceil((lo_km - kBoundaryToleranceKm) / step_km);
+}
+inline double last_multiple(double hi_km, double step_km) {
+  return std::floor((hi_km + kBoundaryToleranceKm) / step_km);
+}
+// The same as ints; only for bounds whose counts Problem::build has checked.
 inline int first_multiple_index(double lo_km, double step_km) {
-  return static_cast<int>(std::ceil((lo_km - kBoundaryToleranceKm) / step_km));
+  return static_cast<int>(first_multiple(lo_km, step_km));
 }
 inline int last_multiple_index(double hi_km, double step_km) {
-  return static_cast<int>(std::floor((hi_km + kBoundaryToleranceKm) / step_km));
+  return static_cast<int>(last_multiple(hi_km, step_km));
 }
 
 // Whether v lies in [lo_km, hi_km] up to the tolerance.
