@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "experiment/context.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/experiment/experiment.hpp"
@@ -113,7 +115,10 @@ void expect_dp_minimum(const std::vector<Row>& rows) {
 
 ExperimentOptions tiny(const std::string& name) {
   ExperimentOptions o;
-  o.out_dir = (fs::temp_directory_path() / ("uavplan_test_experiment_" + name)).string();
+  // The process id keeps concurrent runs of the suite (other checkouts, CI jobs) apart.
+  o.out_dir = (fs::temp_directory_path() /
+               ("uavplan_test_experiment_" + name + "_" + std::to_string(::getpid())))
+                  .string();
   fs::remove_all(o.out_dir);
   o.runs = 2;
   o.table2_n = {10, 20};
