@@ -189,6 +189,26 @@ std::function<void(double, const std::string&)> make_progress(bool quiet) {
   };
 }
 
+// Geo scenarios: what the evaluator's source check measured (metres, over the source DEM itself)
+// and what of the trajectory rests on filled no-data cells. label_width aligns with the caller.
+void print_source_check(std::ostream& out, const Evaluation& e, const std::string& label,
+                        std::size_t label_width) {
+  if (!e.source_checked) return;
+  auto pad = [&](const std::string& l) { return l + std::string(label_width - l.size(), ' '); };
+  out << pad(label + "source") << "min clearance "
+      << format_fixed(e.source_min_clearance_km * 1e3, 2) << " m over the source DEM (every "
+      << format_number(e.source_step_km * 1e3) << " m, " << e.source_samples
+      << " samples); clearance rule "
+      << (e.certified_rule ? "certified (whole segments)" : "sampled (spec section 3)") << '\n'
+      << pad(label + "nodata") << e.filled_legs << " legs, " << e.filled_samples
+      << " samples over filled no-data cells";
+  if (e.filled_legs > 0) {
+    out << "; largest void crossed " << e.largest_void_cells << " cells (~"
+        << format_fixed(e.largest_void_m2, 0) << " m^2)";
+  }
+  out << '\n';
+}
+
 // Planners may already lead their message with the verdict; saying it twice reads as a bug.
 std::string with_prefix(const std::string& prefix, const std::string& message) {
   return message.starts_with(prefix) ? message : prefix + message;
@@ -271,6 +291,10 @@ int run_plan(const PlanArgs& args) {
                   metric(e.max_climb_deg, 2), metric(e.min_clearance_km, 3),
                   std::to_string(result.nodes.size()), format_fixed(result.wall_seconds, 3)}},
                 "lllrrrrrrr");
+    if (have) {
+      std::cout << '\n';
+      print_source_check(std::cout, e, "", 10);
+    }
     if (refined) {
       const RefineResult& r = *refined;
       std::cout << "\nrefined   cost " << format_fixed(r.start_cost, 4) << " -> "
@@ -283,6 +307,7 @@ int run_plan(const PlanArgs& args) {
       if (!r.evaluation.certified_note.empty()) {
         std::cout << "          " << r.evaluation.certified_note << '\n';
       }
+      print_source_check(std::cout, r.evaluation, "r.", 10);
     }
     if (!figures.empty()) {
       std::cout << "\nfigures  ";
@@ -349,6 +374,7 @@ int run_eval(const EvalArgs& args) {
             << format_fixed(e.max_altitude_km, 3) << '\n'
             << "samples_checked   " << e.samples_checked << '\n'
             << "violations        " << e.violations.size() << '\n';
+  print_source_check(std::cout, e, "", 18);
   if (e.certified_checked) {
     // Lower bound over every point of every segment (model/certified.hpp); the verdict above
     // stays the spec's sampled one.

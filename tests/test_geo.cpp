@@ -94,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(RealData, GeoRasters, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return std::string(info.param.label); });
 
 // The UTM GeoTIFF: S and T are taken from the raster's own corners (converted with OGR), and the
-// warped grid is coarsened to 25 m (terrain.cell_m) to keep the test fast.
+// planning grid is coarsened to 25 m (terrain.cell_m) to keep the test fast.
 TEST(GeoRasterUtm, GeoTiffInProjectedCrsPlans) {
   UAVPLAN_REQUIRE_DATA();
   const std::string path = data_file("ChrismasTerrain.tif");

@@ -1,16 +1,19 @@
-// Geo-referenced raster -> local-frame RasterTerrain. Steps: open (a .zip through /vsizip/, PAM
-// off so that read-only data is never written to), find the CRS (an ESRI ASCII grid without .prj
-// whose corners are valid longitudes/latitudes is taken as WGS 84 geographic), read the source
-// window that covers the region plus a margin for the bilinear kernel, apply the no-data policy
-// there, then warp that window with GDALReprojectImage (bilinear) onto the local grid.
+// Geo-referenced raster -> local-frame planning grid + source sampler. Steps: open (a .zip
+// through /vsizip/, PAM off so that read-only data is never written to), find the CRS (an ESRI
+// ASCII grid without .prj whose corners are valid longitudes/latitudes is taken as WGS 84
+// geographic), trace every planning node into source pixel coordinates (one batched PROJ call),
+// read the source window that the nodes' footprints need, apply the no-data policy there, then
+// give each node the maximum of the source cell-centre values whose bilinear support touches its
+// footprint (the four planning cells around it, padded for the map's curvature and the track
+// tolerance). docs/real-terrain.md proves that the grid's bilinear surface is then >= the source.
 #include "uavplan/geo/geo_raster.hpp"
 
 #include <gdal_priv.h>
-#include <gdalwarper.h>
 #include <ogr_spatialref.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <filesystem>
 #include <limits>
@@ -28,6 +31,8 @@ const char* to_string(NodataPolicy p) {
     case NodataPolicy::fill_min: return "fill_min";
     case NodataPolicy::fill_nearest: return "fill_nearest";
     case NodataPolicy::fill_value: return "fill_value";
+    case NodataPolicy::fill_border:
+      return "fill_border";
   }
   return "?";
 }
@@ -35,7 +40,6 @@ const char* to_string(NodataPolicy p) {
 namespace {
 
 constexpr double kEarthRadiusM = 6371008.8;  // mean radius; only used to size grid cells
-constexpr double kUnset = -1e300;            // marks destination cells the warp did not write
 
 void register_gdal_once() {
   static std::once_flag flag;
@@ -99,11 +103,204 @@ double vertical_unit_m(GDALRasterBand* band, const std::string& path) {
   fail(path, "height unit \"" + unit + "\" is not metres or feet");
 }
 
+// What the no-data policy did to the source window: per cell the void it belongs to (-1 for a
+// valid cell; voids are 4-connected groups of no-data cells) and each void's size in cells.
+struct NodataFill {
+  std::vector<std::int32_t> void_id;
+  std::vector<long> void_cells;
+  long filled = 0;
+};
+
+// Applies the scenario's no-data policy to the window (ww x wh, origin wx0, wy0 in the raster)
+// in place. Refuses the first no-data cell under NodataPolicy::error, a window of nothing but
+// no-data under every policy.
+NodataFill fill_nodata(std::vector<double>& win, int ww, int wh, int wx0, int wy0, bool has_nodata,
+                       double nodata, const GeoRasterOptions& options, double unit_m,
+                       const std::string& path) {
+  NodataFill out;
+  out.void_id.assign(win.size(), -1);
+  std::vector<std::uint8_t> valid(win.size(), 1);
+  double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
+  for (std::size_t i = 0; i < win.size(); ++i) {
+    const double v = win[i];
+    if ((has_nodata && v == nodata) || !std::isfinite(v)) {
+      valid[i] = 0;
+      ++out.filled;
+      if (options.nodata == NodataPolicy::error) {
+        const long c = wx0 + static_cast<long>(i % ww), r = wy0 + static_cast<long>(i / ww);
+        fail(path, "no-data value at cell (column " + std::to_string(c) + ", row " +
+                       std::to_string(r) +
+                       ") inside the planning region; set terrain.nodata to \"fill_border\", "
+                       "\"fill_min\", \"fill_nearest\" or a height in metres to fill such cells");
+      }
+    } else {
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
+  }
+  if (out.filled == static_cast<long>(win.size())) {
+    fail(path, "every cell of the planning region is no-data");
+  }
+  if (out.filled == 0) return out;
+
+  // Voids: 4-connected components of no-data cells, labelled in scan order (deterministic). The
+  // highest valid cell 8-bordering each void is its conservative fill: bilinear heights inside
+  // the void then never drop below the rim the data does show.
+  std::vector<double> border_max;
+  std::vector<std::size_t> stack;
+  for (std::size_t seed = 0; seed < win.size(); ++seed) {
+    if (valid[seed] || out.void_id[seed] >= 0) continue;
+    const auto id = static_cast<std::int32_t>(out.void_cells.size());
+    out.void_cells.push_back(0);
+    border_max.push_back(-std::numeric_limits<double>::infinity());
+    out.void_id[seed] = id;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      ++out.void_cells[id];
+      const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int nc = c + dc, nr = r + dr;
+          if ((dc == 0 && dr == 0) || nc < 0 || nc >= ww || nr < 0 || nr >= wh) continue;
+          const std::size_t j = static_cast<std::size_t>(nr) * ww + nc;
+          if (valid[j]) {
+            border_max[id] = std::max(border_max[id], win[j]);
+          } else if ((dc == 0 || dr == 0) && out.void_id[j] < 0) {
+            out.void_id[j] = id;
+            stack.push_back(j);
+          }
+        }
+      }
+    }
+  }
+
+  if (options.nodata == NodataPolicy::fill_border) {
+    for (std::size_t i = 0; i < win.size(); ++i) {
+      // A void whose cells touch no valid cell inside the window (it fills a window edge) takes
+      // the window's highest valid height.
+      if (!valid[i]) {
+        const double b = border_max[out.void_id[i]];
+        win[i] = std::isfinite(b) ? b : vmax;
+      }
+    }
+  } else if (options.nodata == NodataPolicy::fill_min ||
+             options.nodata == NodataPolicy::fill_value) {
+    const double fill =
+        options.nodata == NodataPolicy::fill_min ? vmin : options.fill_value_m / unit_m;
+    for (std::size_t i = 0; i < win.size(); ++i) {
+      if (!valid[i]) win[i] = fill;
+    }
+  } else {
+    // Nearest valid cell in grid steps: a breadth-first sweep from every valid cell at once
+    // (4-neighbourhood); ties go to the cell reached first, so the fill is deterministic.
+    std::deque<std::size_t> queue;
+    for (std::size_t i = 0; i < win.size(); ++i) {
+      if (valid[i]) queue.push_back(i);
+    }
+    while (!queue.empty()) {
+      const std::size_t i = queue.front();
+      queue.pop_front();
+      const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
+      const int nc[4] = {c - 1, c + 1, c, c}, nr[4] = {r, r, r - 1, r + 1};
+      for (int k = 0; k < 4; ++k) {
+        if (nc[k] < 0 || nc[k] >= ww || nr[k] < 0 || nr[k] >= wh) continue;
+        const std::size_t j = static_cast<std::size_t>(nr[k]) * ww + nc[k];
+        if (valid[j]) continue;
+        valid[j] = 1;
+        win[j] = win[i];
+        queue.push_back(j);
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
-RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
-                              const Extent& region, const GeoRasterOptions& options,
-                              GeoRasterInfo* info_out) {
+SourceRaster::SourceRaster(const GeoFrame& frame,
+                           std::unique_ptr<OGRCoordinateTransformation> to_source,
+                           const double inv_geotransform[6], int x0, int y0, int cols, int rows,
+                           std::vector<double> heights_km, std::vector<std::int32_t> void_id,
+                           std::vector<long> void_cells, double cell_area_m2, std::string source)
+    : cos_(std::cos(deg_to_rad(frame.rotation_deg()))),
+      sin_(std::sin(deg_to_rad(frame.rotation_deg()))),
+      to_source_(std::move(to_source)),
+      x0_(x0),
+      y0_(y0),
+      cols_(cols),
+      rows_(rows),
+      z_km_(std::move(heights_km)),
+      void_id_(std::move(void_id)),
+      void_cells_(std::move(void_cells)),
+      cell_area_m2_(cell_area_m2),
+      source_(std::move(source)) {
+  std::copy(inv_geotransform, inv_geotransform + 6, inv_);
+}
+
+SourceRaster::~SourceRaster() = default;
+
+void SourceRaster::to_pixel(int n, const double* x_km, const double* y_km, double* p,
+                            double* l) const {
+  // The same rotation as GeoFrame::local_km_to_projected_m, then PROJ into the raster's CRS.
+  for (int i = 0; i < n; ++i) {
+    p[i] = 1e3 * (cos_ * x_km[i] - sin_ * y_km[i]);
+    l[i] = 1e3 * (sin_ * x_km[i] + cos_ * y_km[i]);
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (n > 0 && !to_source_->Transform(n, p, l)) {
+      throw std::runtime_error("PROJ failed to transform a point of the planning region into " +
+                               source_ + "'s CRS");
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const double e = p[i], no = l[i];
+    p[i] = inv_[0] + e * inv_[1] + no * inv_[2];
+    l[i] = inv_[3] + e * inv_[4] + no * inv_[5];
+  }
+}
+
+void SourceRaster::sample(int n, const double* x_km, const double* y_km, double* z_km,
+                          std::int32_t* void_out) const {
+  std::vector<double> p(static_cast<std::size_t>(n)), l(static_cast<std::size_t>(n));
+  to_pixel(n, x_km, y_km, p.data(), l.data());
+  for (int i = 0; i < n; ++i) {
+    // Cell centre (c, r) of the window sits at pixel coordinate (x0 + c + 0.5, y0 + r + 0.5).
+    // The window covers every footprint of the planning grid, so the clamp only guards rounding.
+    const double fx = std::clamp(p[i] - 0.5 - x0_, 0.0, cols_ - 1.0);
+    const double fy = std::clamp(l[i] - 0.5 - y0_, 0.0, rows_ - 1.0);
+    const int c = std::min(static_cast<int>(fx), cols_ - 2);
+    const int r = std::min(static_cast<int>(fy), rows_ - 2);
+    const double tx = fx - c, ty = fy - r;
+    const std::size_t k = static_cast<std::size_t>(r) * cols_ + c;
+    const double* z0 = &z_km_[k];
+    const double* z1 = z0 + cols_;
+    const double top = z0[0] + (z0[1] - z0[0]) * tx;
+    const double bottom = z1[0] + (z1[1] - z1[0]) * tx;
+    z_km[i] = top + (bottom - top) * ty;
+    if (void_out != nullptr) {
+      std::int32_t best = -1;
+      const std::size_t cells[4] = {k, k + 1, k + cols_, k + cols_ + 1};
+      const double w[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
+      for (int q = 0; q < 4; ++q) {
+        const std::int32_t id = void_id_[cells[q]];
+        if (id >= 0 && w[q] > 0.0 && (best < 0 || void_cells(id) > void_cells(best))) best = id;
+      }
+      void_out[i] = best;
+    }
+  }
+}
+
+double SourceRaster::height_km(double x_km, double y_km) const {
+  double z = 0.0;
+  sample(1, &x_km, &y_km, &z);
+  return z;
+}
+
+GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const Extent& region,
+                          const GeoRasterOptions& options) {
   register_gdal_once();
   NoPam no_pam;
   GeoRasterInfo info;
@@ -139,69 +336,135 @@ RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
     CPLFree(proj4);
   }
 
-  // Source cell size in metres, to choose the warped grid's step.
+  // Source cell size in metres, to choose the planning grid's step.
+  double cell_area_m2 = 0.0;
   if (src_srs.IsGeographic()) {
     const double m_per_deg = kEarthRadiusM * kPi / 180.0;
     const double dx = std::hypot(gt[1], gt[4]) * m_per_deg * std::cos(deg_to_rad(frame.lat0_deg()));
     const double dy = std::hypot(gt[2], gt[5]) * m_per_deg;
     info.source_cell_m = std::min(dx, dy);
+    cell_area_m2 = dx * dy;
   } else {
     const double unit = src_srs.GetLinearUnits();
-    info.source_cell_m = std::min(std::hypot(gt[1], gt[4]), std::hypot(gt[2], gt[5])) * unit;
+    const double dx = std::hypot(gt[1], gt[4]) * unit, dy = std::hypot(gt[2], gt[5]) * unit;
+    info.source_cell_m = std::min(dx, dy);
+    cell_area_m2 = dx * dy;
   }
-  info.cell_m = options.cell_m ? *options.cell_m : info.source_cell_m;
+  // Default step: a quarter of the source cell, not below 5 m (nor the source's own cell when
+  // that is finer). The envelope raises the surface by about slope x step (docs/performance.md:
+  // at the source's cell the mean raise on 3" SRTM mountains is 25-60 m, at a quarter 7-18 m).
+  info.cell_m = options.cell_m
+                    ? *options.cell_m
+                    : std::max(info.source_cell_m / 4.0, std::min(info.source_cell_m, 5.0));
   if (!(info.cell_m > 0.0)) fail(path, "cannot derive a grid step from the raster's cell size");
+  info.track_tolerance_m = options.track_tolerance_m;
 
-  // Destination grid: cell centres at x0 + c * cell, y0 + r * cell, covering the region.
+  // Planning grid: nodes at x0 + c * cell, y0 + r * cell, covering the region.
   const double cell_km = info.cell_m * 1e-3;
   const double x0 = region.x_min_km, y0 = region.y_min_km;
   const int cols = std::max(2, static_cast<int>(std::ceil((region.x_max_km - x0) / cell_km - 1e-9)) + 1);
   const int rows = std::max(2, static_cast<int>(std::ceil((region.y_max_km - y0) / cell_km - 1e-9)) + 1);
   if (static_cast<double>(cols) * rows > 4e7) {
-    fail(path, "the warped grid would have " + std::to_string(cols) + " x " + std::to_string(rows) +
+    fail(path, "the planning grid would have " + std::to_string(cols) + " x " +
+                   std::to_string(rows) +
                    " cells; choose a coarser terrain.cell_m or a smaller corridor");
   }
 
-  // Source window: the destination's cell-centre rectangle traced in source pixel coordinates.
   std::unique_ptr<OGRCoordinateTransformation> to_src(
       OGRCreateCoordinateTransformation(&frame.projected_srs(), &src_srs));
   if (!to_src) fail(path, "PROJ cannot transform the local frame into the raster's CRS");
   double inv[6];
   if (!GDALInvGeoTransform(gt, inv)) fail(path, "raster geotransform is not invertible");
-  double p_min = std::numeric_limits<double>::infinity(), p_max = -p_min;
-  double l_min = p_min, l_max = -p_min;
-  const double xs[2] = {x0, x0 + (cols - 1) * cell_km}, ys[2] = {y0, y0 + (rows - 1) * cell_km};
-  constexpr int kTrace = 64;
-  for (int side = 0; side < 4; ++side) {
-    for (int i = 0; i <= kTrace; ++i) {
-      const double t = static_cast<double>(i) / kTrace;
-      const double x = side < 2 ? xs[side] : xs[0] + (xs[1] - xs[0]) * t;
-      const double y = side < 2 ? ys[0] + (ys[1] - ys[0]) * t : ys[side - 2];
-      double e, n;
-      frame.local_km_to_projected_m(x, y, e, n);
-      if (!to_src->Transform(1, &e, &n)) fail(path, "planning region cannot be projected into the raster's CRS");
-      const double p = inv[0] + e * inv[1] + n * inv[2];
-      const double l = inv[3] + e * inv[4] + n * inv[5];
-      p_min = std::min(p_min, p), p_max = std::max(p_max, p);
-      l_min = std::min(l_min, l), l_max = std::max(l_max, l);
+
+  // Every node in source pixel coordinates (P, L), one batched transform.
+  const std::size_t nodes = static_cast<std::size_t>(cols) * rows;
+  std::vector<double> P(nodes), L(nodes);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+      frame.local_km_to_projected_m(x0 + c * cell_km, y0 + r * cell_km, P[i], L[i]);
     }
   }
-  // Bilinear needs the cell centres around each point: pixel coordinate p lies between centres
-  // floor(p - 0.5) and that + 1, which must exist.
-  if (p_min < 0.5 || l_min < 0.5 || p_max > src_cols - 0.5 || l_max > src_rows - 0.5) {
-    fail(path, "the planning region (the S-T corridor with its margins) is not inside the "
-               "raster: it needs source pixels " + std::to_string(static_cast<long>(std::floor(p_min))) +
-                   ".." + std::to_string(static_cast<long>(std::ceil(p_max))) + " x " +
-                   std::to_string(static_cast<long>(std::floor(l_min))) + ".." +
-                   std::to_string(static_cast<long>(std::ceil(l_max))) + " of " +
-                   std::to_string(src_cols) + " x " + std::to_string(src_rows));
+  if (!to_src->Transform(static_cast<int>(nodes), P.data(), L.data())) {
+    fail(path, "planning region cannot be projected into the raster's CRS");
   }
-  const int margin = 2;
-  const int wx0 = std::max(0, static_cast<int>(std::floor(p_min - 0.5)) - margin);
-  const int wy0 = std::max(0, static_cast<int>(std::floor(l_min - 0.5)) - margin);
-  const int wx1 = std::min(src_cols - 1, static_cast<int>(std::ceil(p_max - 0.5)) + margin);
-  const int wy1 = std::min(src_rows - 1, static_cast<int>(std::ceil(l_max - 0.5)) + margin);
-  const int ww = wx1 - wx0 + 1, wh = wy1 - wy0 + 1;
+  for (std::size_t i = 0; i < nodes; ++i) {
+    const double e = P[i], n = L[i];
+    P[i] = inv[0] + e * inv[1] + n * inv[2];
+    L[i] = inv[3] + e * inv[4] + n * inv[5];
+  }
+
+  // Pads, in pixels, that make each node's 3 x 3 neighbourhood box cover its whole footprint:
+  // (1) curvature: over a planning cell the map local -> pixel differs from the bilinear
+  // interpolant of its corner images by at most (|f_xx| + |f_yy|) cell^2 / 8; the second
+  // differences between neighbouring nodes measure f_xx cell^2 and f_yy cell^2, and the map is
+  // smooth at cell scale (its curvature is of order 1 / earth radius), so the sum of the largest
+  // second differences (8 times the bound) is safe. (2) track tolerance: a point within
+  // tolerance_m of the planned leg is at most tolerance_m * (|dp/dx| + |dp/dy|) pixels from it.
+  double sd_p = 0.0, sd_l = 0.0, jp_x = 0.0, jp_y = 0.0, jl_x = 0.0, jl_y = 0.0;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+      if (c + 1 < cols) {
+        jp_x = std::max(jp_x, std::abs(P[i + 1] - P[i]) / info.cell_m);
+        jl_x = std::max(jl_x, std::abs(L[i + 1] - L[i]) / info.cell_m);
+      }
+      if (r + 1 < rows) {
+        jp_y = std::max(jp_y, std::abs(P[i + cols] - P[i]) / info.cell_m);
+        jl_y = std::max(jl_y, std::abs(L[i + cols] - L[i]) / info.cell_m);
+      }
+      if (c > 0 && c + 1 < cols) {
+        sd_p = std::max(sd_p, std::abs(P[i - 1] - 2 * P[i] + P[i + 1]));
+        sd_l = std::max(sd_l, std::abs(L[i - 1] - 2 * L[i] + L[i + 1]));
+      }
+      if (r > 0 && r + 1 < rows) {
+        sd_p = std::max(sd_p, std::abs(P[i - cols] - 2 * P[i] + P[i + cols]));
+        sd_l = std::max(sd_l, std::abs(L[i - cols] - 2 * L[i] + L[i + cols]));
+      }
+    }
+  }
+  constexpr double kRoundPx = 1e-6;
+  const double pad_p = 2.0 * sd_p + 1.01 * options.track_tolerance_m * (jp_x + jp_y) + kRoundPx;
+  const double pad_l = 2.0 * sd_l + 1.01 * options.track_tolerance_m * (jl_x + jl_y) + kRoundPx;
+
+  // Per node, its padded footprint's box in source centre coordinates (fx = p - 0.5: centre i at
+  // fx = i), and the centres it needs: fx lies between centres floor(fx) and that + 1.
+  struct Box {
+    double fx0, fx1, fy0, fy1;
+  };
+  std::vector<Box> boxes(nodes);
+  long gi0 = std::numeric_limits<long>::max(), gj0 = gi0, gi1 = std::numeric_limits<long>::min(),
+       gj1 = gi1;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      double p_lo = std::numeric_limits<double>::infinity(), p_hi = -p_lo, l_lo = p_lo,
+             l_hi = -p_lo;
+      for (int rr = std::max(0, r - 1); rr <= std::min(rows - 1, r + 1); ++rr) {
+        for (int cc = std::max(0, c - 1); cc <= std::min(cols - 1, c + 1); ++cc) {
+          const std::size_t k = static_cast<std::size_t>(rr) * cols + cc;
+          p_lo = std::min(p_lo, P[k]), p_hi = std::max(p_hi, P[k]);
+          l_lo = std::min(l_lo, L[k]), l_hi = std::max(l_hi, L[k]);
+        }
+      }
+      Box& b = boxes[static_cast<std::size_t>(r) * cols + c];
+      b.fx0 = p_lo - pad_p - 0.5, b.fx1 = p_hi + pad_p - 0.5;
+      b.fy0 = l_lo - pad_l - 0.5, b.fy1 = l_hi + pad_l - 0.5;
+      gi0 = std::min(gi0, static_cast<long>(std::floor(b.fx0)));
+      gi1 = std::max(gi1, static_cast<long>(std::floor(b.fx1)) + 1);
+      gj0 = std::min(gj0, static_cast<long>(std::floor(b.fy0)));
+      gj1 = std::max(gj1, static_cast<long>(std::floor(b.fy1)) + 1);
+    }
+  }
+  if (gi0 < 0 || gj0 < 0 || gi1 > src_cols - 1 || gj1 > src_rows - 1) {
+    fail(path, "the planning region (the S-T corridor with its margins and the " +
+                   format_number(options.track_tolerance_m) +
+                   " m track tolerance) is not inside the raster: it needs source pixels " +
+                   std::to_string(gi0) + ".." + std::to_string(gi1) + " x " + std::to_string(gj0) +
+                   ".." + std::to_string(gj1) + " of 0.." + std::to_string(src_cols - 1) +
+                   " x 0.." + std::to_string(src_rows - 1));
+  }
+  const int wx0 = static_cast<int>(gi0), wy0 = static_cast<int>(gj0);
+  const int ww = static_cast<int>(gi1 - gi0) + 1, wh = static_cast<int>(gj1 - gj0) + 1;
 
   GDALRasterBand* band = ds->GetRasterBand(1);
   const double unit_m = vertical_unit_m(band, path);
@@ -211,97 +474,72 @@ RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
   }
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
-  std::vector<std::uint8_t> valid(win.size(), 1);
-  long invalid = 0;
-  double vmin = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < win.size(); ++i) {
-    const double v = win[i];
-    if ((has_nodata && v == nodata) || !std::isfinite(v)) {
-      valid[i] = 0;
-      ++invalid;
-      if (options.nodata == NodataPolicy::error) {
-        const long c = wx0 + static_cast<long>(i % ww), r = wy0 + static_cast<long>(i / ww);
-        fail(path, "no-data value at cell (column " + std::to_string(c) + ", row " + std::to_string(r) +
-                       ") inside the planning region; set terrain.nodata to \"fill_min\", "
-                       "\"fill_nearest\" or a height in metres to fill such cells");
-      }
-    } else {
-      vmin = std::min(vmin, v);
-    }
-  }
-  if (invalid == static_cast<long>(win.size())) fail(path, "every cell of the planning region is no-data");
-  if (invalid > 0) {
-    if (options.nodata == NodataPolicy::fill_min || options.nodata == NodataPolicy::fill_value) {
-      const double fill = options.nodata == NodataPolicy::fill_min ? vmin : options.fill_value_m / unit_m;
-      for (std::size_t i = 0; i < win.size(); ++i) {
-        if (!valid[i]) win[i] = fill;
-      }
-    } else {
-      // Nearest valid cell in grid steps: a breadth-first sweep from every valid cell at once
-      // (4-neighbourhood); ties go to the cell reached first, so the fill is deterministic.
-      std::deque<std::size_t> queue;
-      for (std::size_t i = 0; i < win.size(); ++i) {
-        if (valid[i]) queue.push_back(i);
-      }
-      while (!queue.empty()) {
-        const std::size_t i = queue.front();
-        queue.pop_front();
-        const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
-        const int nc[4] = {c - 1, c + 1, c, c}, nr[4] = {r, r, r - 1, r + 1};
-        for (int k = 0; k < 4; ++k) {
-          if (nc[k] < 0 || nc[k] >= ww || nr[k] < 0 || nr[k] >= wh) continue;
-          const std::size_t j = static_cast<std::size_t>(nr[k]) * ww + nc[k];
-          if (valid[j]) continue;
-          valid[j] = 1;
-          win[j] = win[i];
-          queue.push_back(j);
-        }
-      }
-    }
-  }
-  info.nodata_filled = invalid;
+  NodataFill fill =
+      fill_nodata(win, ww, wh, wx0, wy0, has_nodata != 0, nodata, options, unit_m, path);
+  info.nodata_filled = fill.filled;
+  info.nodata_voids = static_cast<long>(fill.void_cells.size());
+  for (const long v : fill.void_cells)
+    info.largest_void_cells = std::max(info.largest_void_cells, v);
 
-  // Warp: source window (in memory, no no-data left) -> local grid (rotated geotransform over the
-  // unrotated transverse Mercator, rows running south-up in local y).
-  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
-  if (mem == nullptr) throw std::runtime_error("GDAL MEM driver missing");
-  DatasetPtr src(mem->Create("", ww, wh, 1, GDT_Float64, nullptr));
-  double sgt[6] = {gt[0] + wx0 * gt[1] + wy0 * gt[2], gt[1], gt[2],
-                   gt[3] + wx0 * gt[4] + wy0 * gt[5], gt[4], gt[5]};
-  src->SetGeoTransform(sgt);
-  src->SetSpatialRef(&src_srs);
-  if (src->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, ww, wh, win.data(), ww, wh, GDT_Float64, 0, 0,
-                                      nullptr) != CE_None) {
-    throw std::runtime_error("GDAL MEM write failed");
-  }
-  DatasetPtr dst(mem->Create("", cols, rows, 1, GDT_Float64, nullptr));
-  const double c = std::cos(deg_to_rad(frame.rotation_deg())), s = std::sin(deg_to_rad(frame.rotation_deg()));
-  // Pixel corner (P, L) is local (x0 + (P - 0.5) cell, y0 + (L - 0.5) cell), then rotated to E, N.
-  const double cm = info.cell_m;
-  const double ox = x0 * 1e3 - 0.5 * cm, oy = y0 * 1e3 - 0.5 * cm;
-  double dgt[6] = {c * ox - s * oy, c * cm, -s * cm, s * ox + c * oy, s * cm, c * cm};
-  dst->SetGeoTransform(dgt);
-  dst->SetSpatialRef(&frame.projected_srs());
-  GDALRasterBand* dband = dst->GetRasterBand(1);
-  dband->SetNoDataValue(kUnset);
-  dband->Fill(kUnset);
-  if (GDALReprojectImage(src.get(), nullptr, dst.get(), nullptr, GRA_Bilinear, 0.0, 0.0, nullptr,
-                         nullptr, nullptr) != CE_None) {
-    fail(path, std::string("warp into the local frame failed: ") + CPLGetLastErrorMsg());
-  }
-  std::vector<double> z(static_cast<std::size_t>(cols) * rows);
-  if (dband->RasterIO(GF_Read, 0, 0, cols, rows, z.data(), cols, rows, GDT_Float64, 0, 0, nullptr) != CE_None) {
-    throw std::runtime_error("GDAL MEM read failed");
-  }
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    if (!(z[i] > 0.5 * kUnset)) {
-      fail(path, "warped cell (column " + std::to_string(i % cols) + ", row " + std::to_string(i / cols) +
-                     ") of the local grid got no value from the raster");
+  // The upper envelope: each node takes the maximum of the source's bilinear surface over its
+  // box, exactly: per source cell the box meets, the bilinear form is linear in each pixel axis
+  // separately, so its maximum over the clipped rectangle lies at one of its four corners. With
+  // filled_wall_m, a box whose cells touch a filled centre raises the node to the wall.
+  std::vector<double> z(nodes);
+  const double to_km = unit_m * 1e-3;
+  double raise_sum = 0.0;
+  for (std::size_t i = 0; i < nodes; ++i) {
+    const Box& b = boxes[i];
+    double top = -std::numeric_limits<double>::infinity();
+    bool over_filled = false;
+    const double ax0 = b.fx0 - wx0, ax1 = b.fx1 - wx0, ay0 = b.fy0 - wy0, ay1 = b.fy1 - wy0;
+    const int c0 = static_cast<int>(std::floor(ax0)), r0 = static_cast<int>(std::floor(ay0));
+    const int c1 = std::min(static_cast<int>(std::floor(ax1)), ww - 2);
+    const int r1 = std::min(static_cast<int>(std::floor(ay1)), wh - 2);
+    for (int j = r0; j <= r1; ++j) {
+      const double ty0 = std::max(ay0, static_cast<double>(j)) - j;
+      const double ty1 = std::min(ay1, j + 1.0) - j;
+      for (int k = c0; k <= c1; ++k) {
+        const double tx0 = std::max(ax0, static_cast<double>(k)) - k;
+        const double tx1 = std::min(ax1, k + 1.0) - k;
+        const std::size_t q = static_cast<std::size_t>(j) * ww + k;
+        const double z00 = win[q], z10 = win[q + 1], z01 = win[q + ww], z11 = win[q + ww + 1];
+        auto at = [&](double tx, double ty) {
+          return z00 + (z10 - z00) * tx + (z01 - z00) * ty + (z11 - z10 - z01 + z00) * tx * ty;
+        };
+        top = std::max({top, at(tx0, ty0), at(tx1, ty0), at(tx0, ty1), at(tx1, ty1)});
+        over_filled = over_filled || fill.void_id[q] >= 0 || fill.void_id[q + 1] >= 0 ||
+                      fill.void_id[q + ww] >= 0 || fill.void_id[q + ww + 1] >= 0;
+      }
     }
-    z[i] *= unit_m * 1e-3;
+    // The source under the node itself, to report what the guarantee costs.
+    const double fx = std::clamp(P[i] - 0.5 - wx0, 0.0, ww - 1.0);
+    const double fy = std::clamp(L[i] - 0.5 - wy0, 0.0, wh - 1.0);
+    const int c = std::min(static_cast<int>(fx), ww - 2),
+              r = std::min(static_cast<int>(fy), wh - 2);
+    const double* z0 = &win[static_cast<std::size_t>(r) * ww + c];
+    const double* z1 = z0 + ww;
+    const double tx = fx - c, ty = fy - r;
+    const double a = z0[0] + (z0[1] - z0[0]) * tx, d = z1[0] + (z1[1] - z1[0]) * tx;
+    const double raise_m = (top - (a + (d - a) * ty)) * unit_m;
+    info.envelope_raise_max_m = std::max(info.envelope_raise_max_m, raise_m);
+    raise_sum += raise_m;
+    if (over_filled && options.filled_wall_m) {
+      z[i] = *options.filled_wall_m * 1e-3;
+      ++info.walled_nodes;
+    } else {
+      z[i] = top * to_km;
+    }
   }
-  if (info_out) *info_out = info;
-  return RasterTerrain(cols, rows, x0, y0, cell_km, cell_km, std::move(z), path);
+  info.envelope_raise_mean_m = raise_sum / static_cast<double>(nodes);
+
+  for (double& v : win) v *= to_km;
+  GeoRaster out{RasterTerrain(cols, rows, x0, y0, cell_km, cell_km, std::move(z), path),
+                std::make_shared<SourceRaster>(frame, std::move(to_src), inv, wx0, wy0, ww, wh,
+                                               std::move(win), std::move(fill.void_id),
+                                               std::move(fill.void_cells), cell_area_m2, path),
+                std::move(info)};
+  return out;
 }
 
 }  // namespace uavplan

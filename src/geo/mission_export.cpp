@@ -16,6 +16,7 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/geo/geo_raster.hpp"
 #include "uavplan/model/problem.hpp"
 
 namespace uavplan {
@@ -86,12 +87,17 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
   for (const Vec3& p : nodes) {
     double lon, lat;
     frame.to_geo(p.x, p.y, lon, lat);
-    const double ground = problem.terrain().height_km(p.x, p.y) * 1e3;
+    // Ground is the source DEM's (what the aircraft flies over); the planning grid's upper
+    // envelope beside it.
+    const double planning = problem.terrain().height_km(p.x, p.y) * 1e3;
+    const double ground =
+        problem.source_raster() ? problem.source_raster()->height_km(p.x, p.y) * 1e3 : planning;
     list.push_back({{"lon_deg", lon},
                     {"lat_deg", lat},
                     {"alt_amsl_m", p.z * 1e3},
                     {"ground_m", ground},
-                    {"agl_m", p.z * 1e3 - ground}});
+                    {"agl_m", p.z * 1e3 - ground},
+                    {"planning_ground_m", planning}});
   }
   return {{"frame", frame.to_json()},
           {"raster",
@@ -101,7 +107,14 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
             {"crs_assumed_wgs84", r.crs_assumed},
             {"source_cell_m", r.source_cell_m},
             {"cell_m", r.cell_m},
-            {"nodata_filled", r.nodata_filled}}},
+            {"nodata_filled", r.nodata_filled},
+            {"nodata_voids", r.nodata_voids},
+            {"largest_void_cells", r.largest_void_cells},
+            {"planning_grid", "upper envelope of the source (bilinear between cell centres)"},
+            {"track_tolerance_m", r.track_tolerance_m},
+            {"envelope_raise_max_m", r.envelope_raise_max_m},
+            {"envelope_raise_mean_m", r.envelope_raise_mean_m},
+            {"walled_nodes", r.walled_nodes}}},
           {"nodes", list}};
 }
 

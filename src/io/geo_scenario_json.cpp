@@ -64,7 +64,7 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
 
   const ObjectReader t = root.object("terrain");
-  t.allow_only({"kind", "path", "nodata", "cell_m"}, " for kind \"geo_raster\"");
+  t.allow_only({"kind", "path", "nodata", "cell_m", "avoid_filled"}, " for kind \"geo_raster\"");
   std::filesystem::path p(t.string("path"));
   if (!p.empty() && p.is_relative() && p.string().rfind("/vsi", 0) != 0) {
     p = std::filesystem::absolute(std::filesystem::path(base_dir.empty() ? "." : base_dir) / p)
@@ -81,15 +81,19 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
       g.raster.nodata = NodataPolicy::fill_min;
     } else if (*nd == "fill_nearest") {
       g.raster.nodata = NodataPolicy::fill_nearest;
+    } else if (*nd == "fill_border") {
+      g.raster.nodata = NodataPolicy::fill_border;
     } else {
       throw InputError(t.child("nodata"), quote_value(*nd),
-                       "expected \"error\", \"fill_min\", \"fill_nearest\" or a height in metres");
+                       "expected \"error\", \"fill_border\", \"fill_min\", \"fill_nearest\" "
+                       "or a height in metres");
     }
   }
+  if (t.find("avoid_filled") != nullptr) g.avoid_filled = t.boolean("avoid_filled");
   g.raster.cell_m = optional_number(t, "cell_m");
 
   const ObjectReader f = root.object("frame");
-  f.allow_only({"stage_axis", "corridor_half_width_m", "margin_m"});
+  f.allow_only({"stage_axis", "corridor_half_width_m", "margin_m", "track_tolerance_m"});
   const std::string axis = f.string("stage_axis");
   if (axis == "s_to_t") {
     g.stage_axis = StageAxis::s_to_t;
@@ -100,6 +104,7 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   }
   g.corridor_half_width_m = f.number("corridor_half_width_m");
   g.margin_m = f.number("margin_m");
+  if (const auto tol = optional_number(f, "track_tolerance_m")) g.raster.track_tolerance_m = *tol;
 
   const ObjectReader th = root.object("threats");
   th.allow_only({"gaussian_peaks", "no_fly_cylinders"});
@@ -143,7 +148,7 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
 
   const ObjectReader c = root.object("constraints");
   c.allow_only({"min_segment_m", "max_turn_deg", "max_climb_deg", "max_dive_deg", "clearance_m",
-                "z_max_m", "sampling_step_m"});
+                "z_max_m", "sampling_step_m", "clearance_check", "source_step_m"});
   g.min_segment_m = c.number("min_segment_m");
   s.constraints.max_turn_deg = c.number("max_turn_deg");
   s.constraints.max_climb_deg = c.number("max_climb_deg");
@@ -151,6 +156,18 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   g.clearance_m = c.number("clearance_m");
   g.z_max_m = c.number("z_max_m");
   g.sampling_step_m = c.number("sampling_step_m");
+  if (c.find("clearance_check") != nullptr) {
+    const std::string rule = c.string("clearance_check");
+    if (rule == "certified") {
+      g.clearance_check = ClearanceCheck::certified;
+    } else if (rule == "sampled") {
+      g.clearance_check = ClearanceCheck::sampled;
+    } else {
+      throw InputError(c.child("clearance_check"), "\"" + rule + "\"",
+                       "expected \"certified\" or \"sampled\"");
+    }
+  }
+  if (const auto step = optional_number(c, "source_step_m")) g.source_step_m = *step;
 
   const ObjectReader w = root.object("cost");
   w.allow_only({"w1", "w2"});
@@ -173,6 +190,10 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
     terrain["nodata"] = to_string(g.raster.nodata);
   }
   if (g.raster.cell_m) terrain["cell_m"] = *g.raster.cell_m;
+  // The optional keys are written when they differ from their defaults, so that a scenario
+  // read and written back is the file the user wrote.
+  const GeoSpec defaults;
+  if (g.avoid_filled) terrain["avoid_filled"] = true;
   json peaks = json::array();
   for (const GeoPeak& p : g.gaussian_peaks) {
     peaks.push_back({{"h_m", p.h_m},
@@ -200,13 +221,20 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
                       {"clearance_m", g.clearance_m},
                       {"z_max_m", g.z_max_m},
                       {"sampling_step_m", g.sampling_step_m}};
+  if (g.clearance_check != defaults.clearance_check) {
+    constraints["clearance_check"] = to_string(g.clearance_check);
+  }
+  if (g.source_step_m != defaults.source_step_m) constraints["source_step_m"] = g.source_step_m;
   if (s.constraints.max_dive_deg) constraints["max_dive_deg"] = *s.constraints.max_dive_deg;
+  json frame = {{"stage_axis", to_string(g.stage_axis)},
+                {"corridor_half_width_m", g.corridor_half_width_m},
+                {"margin_m", g.margin_m}};
+  if (g.raster.track_tolerance_m != defaults.raster.track_tolerance_m) {
+    frame["track_tolerance_m"] = g.raster.track_tolerance_m;
+  }
   return {{"name", s.name},
           {"terrain", terrain},
-          {"frame",
-           {{"stage_axis", to_string(g.stage_axis)},
-            {"corridor_half_width_m", g.corridor_half_width_m},
-            {"margin_m", g.margin_m}}},
+          {"frame", frame},
           {"threats", {{"gaussian_peaks", peaks}, {"no_fly_cylinders", cylinders}}},
           {"start", endpoint(g.start)},
           {"target", endpoint(g.target)},

@@ -65,6 +65,21 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
           {"max_altitude_km", finite_or_null(e.max_altitude_km)},
           {"samples_checked", e.samples_checked},
           {"violations", violations}};
+  if (e.certified_rule || e.source_checked) {
+    out["clearance_rule"] = e.certified_rule ? "certified" : "sampled";
+  }
+  if (e.source_checked) {
+    // Geo scenarios: the check against the source DEM itself, in the user's metres.
+    out["source_check"] = {{"step_m", e.source_step_km * 1e3},
+                           {"samples", e.source_samples},
+                           {"min_clearance_m", finite_or_null(e.source_min_clearance_km * 1e3)},
+                           {"worst_segment", e.source_worst_segment},
+                           {"worst_t", e.source_worst_t}};
+    out["nodata"] = {{"filled_legs", e.filled_legs},
+                     {"filled_samples", e.filled_samples},
+                     {"largest_void_cells", e.largest_void_cells},
+                     {"largest_void_m2", e.largest_void_m2}};
+  }
   if (e.certified_checked) {
     out["certified"] = {{"verdict", to_string(e.certified_verdict)},
                         {"min_margin_km", finite_or_null(e.certified_min_margin_km)},

@@ -2,14 +2,18 @@
 // sample point; every interior node's turning angle; every node's altitude band; the endpoints'
 // placement. The comparisons are the same expressions the lattice uses (model/segment.hpp), so
 // a lattice edge and the evaluator never disagree.
+#include "uavplan/model/evaluator.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/model/evaluator.hpp"
+#include "uavplan/geo/geo_raster.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
+#include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 
@@ -24,6 +28,10 @@ const char* to_string(ConstraintKind kind) {
     case ConstraintKind::max_dive: return "max_dive";
     case ConstraintKind::no_fly: return "no_fly";
     case ConstraintKind::off_map: return "off_map";
+    case ConstraintKind::source_clearance:
+      return "source_clearance";
+    case ConstraintKind::over_filled:
+      return "over_filled";
   }
   return "?";
 }
@@ -35,6 +43,82 @@ std::string fmt(double v) {
   os.precision(6);
   os << v;
   return os.str();
+}
+
+// The source check: every leg sampled every step against the source raster itself (the ground the
+// aircraft flies over), eq. 3's Gaussian peaks added as the model adds them. It never relies on
+// the planning grid, so it is an independent witness of the envelope's guarantee; it also counts
+// what of the trajectory rests on filled no-data cells.
+template <typename Add>
+void source_check(const Problem& problem, const Trajectory& nodes, const EvaluateOptions& options,
+                  Evaluation& ev, Add&& add) {
+  const Scenario& sc = problem.scenario();
+  const Constraints& c = sc.constraints;
+  const SourceRaster& src = *problem.source_raster();
+  const auto* threat = dynamic_cast<const ThreatTerrain*>(&problem.terrain());
+  const double step = options.source_step_km > 0.0 ? options.source_step_km
+                      : sc.geo                     ? sc.geo->source_step_m * 1e-3
+                                                   : c.sampling_step_km;
+  ev.source_checked = true;
+  ev.source_step_km = step;
+  std::vector<double> xs, ys, zs;
+  std::vector<std::int32_t> ids;
+  int worst_sample = -1, worst_m = 1;
+  std::int32_t largest = -1;
+  int first_filled_leg = -1;
+  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+    const Vec3& a = nodes[i];
+    const Vec3& b = nodes[i + 1];
+    const int m = sample_intervals(horizontal_distance(a, b), step);
+    xs.resize(static_cast<std::size_t>(m) + 1);
+    ys.resize(xs.size());
+    zs.resize(xs.size());
+    ids.resize(xs.size());
+    for (int k = 0; k <= m; ++k) sample_xy(a.x, a.y, b.x, b.y, k, m, xs[k], ys[k]);
+    src.sample(m + 1, xs.data(), ys.data(), zs.data(), ids.data());
+    bool leg_filled = false;
+    for (int k = 0; k <= m; ++k) {
+      const double ground = threat ? std::max(zs[k], threat->peaks_height_km(xs[k], ys[k])) : zs[k];
+      const double above = sample_altitude(a.z, b.z, k, m) - ground;
+      ++ev.source_samples;
+      if (above < ev.source_min_clearance_km) {
+        ev.source_min_clearance_km = above;
+        ev.source_worst_segment = static_cast<int>(i);
+        ev.source_worst_t = static_cast<double>(k) / m;
+        worst_sample = k;
+        worst_m = m;
+      }
+      if (ids[k] >= 0) {
+        ++ev.filled_samples;
+        leg_filled = true;
+        if (largest < 0 || src.void_cells(ids[k]) > src.void_cells(largest)) largest = ids[k];
+      }
+    }
+    if (leg_filled) {
+      ++ev.filled_legs;
+      if (first_filled_leg < 0) first_filled_leg = static_cast<int>(i);
+    }
+  }
+  if (largest >= 0) {
+    ev.largest_void_cells = src.void_cells(largest);
+    ev.largest_void_m2 = static_cast<double>(ev.largest_void_cells) * src.cell_area_m2();
+  }
+  if (ev.source_min_clearance_km < c.clearance_km - kClearanceRoundingKm) {
+    add({ConstraintKind::source_clearance, ev.source_worst_segment, worst_sample,
+         ev.source_min_clearance_km, c.clearance_km,
+         "segment " + std::to_string(ev.source_worst_segment) + " sample " +
+             std::to_string(worst_sample) + "/" + std::to_string(worst_m) + " is " +
+             fmt(ev.source_min_clearance_km * 1e3) + " m above the source DEM (" + src.source() +
+             "), clearance " + fmt(c.clearance_km * 1e3) + " m required"});
+  }
+  if (sc.geo && sc.geo->avoid_filled && ev.filled_legs > 0) {
+    add({ConstraintKind::over_filled, first_filled_leg, -1, static_cast<double>(ev.filled_samples),
+         0.0,
+         std::to_string(ev.filled_legs) + " legs (first: segment " +
+             std::to_string(first_filled_leg) +
+             ") fly over filled no-data cells, which "
+             "terrain.avoid_filled forbids"});
+  }
 }
 
 }  // namespace
@@ -98,6 +182,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
   }
 
   std::vector<double> ground;
+  std::vector<bool> sampled_bad(static_cast<std::size_t>(count), false);
   double cost = 0.0;
   for (int i = 0; i + 1 < count; ++i) {
     const Vec3& a = nodes[i];
@@ -155,6 +240,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
       }
     }
     if (worst >= 0) {
+      sampled_bad[static_cast<std::size_t>(i)] = true;
       add({ConstraintKind::clearance, i, worst, worst_margin + c.clearance_km, c.clearance_km,
            "segment " + std::to_string(i) + " sample " + std::to_string(worst) + "/" +
                std::to_string(m) + " is " + fmt(worst_margin + c.clearance_km) +
@@ -170,34 +256,65 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
                fmt(c.max_turn_deg)});
     }
   }
+  // The certified rule: the whole closed segments, S and T included (placement puts them at or
+  // above terrain + clearance, up to kClearanceRoundingKm), proven clear over the terrain.
+  std::optional<TrajectoryCertificate> cert;
+  if (options.certified || c.certified_clearance) {
+    CertifyOptions certify = options.certify;
+    if (!options.certified) certify.verdict_only = true;
+    const double need =
+        c.certified_clearance ? c.clearance_km - kClearanceRoundingKm : c.clearance_km;
+    cert = certify_trajectory(terrain, nodes, need, certify);
+  }
+  if (c.certified_clearance) {
+    ev.certified_rule = true;
+    for (int i = 0; i + 1 < count; ++i) {
+      const SegmentCertificate& sc_i = cert->segments[static_cast<std::size_t>(i)];
+      if (sc_i.verdict == CertifiedVerdict::clear || sampled_bad[static_cast<std::size_t>(i)]) {
+        continue;  // a sampled violation already names this segment
+      }
+      const double above = sc_i.upper_km + c.clearance_km - kClearanceRoundingKm;
+      add({ConstraintKind::clearance, i, -1, above, c.clearance_km,
+           "segment " + std::to_string(i) + " is " + fmt(above) + " km above terrain at t = " +
+               fmt(sc_i.t_min) + " (certified check: " + to_string(sc_i.verdict) + "), clearance " +
+               fmt(c.clearance_km) + " km required along the whole segment"});
+    }
+  }
+  if (options.source_check && problem.source_raster() != nullptr) {
+    source_check(problem, nodes, options, ev, add);
+  }
   ev.raw_cost = cost;
   ev.feasible = feasible;
   ev.cost = feasible ? cost : std::numeric_limits<double>::quiet_NaN();
   if (options.certified) {
-    // The whole closed segments, S and T included: placement puts them at or above
-    // terrain + clearance, so including them changes nothing for a correctly placed trajectory.
-    const TrajectoryCertificate cert =
-        certify_trajectory(terrain, nodes, c.clearance_km, options.certify);
+    if (c.certified_clearance) {
+      // The certificate's margins are reported against the clearance itself.
+      cert->lower_km -= kClearanceRoundingKm;
+      cert->upper_km -= kClearanceRoundingKm;
+    }
+    const TrajectoryCertificate& cert_ref = *cert;
     ev.certified_checked = true;
-    ev.certified_verdict = cert.verdict;
-    ev.certified_min_margin_km = cert.lower_km;
-    ev.certified_attained_margin_km = cert.upper_km;
-    ev.certified_worst_segment = cert.worst_segment;
-    ev.certified_worst_t = cert.worst_t;
-    ev.certified_evaluations = cert.evaluations;
+    ev.certified_verdict = cert_ref.verdict;
+    ev.certified_min_margin_km = cert_ref.lower_km;
+    ev.certified_attained_margin_km = cert_ref.upper_km;
+    ev.certified_worst_segment = cert_ref.worst_segment;
+    ev.certified_worst_t = cert_ref.worst_t;
+    ev.certified_evaluations = cert_ref.evaluations;
     bool sampled_clear = true;
     for (const Violation& v : ev.violations) {
       sampled_clear = sampled_clear && v.kind != ConstraintKind::clearance;
     }
     if (ev.violations.size() >= options.max_violations) sampled_clear = false;  // unknown
-    if (sampled_clear && cert.verdict != CertifiedVerdict::clear) {
-      ev.certified_note =
-          "sampled clearance passes but the certified check says " +
-          std::string(to_string(cert.verdict)) + ": segment " +
-          std::to_string(cert.worst_segment) + " at t = " + fmt(cert.worst_t) + " is " +
-          fmt(cert.upper_km) + " km from terrain + clearance (certified lower bound " +
-          fmt(cert.lower_km) + ")";
-    } else if (!sampled_clear && cert.verdict == CertifiedVerdict::clear &&
+    if (c.certified_clearance) {
+      // The verdict above already is the certified one; there is nothing to disagree with.
+    } else if (sampled_clear && cert_ref.verdict != CertifiedVerdict::clear) {
+      ev.certified_note = "sampled clearance passes but the certified check says " +
+                          std::string(to_string(cert_ref.verdict)) + ": segment " +
+                          std::to_string(cert_ref.worst_segment) +
+                          " at t = " + fmt(cert_ref.worst_t) + " is " + fmt(cert_ref.upper_km) +
+                          " km from terrain + clearance (certified lower bound " +
+                          fmt(cert_ref.lower_km) + ")";
+    } else if (!sampled_clear && cert_ref.verdict == CertifiedVerdict::clear &&
                ev.violations.size() < options.max_violations) {
       ev.certified_note = "sampled clearance fails but the certified check proves it clear";
     }

@@ -3,6 +3,7 @@
 // scenario always lands in the same frame whatever raster it is planned over.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/model/geo_resolve.hpp"
@@ -15,6 +16,16 @@ const char* to_string(StageAxis axis) {
   switch (axis) {
     case StageAxis::s_to_t: return "s_to_t";
     case StageAxis::east: return "east";
+  }
+  return "?";
+}
+
+const char* to_string(ClearanceCheck check) {
+  switch (check) {
+    case ClearanceCheck::certified:
+      return "certified";
+    case ClearanceCheck::sampled:
+      return "sampled";
   }
   return "?";
 }
@@ -61,6 +72,8 @@ void validate_geo_scenario(const Scenario& s) {
   if (g.raster.cell_m) positive("terrain.cell_m", *g.raster.cell_m);
   if (g.raster.nodata == NodataPolicy::fill_value) finite("terrain.nodata", g.raster.fill_value_m);
   positive("frame.corridor_half_width_m", g.corridor_half_width_m);
+  non_negative("frame.track_tolerance_m", g.raster.track_tolerance_m);
+  positive("constraints.source_step_m", g.source_step_m);
   non_negative("frame.margin_m", g.margin_m);
   for (const char* which : {"start", "target"}) {
     const GeoEndpoint& e = std::string(which) == "start" ? g.start : g.target;
@@ -131,8 +144,26 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
   const double margin = g.margin_m * 1e-3, half = g.corridor_half_width_m * 1e-3;
   const Extent region{std::min(sx, tx) - margin, std::max(sx, tx) + margin,
                       std::min(sy, ty) - half, std::max(sy, ty) + half};
-  auto raster = std::make_shared<RasterTerrain>(
-      load_geo_raster(g.raster_path, *frame, region, g.raster, &out.raster));
+  GeoRasterOptions raster_options = g.raster;
+  // Unknown ground is a wall above the airspace: no edge over it passes any clearance check.
+  if (g.avoid_filled) raster_options.filled_wall_m = g.z_max_m + 1000.0;
+  GeoRaster loaded = load_geo_raster(g.raster_path, *frame, region, raster_options);
+  auto raster = std::make_shared<RasterTerrain>(std::move(loaded.planning));
+  out.source = std::move(loaded.source);
+  out.raster = std::move(loaded.info);
+  if (g.avoid_filled) {
+    for (const auto& [which, x, y] : {std::tuple{"start", sx, sy}, std::tuple{"target", tx, ty}}) {
+      std::int32_t id = -1;
+      double z = 0.0;
+      out.source->sample(1, &x, &y, &z, &id);
+      if (id >= 0 || raster->height_km(x, y) > g.z_max_m * 1e-3) {
+        throw InputError("terrain.avoid_filled", "true",
+                         std::string(which) +
+                             " lies over or next to filled no-data cells, which "
+                             "no edge may touch while terrain.avoid_filled is true");
+      }
+    }
+  }
 
   s.terrain.kind = TerrainKind::geo_raster;
   s.terrain.raster_path = g.raster_path;
@@ -143,6 +174,7 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
   s.constraints.clearance_km = g.clearance_m * 1e-3;
   s.constraints.z_max_km = g.z_max_m * 1e-3;
   s.constraints.sampling_step_km = g.sampling_step_m * 1e-3;
+  s.constraints.certified_clearance = g.clearance_check == ClearanceCheck::certified;
   s.threats = Threats{};
   for (const GeoPeak& p : g.gaussian_peaks) {
     GaussianPeak q;

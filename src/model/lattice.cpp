@@ -271,7 +271,8 @@ struct LatticeBuilder {
               pl.edge_status[e] = EdgeStatus::clearance;
               continue;
             }
-            if (certified && certify_segment(problem.terrain(), a, b, c.clearance_km, certify)
+            if (certified && certify_segment(problem.terrain(), a, b,
+                                             c.clearance_km - kClearanceRoundingKm, certify)
                                      .verdict != CertifiedVerdict::clear) {
               pl.edge_status[e] = EdgeStatus::clearance;
               continue;

@@ -82,6 +82,7 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
     p.terrain_ = std::move(geo.terrain);
     p.geo_frame_ = std::move(geo.frame);
     p.geo_raster_info_ = std::move(geo.raster);
+    p.source_raster_ = std::move(geo.source);
   } else {
     p.scenario_ = input;
     p.terrain_ = make_terrain(input);
@@ -118,7 +119,7 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
     Stopwatch watch;
     LatticeOptions lo;
     lo.threads = options.threads;
-    lo.certified_edges = options.certified_edges;
+    lo.certified_edges = options.certified_edges || scenario.constraints.certified_clearance;
     lo.prune_unreachable = options.prune_unreachable;
     lo.progress = options.progress;
     p.lattice_ = Lattice::build(p, lo);

@@ -1,44 +1,116 @@
 // Any geo-referenced raster GDAL reads (GeoTIFF, SRTM .hgt, also zipped through /vsizip/, DTED,
-// ESRI ASCII grid, ...) brought into a GeoFrame: the part of the source that covers the planning
-// region is read, its no-data cells are refused or filled by the scenario's policy, and it is
-// warped (GDAL warper, bilinear) onto a square grid in the local frame, heights in km. The result
-// is an ordinary RasterTerrain, so every planner, the evaluator and the certified check use it
-// unchanged.
+// ESRI ASCII grid, ...) brought into a GeoFrame. The part of the source that covers the planning
+// region is read and its no-data cells are refused or filled by the scenario's policy. Two things
+// come out: the planning grid, a RasterTerrain in the local frame whose every node is an upper
+// bound of the source surface over the planning cells around it (so its bilinear surface lies on
+// or above the source everywhere: docs/real-terrain.md proves it), and a SourceRaster, the source
+// itself read the standard way (bilinear between cell centres in the raster's own CRS), which the
+// evaluator samples to report the clearance over the user's DEM.
 #pragma once
 
+#include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/terrain/raster_terrain.hpp"
 
+class OGRCoordinateTransformation;
+
 namespace uavplan {
 
-enum class NodataPolicy { error, fill_min, fill_nearest, fill_value };
+// fill_border: each void (4-connected no-data cells) takes the highest valid cell bordering it
+// (8-neighbourhood), the conservative choice; fill_min / fill_nearest / fill_value as before.
+enum class NodataPolicy { error, fill_min, fill_nearest, fill_value, fill_border };
 const char* to_string(NodataPolicy policy);
 
 struct GeoRasterOptions {
   NodataPolicy nodata = NodataPolicy::error;
-  double fill_value_m = 0.0;      // NodataPolicy::fill_value
-  std::optional<double> cell_m;   // grid step of the warped grid; unset: the source's
+  double fill_value_m = 0.0;  // NodataPolicy::fill_value
+  // Step of the planning grid (metres); unset: a quarter of the source cell, not below 5 m (nor
+  // the source cell when that is finer).
+  std::optional<double> cell_m;
+  // The planning grid bounds the source over every track within this lateral distance (metres)
+  // of the planned straight leg in the local frame (geodesic vs projected line, autopilot
+  // cross-track error).
+  double track_tolerance_m = 2.0;
+  // Set: planning nodes whose footprint touches a filled cell are raised to this height
+  // (metres AMSL, above the airspace), so that no edge over filled cells is feasible.
+  std::optional<double> filled_wall_m;
 };
 
 struct GeoRasterInfo {
-  std::string opened_path;  // what GDAL opened (a .zip becomes /vsizip/...)
-  std::string driver;       // GDAL driver short name
-  std::string source_crs;   // the source's CRS as a PROJ string
-  bool crs_assumed = false; // no CRS in the file; lon/lat WGS 84 assumed (ASCII grid rule)
+  std::string opened_path;   // what GDAL opened (a .zip becomes /vsizip/...)
+  std::string driver;        // GDAL driver short name
+  std::string source_crs;    // the source's CRS as a PROJ string
+  bool crs_assumed = false;  // no CRS in the file; lon/lat WGS 84 assumed (ASCII grid rule)
   double source_cell_m = 0.0;
-  double cell_m = 0.0;      // the warped grid's step
+  double cell_m = 0.0;      // the planning grid's step
   long nodata_filled = 0;   // source cells filled by the policy
+  long nodata_voids = 0;    // connected voids among them
+  long largest_void_cells = 0;
+  double track_tolerance_m = 0.0;
+  // How far the planning grid's nodes lie above the source surface at the same point (metres):
+  // the price of the guarantee, largest and mean.
+  double envelope_raise_max_m = 0.0;
+  double envelope_raise_mean_m = 0.0;
+  long walled_nodes = 0;  // nodes raised to filled_wall_m
+};
+
+// The source raster window, read as GDAL-based tools read it: bilinear between cell centres in
+// the raster's own CRS (pixel coordinate p lies between centres floor(p - 0.5) and one more).
+// Local km -> projected (GeoFrame) -> raster CRS (PROJ, batched) -> pixel. Heights in km.
+// Thread-safe: the PROJ transform is serialised.
+class SourceRaster {
+ public:
+  SourceRaster(const GeoFrame& frame, std::unique_ptr<OGRCoordinateTransformation> to_source,
+               const double inv_geotransform[6], int x0, int y0, int cols, int rows,
+               std::vector<double> heights_km, std::vector<std::int32_t> void_id,
+               std::vector<long> void_cells, double cell_area_m2, std::string source);
+  ~SourceRaster();
+  SourceRaster(const SourceRaster&) = delete;
+  SourceRaster& operator=(const SourceRaster&) = delete;
+
+  // Heights under n local points; void_out (optional) gets, per point, the id of the largest
+  // filled void among the four cells of its bilinear support, -1 when all four are valid.
+  void sample(int n, const double* x_km, const double* y_km, double* z_km,
+              std::int32_t* void_out = nullptr) const;
+  double height_km(double x_km, double y_km) const;
+  // Source pixel coordinates (of the full raster) of n local points.
+  void to_pixel(int n, const double* x_km, const double* y_km, double* p, double* l) const;
+
+  long void_cells(std::int32_t id) const { return void_cells_[static_cast<std::size_t>(id)]; }
+  double cell_area_m2() const { return cell_area_m2_; }
+  bool has_filled() const { return !void_cells_.empty(); }
+  const std::string& source() const { return source_; }
+
+ private:
+  double cos_, sin_;  // the frame's rotation (GeoFrame::local_km_to_projected_m)
+  std::unique_ptr<OGRCoordinateTransformation> to_source_;
+  mutable std::mutex mutex_;
+  double inv_[6];
+  int x0_, y0_, cols_, rows_;  // window origin and size in source pixels
+  std::vector<double> z_km_;   // window heights, row-major, no-data filled
+  std::vector<std::int32_t> void_id_;
+  std::vector<long> void_cells_;
+  double cell_area_m2_;
+  std::string source_;
+};
+
+struct GeoRaster {
+  RasterTerrain planning;  // the upper-envelope grid the model plans on
+  std::shared_ptr<const SourceRaster> source;
+  GeoRasterInfo info;
 };
 
 // region_km: the rectangle of the local frame to cover (cell centres at least span it).
 // Throws InputError (field "terrain.path", value = the file) for a missing file, a file that is
 // not a raster, a raster without CRS, a region the raster does not cover, or a no-data cell
 // under NodataPolicy::error (naming the cell).
-RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
-                              const Extent& region_km, const GeoRasterOptions& options,
-                              GeoRasterInfo* info = nullptr);
+GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const Extent& region_km,
+                          const GeoRasterOptions& options);
 
 }  // namespace uavplan

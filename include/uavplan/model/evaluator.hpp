@@ -18,9 +18,12 @@ using Trajectory = std::vector<Vec3>;
 
 // max_dive is reported only when constraints.max_dive_deg is given (else dives are max_climb,
 // the paper's single theta_2); no_fly: a segment enters a no-fly cylinder; off_map: a node lies
-// outside the terrain's extent (then no clearance is checked).
+// outside the terrain's extent (then no clearance is checked); source_clearance: a sample of the
+// source check (geo scenarios) is below the source DEM + clearance; over_filled: a leg's ground
+// depends on filled no-data cells while terrain.avoid_filled forbids it.
 enum class ConstraintKind {
-  endpoint, min_segment, max_turn, max_climb, clearance, altitude, max_dive, no_fly, off_map };
+  endpoint, min_segment, max_turn, max_climb, clearance, altitude, max_dive, no_fly, off_map,
+  source_clearance, over_filled };
 
 const char* to_string(ConstraintKind kind);
 
@@ -57,6 +60,23 @@ struct Evaluation {
   double certified_worst_t = 0.0;  // that point is a + (b - a) t on the worst segment
   long certified_evaluations = 0;
   std::string certified_note;  // empty when the sampled and the certified check agree
+  // Clearance verdict by the certified rule (constraints.certified_clearance): every segment
+  // proven clear over the whole of its length, not only at the samples.
+  bool certified_rule = false;
+  // Source check (geo scenarios): every leg sampled every source_step_km against the source
+  // raster itself (geo/geo_raster.hpp SourceRaster), Gaussian peaks added as in eq. 3.
+  bool source_checked = false;
+  double source_step_km = 0.0;
+  long source_samples = 0;
+  double source_min_clearance_km = std::numeric_limits<double>::infinity();  // min z - ground
+  int source_worst_segment = -1;
+  double source_worst_t = 0.0;
+  // Filled no-data under the trajectory: samples of the source check whose bilinear support
+  // holds a filled cell, the legs holding such samples, the largest void met (cells, m^2).
+  long filled_samples = 0;
+  long filled_legs = 0;
+  long largest_void_cells = 0;
+  double largest_void_m2 = 0.0;
 };
 
 struct EvaluateOptions {
@@ -67,6 +87,10 @@ struct EvaluateOptions {
   double sampling_step_km = 0.0;
   bool certified = false;             // also run the certified clearance check
   CertifyOptions certify;
+  // Geo scenarios: also sample every leg against the source raster; step 0 = the scenario's
+  // constraints.source_step_m.
+  bool source_check = true;
+  double source_step_km = 0.0;
 };
 
 Evaluation evaluate(const Problem& problem, const Trajectory& nodes,

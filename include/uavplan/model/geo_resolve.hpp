@@ -14,7 +14,9 @@ namespace uavplan {
 struct GeoResolution {
   Scenario scenario;  // km fields filled in the frame; geo kept for the result files
   std::shared_ptr<const GeoFrame> frame;
-  std::shared_ptr<const Terrain> terrain;  // the warped raster, Gaussian peaks folded in (eq. 3)
+  // The planning grid (upper envelope of the source), Gaussian peaks folded in (eq. 3).
+  std::shared_ptr<const Terrain> terrain;
+  std::shared_ptr<const SourceRaster> source;  // the source raster itself, for the source check
   GeoRasterInfo raster;
 };
 

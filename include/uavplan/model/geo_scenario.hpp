@@ -15,6 +15,10 @@ enum class AltitudeRef { agl, amsl };
 // s_to_t: planes perpendicular to the S-T line (local x from S to T); east: the local x axis is
 // projected east, as the paper's x-aligned planes (T must then lie east of S).
 enum class StageAxis { s_to_t, east };
+// certified: clearance holds along the whole of every leg over the planning grid (the upper
+// envelope of the source DEM), for lattice edges and the evaluator's verdict; sampled: the
+// spec's rule, at the sample points only (faster; the source check may then find dips).
+enum class ClearanceCheck { certified, sampled };
 
 struct GeoEndpoint {
   double lon_deg = 0.0;
@@ -54,12 +58,18 @@ struct GeoSpec {
   double clearance_m = 100.0;
   double z_max_m = 3000.0;  // AMSL
   double sampling_step_m = 30.0;
+  ClearanceCheck clearance_check = ClearanceCheck::certified;
+  // Horizontal step of the evaluator's check against the source raster (metres).
+  double source_step_m = 1.0;
+  // Edges whose ground depends on filled no-data cells are infeasible (terrain.avoid_filled).
+  bool avoid_filled = false;
   std::vector<GeoPeak> gaussian_peaks;
   std::vector<GeoCylinder> no_fly_cylinders;
 };
 
 const char* to_string(StageAxis axis);
 const char* to_string(AltitudeRef ref);
+const char* to_string(ClearanceCheck check);
 
 struct Scenario;
 // Per-field rules of a geo scenario (the geo fields and the unit-free ones: angles, lambda, n,

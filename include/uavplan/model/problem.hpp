@@ -15,12 +15,14 @@ namespace uavplan {
 
 class Lattice;
 class GeoFrame;
+class SourceRaster;
 
 struct ProblemOptions {
   int threads = 1;            // threads used to build the lattice tables (results do not depend on it)
   bool build_lattice = true;  // false: evaluation only (lattice() must not be called)
   // Also require every lattice edge to pass the certified clearance check (model/certified.hpp)
   // over the whole segment, not only the spec's samples: the lattice optimum is then certified.
+  // Always on when the scenario's constraints.certified_clearance is (geo scenarios' default).
   bool certified_edges = false;
   // Leave out the edges of nodes no S-T path can visit (LatticeOptions::prune_unreachable).
   bool prune_unreachable = true;
@@ -50,6 +52,9 @@ class Problem {
   const GeoFrame* geo_frame() const { return geo_frame_.get(); }
   std::shared_ptr<const GeoFrame> geo_frame_ptr() const { return geo_frame_; }
   const GeoRasterInfo& geo_raster_info() const { return geo_raster_info_; }
+  // Geo scenarios only (nullptr otherwise): the source raster itself, which the evaluator's
+  // source check samples (the terrain() above is the planning grid, an upper envelope of it).
+  const SourceRaster* source_raster() const { return source_raster_.get(); }
 
  private:
   Problem() = default;
@@ -64,13 +69,14 @@ class Problem {
   double lattice_build_seconds_ = 0.0;
   std::shared_ptr<const GeoFrame> geo_frame_;
   GeoRasterInfo geo_raster_info_;
+  std::shared_ptr<const SourceRaster> source_raster_;
 };
 
 // Altitude of an endpoint: terrain + max(agl, clearance), raised to the next multiple of h_z.
 double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constraints& c,
                         double h_z_km);
 
-// Loads the terrain of a scenario (sine, raster, or a geo raster warped into its frame) with its
+// Loads the terrain of a scenario (sine, raster, or a geo raster's planning grid) with its
 // threats folded in (eq. 3).
 std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario);
 

@@ -13,7 +13,8 @@
 
 namespace uavplan {
 
-// geo_raster: a geo-referenced raster warped into the scenario's GeoFrame (Scenario::geo).
+// geo_raster: a geo-referenced raster, planned on as an upper envelope in the scenario's GeoFrame
+// (Scenario::geo).
 enum class TerrainKind { sine, raster, geo_raster };
 
 struct TerrainSpec {
@@ -50,6 +51,10 @@ struct Constraints {
   // aggregate initialisers written before it existed keep their meaning.
   std::optional<double> max_dive_deg = std::nullopt;
   double dive_deg() const { return max_dive_deg.value_or(max_climb_deg); }
+  // Judge clearance along the whole segment (model/certified.hpp) instead of at the samples:
+  // lattice edges and the evaluator's verdict. Geo scenarios set it by default
+  // (constraints.clearance_check); the km layout keeps the spec's sampled rule.
+  bool certified_clearance = false;
 };
 
 struct CostWeights {

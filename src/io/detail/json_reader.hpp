@@ -90,6 +90,15 @@ class ObjectReader {
     return v.get<std::string>();
   }
 
+  bool boolean(std::string_view key) const {
+    const json& v = require(key);
+    if (!v.is_boolean()) {
+      throw InputError(child(key), quote_value(v),
+                       std::string("expected true or false, got ") + v.type_name());
+    }
+    return v.get<bool>();
+  }
+
   ObjectReader object(std::string_view key) const { return {require(key), child(key)}; }
 
  private:
