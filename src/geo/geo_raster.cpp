@@ -351,8 +351,8 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
     cell_area_m2 = dx * dy;
   }
   // Default step: a quarter of the source cell, not below 5 m (nor the source's own cell when
-  // that is finer). The envelope raises the surface by about slope x step (docs/performance.md:
-  // at the source's cell the mean raise on 3" SRTM mountains is 25-60 m, at a quarter 7-18 m).
+  // that is finer). The envelope raises the surface by about slope x step; docs/performance.md
+  // measures the raise at both steps.
   info.cell_m = options.cell_m
                     ? *options.cell_m
                     : std::max(info.source_cell_m / 4.0, std::min(info.source_cell_m, 5.0));
