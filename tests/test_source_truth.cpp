@@ -601,4 +601,37 @@ TEST(ClearanceCheck, CertifiedByDefaultSampledOnRequest) {
   }
 }
 
+// Under the sampled fallback a trajectory can pass the samples and still dip over the source:
+// the result says so (not "internal error"), infeasible.
+TEST(ClearanceCheck, SampledFallbackDipIsReportedAsSuch) {
+  uavplan_test::TempDir dir("sampled_dip");
+  const std::string tif = dir.file("ridge.tif");
+  OGRSpatialReference utm, wgs;
+  utm.importFromEPSG(32632);
+  utm.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  wgs.SetWellKnownGeogCS("WGS84");
+  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> to_wgs(
+      OGRCreateCoordinateTransformation(&utm, &wgs));
+  double se = 500200, sn = 5000500, te = 501800, tn = 5000500;
+  to_wgs->Transform(1, &se, &sn);
+  to_wgs->Transform(1, &te, &tn);
+  write_ridge_tif(tif, 501000.0);
+  json j = geo_scenario(tif, se, sn, te, tn, 800, 50);
+  j["frame"]["stage_axis"] = "east";
+  j["frame"]["corridor_half_width_m"] = 300;
+  j["constraints"]["clearance_check"] = "sampled";
+  // One sample interval per leg: the direct S -> T line has no interior sample at all.
+  j["constraints"]["sampling_step_m"] = 5000;
+  const Problem problem = Problem::build(scenario_from_json(j), ProblemOptions{1, false});
+  PlanResult r;
+  r.status = PlanStatus::solved;
+  r.nodes = {problem.start(), problem.target()};
+  finalize_result(problem, r);
+  EXPECT_EQ(r.status, PlanStatus::infeasible);
+  EXPECT_EQ(r.message.find("internal error"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("sampled clearance rule"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("source DEM"), std::string::npos) << r.message;
+}
+
 }  // namespace

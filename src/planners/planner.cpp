@@ -27,6 +27,19 @@ PlanResult make_result(const Planner& planner, const PlanRequest& request) {
 void finalize_result(const Problem& problem, PlanResult& result) {
   if (result.nodes.empty()) return;
   result.evaluation = evaluate(problem, result.nodes);
+  const Evaluation& ev = result.evaluation;
+  if (result.status == PlanStatus::solved && !ev.feasible && !ev.certified_rule &&
+      !ev.violations.empty() && ev.violations.front().kind == ConstraintKind::source_clearance) {
+    // Not a bug: the spec's sampled rule judges clearance at the samples only, and the source
+    // check found the DEM higher between them.
+    result.status = PlanStatus::infeasible;
+    result.message =
+        "the lattice optimum passes the sampled clearance rule "
+        "(constraints.clearance_check \"sampled\") but dips below the clearance over "
+        "the source DEM: " +
+        ev.violations.front().message + "; the certified rule (the default) plans clear of it";
+    return;
+  }
   if (result.status == PlanStatus::solved && !result.evaluation.feasible) {
     result.status = PlanStatus::infeasible;
     result.message = "internal error: planner returned a trajectory the evaluator rejects: " +
