@@ -44,7 +44,9 @@ uavplan_add_test(test_threats)
 # No silent weakening, errors in the user's own terms (lattice caps, boundary nodes, refinement
 # angle margin, geo keys, GDAL's reasons, S/T off the raster, terrain.crs).
 uavplan_add_test(test_weakening)
-foreach(t test_geo test_export test_threats test_weakening)
+# The source DEM is the truth: an independent GDAL/OGR reader of exported missions.
+uavplan_add_test(test_source_truth)
+foreach(t test_geo test_export test_threats test_weakening test_source_truth)
   target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
   add_dependencies(${t} uavplan_cli)

@@ -77,6 +77,9 @@ class Export : public ::testing::Test {
     // Wide enough that the refined path stays off the corridor's edge: a node exactly on the
     // map's boundary does not survive a lon/lat round trip inside it (see docs/real-terrain.md).
     sc["frame"]["corridor_half_width_m"] = 1500;
+    // A 45 m planning grid: at the default (a quarter of the 90 m source cell) SLSQP finds no
+    // verified improvement of this path, and the refined-is-reported checks need one that moves.
+    sc["terrain"]["cell_m"] = 45;
     sc["vehicle"] = {{"type", "multirotor"},
                      {"cruise_speed_mps", 10},
                      {"hover_speed_mps", 4},

@@ -229,6 +229,7 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
     p.terrain_ = std::move(geo.terrain);
     p.geo_frame_ = std::move(geo.frame);
     p.geo_raster_info_ = std::move(geo.raster);
+    p.source_raster_ = std::move(geo.source);
   } else {
     p.scenario_ = input;
     // Eq. 3 over a caller's surface too, as make_terrain does over a raster: the scenario's peaks
@@ -274,7 +275,7 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
   }
   LatticeOptions lo;
   lo.threads = options.threads;
-  lo.certified_edges = options.certified_edges;
+  lo.certified_edges = options.certified_edges || scenario.constraints.certified_clearance;
   lo.prune_unreachable = options.prune_unreachable;
   lo.max_memory_bytes = options.max_memory_bytes;
   lo.progress = options.progress;
