@@ -12,6 +12,8 @@ endif()
 
 option(UAVPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(UAVPLAN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Sanitizer and fuzz builds (UAVPLAN_SANITIZE, UAVPLAN_BUILD_FUZZ): flags for every target.
+include(tests/fuzz/sanitizers.cmake)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -56,4 +58,8 @@ endif()
 if(UAVPLAN_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(UAVPLAN_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -3,11 +3,13 @@
 // (solved / feasible), 1 a valid run with no feasible answer, 2 bad input or bad usage, 3 an
 // internal error. Everything here is glue; the model, planners and file formats live in the
 // library so that the tests and the benchmarks see the same code.
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -29,6 +31,7 @@
 #include "uavplan/experiment/plot.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/mission_export.hpp"
+#include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"
@@ -49,6 +52,7 @@ constexpr int kExitNoSolution = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 constexpr int kExitTool = 4;  // a needed external tool (python3 + matplotlib for figures) is missing
+constexpr int kExitIo = 5;    // an output could not be written (disk full, I/O error)
 
 // CLI11's Range validator prints its upper bound, which for "no upper bound" is a 300-digit
 // number; this one says only what is required.
@@ -129,7 +133,10 @@ void print_table(std::ostream& out, const std::vector<std::string>& header,
 // uavplan scenario
 
 int run_scenario(const ScenarioSource& src) {
-  std::cout << scenario_to_json(load_scenario(src)).dump(2) << '\n';
+  // The name may come from a file name that is not UTF-8; JSON output must stay valid.
+  std::cout << scenario_to_json(load_scenario(src))
+                   .dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+            << '\n';
   return kExitOk;
 }
 
@@ -200,8 +207,13 @@ int run_plan(const PlanArgs& args) {
   // The planner is made before the (possibly long) lattice build so that a bad option fails
   // at once.
   const std::unique_ptr<Planner> planner = make_planner(args.algo, options);
-  // A missing matplotlib should fail before the planning, not after it.
-  if (!args.plot_dir.empty()) find_plot_environment();
+  // A missing matplotlib or an unwritable output should fail before the planning, not after it.
+  if (!args.out_json.empty()) check_output_file(args.out_json, "--out");
+  if (!args.out_csv.empty()) check_output_file(args.out_csv, "--csv");
+  if (!args.plot_dir.empty()) {
+    find_plot_environment();
+    check_output_dir(args.plot_dir, "--plot");
+  }
   const int threads = resolve_threads(args.threads);
   ProblemOptions problem_options;
   problem_options.threads = threads;
@@ -239,7 +251,6 @@ int run_plan(const PlanArgs& args) {
     if (result.nodes.empty()) {
       std::cerr << "note: no trajectory to plot into " << args.plot_dir << '\n';
     } else {
-      std::filesystem::create_directories(args.plot_dir);
       const std::string json_path = (std::filesystem::path(args.plot_dir) / "result.json").string();
       write_json_file(json_path, result_to_json(problem, result));
       figures = plot_result_file(json_path, args.plot_dir);
@@ -318,6 +329,7 @@ int run_eval(const EvalArgs& args) {
   const Scenario scenario = load_scenario(args.scenario);
   // Read before the lattice build so that a bad file fails at once.
   const Trajectory nodes = read_trajectory_csv(args.csv);
+  if (!args.out_json.empty()) check_output_file(args.out_json, "--json");
   // The evaluator needs the terrain and the placed endpoints, not the lattice tables.
   ProblemOptions options;
   options.build_lattice = false;
@@ -334,11 +346,13 @@ int run_eval(const EvalArgs& args) {
             << "endpoints         S = (" << format_number(s.x) << ", " << format_number(s.y) << ", "
             << format_number(s.z) << "), T = (" << format_number(t.x) << ", " << format_number(t.y)
             << ", " << format_number(t.z) << ")\n"
-            << "trajectory        " << args.csv << ", " << nodes.size() << " nodes\n"
+            << "trajectory        " << printable(args.csv, 200) << ", " << nodes.size()
+            << " nodes\n"
             << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
             << "cost              " << format_fixed(e.cost, 4)
-            << (e.feasible ? ""
-                           : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
+            << (e.feasible
+                    ? ""
+                    : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
             << '\n'
             << "length_km         " << format_fixed(e.length_km, 3) << '\n'
             << "min_segment_km    " << format_fixed(e.min_segment_km, 3) << '\n'
@@ -375,6 +389,25 @@ int run_eval(const EvalArgs& args) {
 
 // --------------------------------------------------------------------------------------------
 // uavplan experiment / uavplan plot
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void on_stop_signal(int sig) {
+  if (g_stop_signal != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop_signal = sig;
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 struct ExperimentArgs {
   ScenarioSource scenario;
@@ -430,6 +463,10 @@ int run_experiment_cmd(ExperimentArgs& args) {
                          : std::filesystem::path(args.scenario.file).filename().string();
   o.plots = !args.no_plots;
   o.progress = make_experiment_progress(args.quiet);
+  // SIGINT/SIGTERM stop the experiment between runs; what was measured is written, marked
+  // interrupted. A second signal ends the process at once.
+  install_stop_handlers();
+  o.interrupted = [] { return static_cast<int>(g_stop_signal); };
   const ExperimentOutput out = run_experiment(args.name, o);
   if (o.progress && isatty(STDERR_FILENO) != 0) std::fprintf(stderr, "\r\033[K");
   if (!args.quiet) {
@@ -437,6 +474,12 @@ int run_experiment_cmd(ExperimentArgs& args) {
               << " s\nreport     " << out.report_md << "\nruns       " << out.runs_csv
               << "\nsummary    " << out.summary_json << '\n';
     for (const std::string& f : out.figures) std::cout << "figure     " << f << '\n';
+  }
+  if (out.interrupted_by != 0) {
+    std::cerr << "interrupted by signal " << out.interrupted_by << "; " << out.runs_csv
+              << " holds the runs completed so far, " << out.report_md
+              << " is marked interrupted\n";
+    return 128 + out.interrupted_by;  // the shell's convention for a command ended by a signal
   }
   for (const std::string& w : out.warnings) std::cerr << "error: " << w << '\n';
   return out.warnings.empty() ? kExitOk : kExitTool;
@@ -456,14 +499,13 @@ int run_plot_cmd(const std::string& result, const std::string& out_dir) {
 
 int run_export(const std::string& result_path, const std::string& format, const std::string& out,
                const std::string& altitude) {
-  std::ifstream in(result_path, std::ios::binary);
-  if (!in) throw InputError(result_path, "", "cannot open result file (missing or unreadable)");
-  json result = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (result.is_discarded()) throw InputError(result_path, "", "not valid JSON");
+  // Validated whole (types, finite, plausible) before anything is written.
+  const json result = read_result_file(result_path);
+  check_output_file(out, "--out");
   if (altitude != "amsl" && altitude != "relative") {
     throw InputError("--altitude", altitude, "expected amsl or relative");
   }
-  export_mission(result, result_path, parse_mission_format(format), out,
+  export_mission(result, printable(result_path), parse_mission_format(format), out,
                  altitude == "relative" ? MissionAltitude::relative : MissionAltitude::amsl);
   std::cout << out << '\n';
   return kExitOk;
@@ -485,7 +527,8 @@ int run(int argc, char** argv) {
       "Units: km for lengths and heights, degrees for angles.\n"
       "Exit codes: 0 solved/feasible, 1 no feasible trajectory or budget exhausted, 2 bad "
       "input or usage, 3 internal error, 4 missing external tool (python3 + matplotlib for "
-      "figures)."};
+      "figures), 5 an output file could not be written (disk full, I/O error; the previous "
+      "file is kept), 128 + N experiment stopped by signal N (its files are complete)."};
   app.set_version_flag("--version", uavplan_version());
   app.require_subcommand(1);
 
@@ -730,6 +773,9 @@ int main(int argc, char** argv) {
   } catch (const ToolError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kExitTool;
+  } catch (const IoError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << '\n';
     return kExitInternal;

@@ -12,6 +12,7 @@ UAVPLAN_PACKAGES=(
   libbenchmark-dev     # benchmarks
   libnlopt-cxx-dev     # continuous refinement (SLSQP)
   python3-matplotlib   # figures of `uavplan experiment` / `uavplan plot` (scripts/plots)
+  clang libfuzzer-14-dev libomp-dev  # fuzz targets (scripts/fuzz.sh, docs/reliability.md)
 )
 
 uavplan_install_deps() {

@@ -48,3 +48,10 @@ uavplan_add_test(test_experiment)
 target_include_directories(test_experiment PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_experiment PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_experiment uavplan_cli)
+
+# Hostile inputs, atomic outputs and interrupted experiments (docs/reliability.md).
+uavplan_add_test(test_reliability)
+target_compile_definitions(test_reliability PRIVATE
+                           UAVPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
+add_dependencies(test_reliability uavplan_cli)

@@ -24,39 +24,12 @@ namespace {
 using nlohmann::json;
 using uavplan_test::TempDir;
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using uavplan_test::CliRun;
+using uavplan_test::quote;
+using uavplan_test::read_text;
+using uavplan_test::run_cli;
 
 json read_json(const std::string& path) { return json::parse(read_text(path)); }
-
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `uavplan ARGS` with stdout and stderr captured in files of dir.
-CliRun run_cli(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd =
-      quote(UAVPLAN_CLI) + " " + args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
 
 class Cli : public ::testing::Test {
  protected:

@@ -2,11 +2,14 @@
 // afterwards, writing a text file in one call, and a plan request with a seed and threads.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -51,6 +54,42 @@ inline void write_text(const std::string& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path);
   out << text;
 }
+
+// Single-quoted for /bin/sh.
+inline std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+#ifdef UAVPLAN_CLI
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs `uavplan ARGS` with stdout and stderr captured in files of dir; env, if given, is put
+// before the command (VAR=value ...).
+inline CliRun run_cli(const TempDir& dir, const std::string& args, const std::string& env = "") {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = env + " " + quote(UAVPLAN_CLI) + " " + args + " >" + quote(out) + " 2>" +
+                          quote(err) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+#endif
 
 inline uavplan::PlanRequest plan_request(std::uint64_t seed, int threads) {
   uavplan::PlanRequest r;

@@ -3,6 +3,7 @@
 The C++ side (src/experiment) writes every number; these scripts only draw.
 """
 import json
+import os
 import sys
 
 import matplotlib
@@ -16,10 +17,27 @@ def load(path):
         return json.load(f)
 
 
+def _save_atomic(fig, path, fmt, **kwargs):
+    """Draws into a temporary beside path, then renames it into place, so that a failed or
+    killed run never leaves a truncated figure or destroys the previous one."""
+    directory, name = os.path.split(path)
+    tmp = os.path.join(directory, ".%s.tmp-%d" % (name, os.getpid()))
+    try:
+        with open(tmp, "wb") as f:
+            fig.savefig(f, format=fmt, **kwargs)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
 def save(fig, base):
-    """Writes base.png (150 dpi) and base.svg."""
-    fig.savefig(base + ".png", dpi=150, bbox_inches="tight")
-    fig.savefig(base + ".svg", bbox_inches="tight")
+    """Writes base.png (150 dpi) and base.svg, each atomically."""
+    _save_atomic(fig, base + ".png", "png", dpi=150, bbox_inches="tight")
+    _save_atomic(fig, base + ".svg", "svg", bbox_inches="tight")
     plt.close(fig)
 
 

@@ -12,6 +12,7 @@
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/random.hpp"
+#include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/lattice.hpp"
@@ -196,12 +197,23 @@ Context::Context(const ExperimentOptions& options, std::vector<std::string> expe
   // Plotting is checked before any run so that a missing matplotlib fails in a second, not
   // after a quarter of an hour of experiments.
   if (options_.plots) plot_env_ = find_plot_environment(options_.plots_dir);
+  check_output_dir(out_dir_, "--out");
+  check_output_dir((fs::path(out_dir_) / "data").string(), "--out");
+  check_output_dir((fs::path(out_dir_) / "figures").string(), "--out");
+  // From here on the folder says what it holds: a summary.json of an earlier run beside the
+  // runs of this one would be a lie, so it goes; report.md says the run is in progress until
+  // finish() replaces it.
   std::error_code ec;
-  fs::create_directories(fs::path(out_dir_) / "data", ec);
-  fs::create_directories(fs::path(out_dir_) / "figures", ec);
-  if (ec || !fs::is_directory(out_dir_)) {
-    throw InputError("--out", out_dir_, "cannot create the output directory");
-  }
+  fs::remove(fs::path(out_dir_) / "summary.json", ec);
+  std::string names;
+  for (const std::string& e : experiments_) names += (names.empty() ? "" : ", ") + e;
+  write_file_atomic((fs::path(out_dir_) / "report.md").string(),
+                    "# uavplan experiments: " + names +
+                        " (in progress)\n\nThis run has not finished. If this is still the "
+                        "report after the command has exited, the run was killed before it "
+                        "could write its report (SIGKILL, a crash, a power loss): runs.csv "
+                        "holds the runs completed up to at most 10 s before that.\n");
+  checkpoint(true);
 }
 
 std::string Context::data_path(const std::string& file) const {
@@ -269,6 +281,9 @@ std::vector<std::size_t> Context::run_jobs(const std::vector<Job>& jobs) {
   std::map<std::string, std::unique_ptr<Planner>> planners;
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (options_.interrupted) {
+      if (const int sig = options_.interrupted(); sig != 0) throw Interrupted{sig};
+    }
     const Job& job = jobs[i];
     const std::string key = job.config.planner + job.config.options.dump();
     auto it = planners.find(key);
@@ -294,6 +309,7 @@ std::vector<std::size_t> Context::run_jobs(const std::vector<Job>& jobs) {
     out.push_back(records_.size() - 1);
 
     const double took = watch.seconds();
+    checkpoint(false);
     ++done_;
     done_seconds_ += took;
     auto& g = group_time_[group_key(job)];
@@ -397,15 +413,9 @@ std::string csv_number(double v) {
 
 }  // namespace
 
-ExperimentOutput Context::finish() {
-  ExperimentOutput out;
-  out.runs_csv = (fs::path(out_dir_) / "runs.csv").string();
-  out.summary_json = (fs::path(out_dir_) / "summary.json").string();
-  out.report_md = (fs::path(out_dir_) / "report.md").string();
-
+std::string Context::runs_csv_text() const {
+  std::ostringstream csv;
   {
-    std::ofstream csv(out.runs_csv, std::ios::trunc);
-    if (!csv) throw InputError("--out", out.runs_csv, "cannot write file");
     csv << "experiment,scenario,variant,n,planner,options,run,seed,status,cost,gap_pct,optimal,"
            "evaluations,lattice_s,wall_s,total_s\n";
     for (const RunRecord& r : records_) {
@@ -419,25 +429,53 @@ ExperimentOutput Context::finish() {
           << ',' << csv_number(r.total_s()) << '\n';
     }
   }
+  return csv.str();
+}
+
+void Context::checkpoint(bool force) {
+  const double now = clock_.seconds();
+  // The first run is written at once, so that even a run killed early shows it began.
+  if (!force && records_.size() != 1 && now - last_checkpoint_s_ < 10.0) return;
+  last_checkpoint_s_ = now;
+  write_file_atomic((fs::path(out_dir_) / "runs.csv").string(), runs_csv_text());
+}
+
+void Context::mark_interrupted(int signal_number, const std::string& experiment) {
+  interrupted_by_ = signal_number;
+  warnings_.push_back("interrupted by signal " + std::to_string(signal_number) +
+                      (experiment.empty() ? "" : " during experiment `" + experiment + "`") +
+                      " after " + std::to_string(records_.size()) +
+                      " runs. runs.csv holds every run completed before it; the sections below "
+                      "are those of the experiments that finished.");
+}
+
+ExperimentOutput Context::finish() {
+  ExperimentOutput out;
+  out.runs_csv = (fs::path(out_dir_) / "runs.csv").string();
+  out.summary_json = (fs::path(out_dir_) / "summary.json").string();
+  out.report_md = (fs::path(out_dir_) / "report.md").string();
+  write_file_atomic(out.runs_csv, runs_csv_text());
 
   out.wall_seconds = clock_.seconds();
-  json summary = {{"uavplan_version", uavplan_version()},
-                  {"machine", machine_description()},
-                  {"scenario", options_.scenario_label},
-                  {"scenario_json", scenario_to_json(options_.scenario)},
-                  {"seed", options_.seed},
-                  {"threads", options_.threads},
-                  {"runs_option", options_.runs},
-                  {"experiments", summary_},
-                  {"wall_seconds", out.wall_seconds}};
+  json summary = {
+      {"uavplan_version", uavplan_version()},
+      {"machine", machine_description()},
+      {"scenario", options_.scenario_label},
+      {"scenario_json", scenario_to_json(options_.scenario)},
+      {"seed", options_.seed},
+      {"threads", options_.threads},
+      {"runs_option", options_.runs},
+      {"interrupted_by_signal", interrupted_by_ != 0 ? json(interrupted_by_) : json(nullptr)},
+      {"experiments", summary_},
+      {"wall_seconds", out.wall_seconds}};
   write_json_file(out.summary_json, summary);
   out.summary = summary;
 
-  std::ofstream md(out.report_md, std::ios::trunc);
-  if (!md) throw InputError("--out", out.report_md, "cannot write file");
+  std::ostringstream md;
   std::string names;
   for (const std::string& e : experiments_) names += (names.empty() ? "" : ", ") + e;
-  md << "# uavplan experiments: " << names << "\n\n"
+  md << "# uavplan experiments: " << names << (interrupted_by_ != 0 ? " (INTERRUPTED)" : "")
+     << "\n\n"
      << "Reproduction of section V of \"3D Trajectory Planning of UAV Based on DPGA\" with "
         "uavplan "
      << uavplan_version() << ".\n\n"
@@ -468,9 +506,10 @@ ExperimentOutput Context::finish() {
      << "* `data/`: the inputs of the figures (terrain grids, trajectories with the terrain "
         "sampled under them, result JSON of the plotted runs).\n"
      << "* `figures/`: PNG and SVG, drawn by `scripts/plots/*.py` (matplotlib).\n";
-  md.close();
+  write_file_atomic(out.report_md, md.str());
   out.figures = figures_;
   out.warnings = warnings_;
+  out.interrupted_by = interrupted_by_;
   return out;
 }
 
@@ -492,6 +531,10 @@ ExperimentOutput run_list(const ExperimentOptions& options, const std::vector<st
       if (e == "table4") detail::table4(ctx);
       if (e == "scaling") detail::scaling(ctx);
     }
+  } catch (const detail::Interrupted& stop) {
+    // Not an error: the user asked to stop. What was measured is written, marked as such.
+    ctx.mark_interrupted(stop.signal_number, current);
+    return ctx.finish();
   } catch (const std::exception& error) {
     // Keep what was measured: write the runs so far (and the sections of the experiments that
     // finished), then let the error reach the caller as before.

@@ -46,6 +46,12 @@ struct RunRecord {
   double total_s() const { return lattice_s + result.wall_seconds; }
 };
 
+// Thrown by Context::run_jobs when ExperimentOptions::interrupted asks to stop; caught by the
+// experiment runner, which then writes what it has.
+struct Interrupted {
+  int signal_number = 0;
+};
+
 struct Job {
   const Problem* problem = nullptr;
   std::string variant;
@@ -110,11 +116,16 @@ class Context {
 
   // Writes runs.csv, summary.json and report.md from what has been gathered.
   ExperimentOutput finish();
+  // Marks the output as stopped by a signal (report title and warning) before finish().
+  void mark_interrupted(int signal_number, const std::string& experiment);
   // Before finish() after an error: the report says which experiment stopped and why.
   void add_warning(std::string text) { warnings_.push_back(std::move(text)); }
 
  private:
   void report_progress(const std::string& what);
+  std::string runs_csv_text() const;
+  // runs.csv with the runs so far, when the last such write is older than 10 s.
+  void checkpoint(bool force);
   double estimate_left(const std::vector<Job>& jobs, std::size_t next) const;
   static std::string group_key(const Job& job);
 
@@ -128,6 +139,8 @@ class Context {
   std::vector<std::string> sections_;
   std::vector<std::string> figures_;
   std::vector<std::string> warnings_;
+  int interrupted_by_ = 0;
+  double last_checkpoint_s_ = 0.0;
   // Progress state of the current experiment.
   std::string experiment_;
   int experiment_index_ = 0;

@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/problem.hpp"
@@ -108,10 +109,25 @@ void run_plot_script(const PlotEnvironment& env, const std::string& script,
   for (const std::string& a : args) cmd += " " + shell_quote(a);
   // Agg: no display is needed or wanted, also when DISPLAY happens to be set.
   cmd = "MPLBACKEND=Agg " + cmd;
-  const int rc = std::system(cmd.c_str());
+  // The script's stderr is kept aside: on a failure the user gets its last line (the Python
+  // exception) in one message, never a traceback.
+  char log_template[] = "/tmp/uavplan-plot-XXXXXX";
+  const int log_fd = ::mkstemp(log_template);
+  const std::string log_path = log_fd >= 0 ? log_template : "/dev/null";
+  if (log_fd >= 0) ::close(log_fd);
+  const int rc = std::system((cmd + " 2>" + shell_quote(log_path)).c_str());
+  std::string last_line;
+  if (log_fd >= 0) {
+    std::ifstream log(log_path);
+    for (std::string line; std::getline(log, line);) {
+      if (line.find_first_not_of(" \t\r") != std::string::npos) last_line = line;
+    }
+    ::unlink(log_path.c_str());
+  }
   if (rc != 0) {
     const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : rc;
     throw ToolError("plotting: " + script + " failed (exit status " + std::to_string(status) +
+                    (last_line.empty() ? "" : ": " + printable(last_line, 300)) +
                     "); command: " + cmd);
   }
 }
@@ -199,18 +215,10 @@ std::vector<std::string> plot_trajectories(const PlotEnvironment& env, const Pro
 std::vector<std::string> plot_result_file(const std::string& result_json,
                                           const std::string& out_dir,
                                           const std::string& scripts_dir_hint) {
-  std::ifstream in(result_json);
-  if (!in) throw InputError(result_json, "", "cannot open result file");
-  const json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) {
-    throw InputError(result_json, "", "not valid JSON (expected a result of `uavplan plan --out`)");
-  }
-  for (const char* key : {"scenario", "nodes", "planner"}) {
-    if (!j.contains(key)) {
-      throw InputError(result_json + ": " + key, "",
-                       "missing; not a result of `uavplan plan --out`");
-    }
-  }
+  // Every field used below is checked here (types, finite, plausible), so the scripts only
+  // ever see data this library wrote from validated numbers.
+  const json j = read_result_file(result_json);
+  check_output_dir(out_dir, "--out");
   // Found before the problem is built, so a missing matplotlib fails at once.
   const PlotEnvironment env = find_plot_environment(scripts_dir_hint);
   Scenario scenario =
@@ -220,13 +228,10 @@ std::vector<std::string> plot_result_file(const std::string& result_json,
   const Problem problem = Problem::build(scenario, po);
 
   NamedTrajectory tr;
-  tr.label = j.value("planner", std::string("result"));
-  const json& cost = j.contains("evaluation") ? j.at("evaluation").at("cost") : j.at("cost");
+  tr.label = j.at("planner").get<std::string>();
+  const json& cost = j.at("evaluation").at("cost");
   tr.cost = cost.is_number() ? cost.get<double>() : std::nan("");
   for (const json& p : j.at("nodes")) {
-    if (!p.is_array() || p.size() != 3) {
-      throw InputError(result_json + ": nodes", p.dump(), "expected [x, y, z]");
-    }
     tr.nodes.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
   }
   if (tr.nodes.empty()) {

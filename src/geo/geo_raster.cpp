@@ -19,6 +19,7 @@
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
+#include "uavplan/terrain/raster_source.hpp"
 
 namespace uavplan {
 
@@ -60,7 +61,8 @@ struct NoPam {
   ~NoPam() { CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr); }
 };
 
-DatasetPtr open_raster(const std::string& path, std::string& opened) {
+DatasetPtr open_raster(const std::string& path, std::string& opened, bool allow_remote) {
+  check_raster_source(path, allow_remote);  // before GDAL: no network, no FIFO, no huge header
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!virtual_path && std::filesystem::is_directory(path)) fail(path, "is a directory");
@@ -107,7 +109,7 @@ RasterTerrain load_geo_raster(const std::string& path, const GeoFrame& frame,
   register_gdal_once();
   NoPam no_pam;
   GeoRasterInfo info;
-  DatasetPtr ds = open_raster(path, info.opened_path);
+  DatasetPtr ds = open_raster(path, info.opened_path, options.allow_remote);
   info.driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "?";
   const int src_cols = ds->GetRasterXSize();
   const int src_rows = ds->GetRasterYSize();

@@ -10,12 +10,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/io/atomic_file.hpp"
+#include "uavplan/io/result_json.hpp"
 #include "uavplan/model/problem.hpp"
 
 namespace uavplan {
@@ -58,23 +60,33 @@ void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& ou
   register_ogr_once();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name);
   if (driver == nullptr) throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
-  VSIUnlink(out.c_str());
-  std::unique_ptr<GDALDataset> ds(driver->Create(out.c_str(), 0, 0, 0, GDT_Unknown, options));
-  if (!ds) throw InputError(out, "", std::string("cannot create: ") + CPLGetLastErrorMsg());
-  OGRSpatialReference wgs84;
-  wgs84.SetWellKnownGeogCS("WGS84");
-  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  OGRLayer* layer = ds->CreateLayer("trajectory", &wgs84, wkbLineString25D, layer_options);
-  if (layer == nullptr) throw InputError(out, "", "cannot create layer");
-  OGRFieldDefn field("Name", OFTString);
-  layer->CreateField(&field);
-  OGRFeature feature(layer->GetLayerDefn());
-  feature.SetField("Name", name.c_str());
-  OGRLineString line;
-  for (const MissionNode& n : nodes) line.addPoint(n.lon_deg, n.lat_deg, n.alt_amsl_m);
-  feature.SetGeometry(&line);
-  if (layer->CreateFeature(&feature) != OGRERR_NONE) throw InputError(out, "", "cannot write feature");
-  ds.reset();  // flush and close
+  // The driver writes a temporary of the same extension, which replaces out only when complete.
+  write_file_atomic_via(out, [&](const std::string& temp) {
+    std::unique_ptr<GDALDataset> ds(driver->Create(temp.c_str(), 0, 0, 0, GDT_Unknown, options));
+    if (!ds) throw IoError(out + ": cannot create: " + CPLGetLastErrorMsg());
+    OGRSpatialReference wgs84;
+    wgs84.SetWellKnownGeogCS("WGS84");
+    wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    OGRLayer* layer = ds->CreateLayer("trajectory", &wgs84, wkbLineString25D, layer_options);
+    if (layer == nullptr) throw IoError(out + ": cannot create layer");
+    OGRFieldDefn field("Name", OFTString);
+    layer->CreateField(&field);
+    OGRFeature feature(layer->GetLayerDefn());
+    feature.SetField("Name", name.c_str());
+    OGRLineString line;
+    for (const MissionNode& n : nodes) line.addPoint(n.lon_deg, n.lat_deg, n.alt_amsl_m);
+    feature.SetGeometry(&line);
+    if (layer->CreateFeature(&feature) != OGRERR_NONE) {
+      throw IoError(out + ": cannot write feature");
+    }
+    // GDAL 3.6 reports a failed flush only through its error state.
+    CPLErrorReset();
+    ds->FlushCache();
+    if (CPLGetLastErrorType() >= CE_Failure) {
+      throw IoError(out + ": write failed: " + CPLGetLastErrorMsg());
+    }
+    ds.reset();  // close
+  });
 }
 
 }  // namespace
@@ -178,6 +190,8 @@ MissionFormat parse_mission_format(const std::string& name) {
 
 void export_mission(const json& result, const std::string& source, MissionFormat format,
                     const std::string& out, MissionAltitude altitude) {
+  // Checked whole before anything is written: types, finite numbers, plausible nodes.
+  validate_result_json(result, source);
   const std::vector<MissionNode> nodes = mission_nodes(result, source);
   const std::string name = result.contains("scenario") && result["scenario"].contains("name")
                                ? result["scenario"]["name"].get<std::string>()
@@ -187,6 +201,7 @@ void export_mission(const json& result, const std::string& source, MissionFormat
                          nodes.front().ground_m};
   const bool relative = altitude == MissionAltitude::relative;
   auto alt = [&](const MissionNode& n) { return relative ? n.alt_amsl_m - home.ground_m : n.alt_amsl_m; };
+  check_output_file(out, "--out");
   if (format == MissionFormat::kml || format == MissionFormat::geojson) {
     CPLStringList opts;
     if (format == MissionFormat::kml) {
@@ -199,8 +214,7 @@ void export_mission(const json& result, const std::string& source, MissionFormat
     }
     return;
   }
-  std::ofstream f(out, std::ios::binary | std::ios::trunc);
-  if (!f) throw InputError(out, "", "cannot open file for writing");
+  std::ostringstream f;
   if (format == MissionFormat::qgc) {
     json items = json::array();
     const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
@@ -263,8 +277,7 @@ void export_mission(const json& result, const std::string& source, MissionFormat
       f << '\n';
     }
   }
-  f.close();
-  if (!f) throw InputError(out, "", "error while writing file");
+  write_file_atomic(out, f.str());
 }
 
 }  // namespace uavplan

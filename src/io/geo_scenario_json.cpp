@@ -64,7 +64,8 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
 
   const ObjectReader t = root.object("terrain");
-  t.allow_only({"kind", "path", "nodata", "cell_m"}, " for kind \"geo_raster\"");
+  t.allow_only({"kind", "path", "nodata", "cell_m", "allow_remote"}, " for kind \"geo_raster\"");
+  if (t.find("allow_remote") != nullptr) g.raster.allow_remote = t.boolean("allow_remote");
   std::filesystem::path p(t.string("path"));
   if (!p.empty() && p.is_relative() && p.string().rfind("/vsi", 0) != 0) {
     p = std::filesystem::absolute(std::filesystem::path(base_dir.empty() ? "." : base_dir) / p)
@@ -173,6 +174,7 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
     terrain["nodata"] = to_string(g.raster.nodata);
   }
   if (g.raster.cell_m) terrain["cell_m"] = *g.raster.cell_m;
+  if (g.raster.allow_remote) terrain["allow_remote"] = true;
   json peaks = json::array();
   for (const GeoPeak& p : g.gaussian_peaks) {
     peaks.push_back({{"h_m", p.h_m},

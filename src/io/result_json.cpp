@@ -5,10 +5,10 @@
 #include "uavplan/io/result_json.hpp"
 
 #include <cmath>
-#include <fstream>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/geo/mission_export.hpp"
+#include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/lattice.hpp"
 
@@ -114,12 +114,9 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) 
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "", "cannot open file for writing");
+  check_output_file(path, "output file");
   // A planner message with a stray non-UTF-8 byte must not cost the user the whole result file.
-  out << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n';
-  out.close();
-  if (!out) throw InputError(path, "", "error while writing file");
+  write_file_atomic(path, j.dump(2, ' ', false, json::error_handler_t::replace) + '\n');
 }
 
 }  // namespace uavplan

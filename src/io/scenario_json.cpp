@@ -10,12 +10,14 @@
 #include <initializer_list>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
 #include "io/detail/geo_scenario_json.hpp"
 #include "io/detail/json_reader.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/input_file.hpp"
 
 namespace uavplan {
 namespace {
@@ -48,7 +50,7 @@ TerrainSpec read_terrain(const ObjectReader& r, const std::string& base_dir) {
     t.sine.g = r.number("g");
     t.extent = read_extent(r.object("extent_km"));
   } else {
-    r.allow_only({"kind", "path", "xy_to_km", "z_to_km"}, " for kind \"raster\"");
+    r.allow_only({"kind", "path", "xy_to_km", "z_to_km", "allow_remote"}, " for kind \"raster\"");
     t.kind = TerrainKind::raster;
     std::filesystem::path p(r.string("path"));
     if (!p.empty() && p.is_relative() && !base_dir.empty() && base_dir != ".") {
@@ -57,6 +59,7 @@ TerrainSpec read_terrain(const ObjectReader& r, const std::string& base_dir) {
     t.raster_path = p.string();
     t.raster.xy_to_km = r.number("xy_to_km");
     t.raster.z_to_km = r.number("z_to_km");
+    if (r.find("allow_remote") != nullptr) t.raster.allow_remote = r.boolean("allow_remote");
   }
   return t;
 }
@@ -149,7 +152,7 @@ CostWeights read_cost(const ObjectReader& r) {
 
 // nlohmann keeps the last of duplicate keys without a word; in a hand-edited scenario a
 // duplicate is almost always an edit that did not take effect, so it is refused.
-json parse_rejecting_duplicates(std::istream& in) {
+json parse_rejecting_duplicates(std::istream& in, const std::string& field) {
   std::vector<std::set<std::string>> keys_per_object;
   json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
     if (event == json::parse_event_t::object_start) {
@@ -159,7 +162,7 @@ json parse_rejecting_duplicates(std::istream& in) {
     } else if (event == json::parse_event_t::key) {
       const auto& key = parsed.get_ref<const std::string&>();
       if (!keys_per_object.back().insert(key).second) {
-        throw InputError("scenario", "\"" + key + "\"", "duplicate key in the same object");
+        throw InputError(field, "\"" + printable(key) + "\"", "duplicate key in the same object");
       }
     }
     return true;
@@ -195,6 +198,7 @@ nlohmann::ordered_json scenario_to_json(const Scenario& s) {
                {"path", s.terrain.raster_path},
                {"xy_to_km", s.terrain.raster.xy_to_km},
                {"z_to_km", s.terrain.raster.z_to_km}};
+    if (s.terrain.raster.allow_remote) terrain["allow_remote"] = true;
   }
   json peaks = json::array();
   for (const GaussianPeak& p : s.threats.gaussian_peaks) {
@@ -264,25 +268,32 @@ Scenario scenario_from_json(const nlohmann::json& j, const std::string& base_dir
   return s;
 }
 
-Scenario load_scenario_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError("scenario", path, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("scenario", path, "cannot open file (missing or unreadable)");
-  json j;
+namespace detail {
+
+json read_json_file(const std::string& path, const std::string& field) {
+  // Regular files only (a FIFO blocks, /dev/zero never ends), and a bounded size.
+  std::istringstream in(read_file_capped(path, field));
   try {
-    j = parse_rejecting_duplicates(in);
+    return parse_rejecting_duplicates(in, field);
   } catch (const json::parse_error& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: ...";
-    // the bracketed id means nothing to a user, the position does.
+    // the bracketed id means nothing to a user, the position does. It quotes the bytes last
+    // read, which may be binary.
     std::string what = e.what();
     if (auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 && pos != what.npos) {
       what = what.substr(pos + 2);
     }
-    throw InputError("scenario", path,
-                     "invalid JSON: " + what + " (byte " + std::to_string(e.byte) + ")");
+    throw InputError(
+        field, printable(path),
+        "invalid JSON: " + printable(what, 200) + " (byte " + std::to_string(e.byte) + ")");
   }
+}
+
+}  // namespace detail
+
+Scenario load_scenario_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  const json j = detail::read_json_file(path, "scenario");
   const fs::path parent = fs::path(path).parent_path();
   Scenario s = scenario_from_json(j, parent.empty() ? "." : parent.string());
   if (j.find("name") == j.end()) s.name = fs::path(path).stem().string();

@@ -8,10 +8,13 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/input_file.hpp"
+#include "uavplan/io/atomic_file.hpp"
 
 namespace uavplan {
 namespace {
@@ -46,27 +49,40 @@ bool parse_number(std::string_view text, double& out) {
 }  // namespace
 
 void write_trajectory_csv(const std::string& path, const Trajectory& nodes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "", "cannot open file for writing");
+  check_output_file(path, "output file");
+  std::ostringstream out;
   out.precision(std::numeric_limits<double>::max_digits10);
   out << "x,y,z\n";
   for (const Vec3& p : nodes) out << p.x << ',' << p.y << ',' << p.z << '\n';
-  out.close();
-  if (!out) throw InputError(path, "", "error while writing file");
+  write_file_atomic(path, out.str());
 }
 
 Trajectory read_trajectory_csv(const std::string& path) {
+  // stat first: a FIFO would block the open, a device (/dev/zero) would never end.
+  require_regular_file(path, "trajectory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file (missing or unreadable)");
+  if (!in) throw InputError(printable(path), "", "cannot open file (missing or unreadable)");
+  return read_trajectory_csv(in, printable(path));
+}
+
+Trajectory read_trajectory_csv(std::istream& in, const std::string& path) {
   Trajectory nodes;
   bool have_header = false;
   std::string raw;
-  for (long line_no = 1; std::getline(in, raw); ++line_no) {
+  for (long line_no = 1;; ++line_no) {
+    const LineRead got = read_line_capped(in, raw);
+    if (got == LineRead::end) break;
+    if (got == LineRead::too_long) {
+      throw InputError(
+          path, "line " + std::to_string(line_no),
+          "longer than " + std::to_string(kMaxLineBytes) + " bytes; not a trajectory CSV");
+    }
     std::string_view line = raw;
     if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (trim(line).empty()) continue;
-    const std::string where = "line " + std::to_string(line_no) + ": " + std::string(line);
+    // Echoed escaped and cut: the line may be binary or megabytes long.
+    const std::string where = "line " + std::to_string(line_no) + ": " + printable(line);
     const auto fields = split_fields(line);
     if (!have_header) {
       if (fields.size() != 3 || fields[0] != "x" || fields[1] != "y" || fields[2] != "z") {
@@ -83,7 +99,7 @@ Trajectory read_trajectory_csv(const std::string& path) {
     for (int c = 0; c < 3; ++c) {
       if (!parse_number(fields[c], v[c])) {
         throw InputError(path, where,
-                         std::string("column ") + "xyz"[c] + ": \"" + std::string(fields[c]) +
+                         std::string("column ") + "xyz"[c] + ": \"" + printable(fields[c], 40) +
                              "\" is not a finite number");
       }
     }

@@ -1,6 +1,8 @@
 // Raster DEM through GDAL: the first band is read once into memory (km), then interpolated
 // bilinearly between cell centres. The extent is the rectangle of cell centres, so every point
 // of it has four neighbours; no-data cells are rejected at load time.
+#include "uavplan/terrain/raster_terrain.hpp"
+
 #include <gdal_priv.h>
 
 #include <algorithm>
@@ -9,7 +11,7 @@
 #include <mutex>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/terrain/raster_terrain.hpp"
+#include "uavplan/terrain/raster_source.hpp"
 
 namespace uavplan {
 
@@ -58,10 +60,7 @@ RasterTerrain::RasterTerrain(int cols, int rows, double x0_km, double y0_km, dou
 
 RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& options) {
   register_gdal_once();
-  const bool virtual_path = path.rfind("/vsi", 0) == 0;
-  if (!virtual_path && !std::filesystem::exists(path)) {
-    throw InputError("terrain.path", path, "file does not exist");
-  }
+  check_raster_source(path, options.allow_remote);
   std::unique_ptr<GDALDataset> ds(
       static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
   if (!ds) {

@@ -51,6 +51,10 @@ struct ExperimentOptions {
   bool plots = true;      // false: data and report only (no python3 needed)
   std::string plots_dir;  // scripts/plots; empty = found next to the executable or the source
   std::function<void(const ExperimentProgress&)> progress;
+  // Asked between runs: nonzero (the signal number, e.g. SIGTERM) stops the experiment; the runs
+  // so far are written with a report marked interrupted (ExperimentOutput::interrupted_by). The
+  // command line sets it from its SIGINT/SIGTERM handler.
+  std::function<int()> interrupted;
 
   // Throws InputError naming the option (as the command line spells it) on the first bad value.
   void validate() const;
@@ -68,9 +72,13 @@ struct ExperimentOutput {
   // regardless, and the command line exits 4 when this is not empty.
   std::vector<std::string> warnings;
   double wall_seconds = 0.0;
+  int interrupted_by = 0;  // nonzero: stopped early by ExperimentOptions::interrupted (its value)
 };
 
-// Each writes runs.csv, summary.json, report.md, data/ and figures/ into options.out_dir.
+// Each writes runs.csv, summary.json, report.md, data/ and figures/ into options.out_dir, every
+// file atomically (io/atomic_file.hpp). While it runs, report.md says "in progress" and runs.csv
+// is rewritten with the runs completed so far at least every 10 s, so that even a run killed by
+// SIGKILL leaves complete files that say what they are.
 ExperimentOutput run_table2(const ExperimentOptions& options);
 ExperimentOutput run_stages(const ExperimentOptions& options);
 ExperimentOutput run_table4(const ExperimentOptions& options);

@@ -21,6 +21,7 @@ struct GeoRasterOptions {
   NodataPolicy nodata = NodataPolicy::error;
   double fill_value_m = 0.0;      // NodataPolicy::fill_value
   std::optional<double> cell_m;   // grid step of the warped grid; unset: the source's
+  bool allow_remote = false;      // terrain.allow_remote: let GDAL open URLs etc. (raster_source.hpp)
 };
 
 struct GeoRasterInfo {

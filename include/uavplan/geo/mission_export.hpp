@@ -30,7 +30,9 @@ struct MissionNode {
 std::vector<MissionNode> mission_nodes(const nlohmann::json& result, const std::string& source);
 
 MissionFormat parse_mission_format(const std::string& name);  // InputError for an unknown one
-// Writes the mission; InputError (field = out path) when it cannot be written.
+// Validates the result (validate_result_json), then writes the mission atomically
+// (io/atomic_file.hpp): InputError for a bad result or an unwritable place, IoError when a
+// write fails (the previous file stays).
 void export_mission(const nlohmann::json& result, const std::string& source, MissionFormat format,
                     const std::string& out_path, MissionAltitude altitude = MissionAltitude::amsl);
 

@@ -17,8 +17,16 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result);
 
 // The version string written as "uavplan_version" (the CMake project version).
 const char* uavplan_version();
-// Writes j pretty-printed (indent 2) with a trailing newline; InputError (field = path) when the
-// file cannot be written.
+// Writes j pretty-printed (indent 2) with a trailing newline, atomically (io/atomic_file.hpp):
+// InputError when the file's directory is missing or not writable, IoError when a write fails.
 void write_json_file(const std::string& path, const nlohmann::json& j);
+
+// Result files read back by `export` and `plot` (and any reader of plan --out): checks every
+// field they use (types, finite numbers, the scenario as a scenario file, nodes [x, y, z] within
+// the box of S and T widened by max(|ST|, 10 km) and at altitudes in [-12, 100] km, geo nodes at
+// most 1 km below the ground); InputError naming the field (source: field) otherwise.
+void validate_result_json(const nlohmann::json& result, const std::string& source);
+// Reads path (a regular file, bounded size, duplicate keys refused) and validates it.
+nlohmann::json read_result_file(const std::string& path);
 
 }  // namespace uavplan

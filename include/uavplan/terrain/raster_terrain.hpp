@@ -13,6 +13,7 @@ namespace uavplan {
 struct RasterOptions {
   double xy_to_km = 1.0;  // multiply raster x/y coordinates by this to get km
   double z_to_km = 1.0;   // multiply raster values by this to get km
+  bool allow_remote = false;  // terrain.allow_remote: let GDAL open URLs etc. (raster_source.hpp)
 };
 
 class RasterTerrain final : public Terrain {

@@ -15,6 +15,10 @@ namespace uavplan::detail {
 
 using nlohmann::json;
 
+// Reads and parses a JSON file as the scenario reader does: regular files only, bounded size,
+// duplicate keys refused; InputError(field, path, "invalid JSON: ...") with the position.
+json read_json_file(const std::string& path, const std::string& field);
+
 // Error messages quote the offending JSON value; a whole sub-object would drown the message.
 inline std::string quote_value(const json& j) {
   constexpr std::size_t kMax = 60;
@@ -88,6 +92,15 @@ class ObjectReader {
                        std::string("expected a string, got ") + v.type_name());
     }
     return v.get<std::string>();
+  }
+
+  bool boolean(std::string_view key) const {
+    const json& v = require(key);
+    if (!v.is_boolean()) {
+      throw InputError(child(key), quote_value(v),
+                       std::string("expected true or false, got ") + v.type_name());
+    }
+    return v.get<bool>();
   }
 
   ObjectReader object(std::string_view key) const { return {require(key), child(key)}; }

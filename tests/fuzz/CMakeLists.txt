@@ -1,0 +1,14 @@
+# libFuzzer targets of the readers that take untrusted files (docs/reliability.md): the scenario
+# reader (km and geo layouts), the trajectory CSV reader and the result reader of export/plot.
+# Seed corpora live in corpus/<target>/; `fuzz_<target> corpus/<target>` runs one.
+function(uavplan_add_fuzzer name)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE uavplan)
+  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+uavplan_add_fuzzer(scenario)
+uavplan_add_fuzzer(trajectory_csv)
+uavplan_add_fuzzer(result)
