@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan + UBSan incl. float-cast-overflow) in build-fuzz/
+# (the tree scripts/sanitize.sh uses, same flags)
 # and runs each for SECONDS (default 60) from its seed corpus in tests/fuzz/corpus/<target>.
 # Fails on the first crash, sanitizer report, uncaught exception or input slower than 20 s;
 # the reproducer is written to build-fuzz/crash-*. Usage: scripts/fuzz.sh [SECONDS [TARGET...]]
@@ -13,7 +14,7 @@ targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then targets=(scenario trajectory_csv result); fi
 dir="$UAVPLAN_ROOT/build-fuzz"
 cmake -S "$UAVPLAN_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DUAVPLAN_BUILD_FUZZ=ON -DUAVPLAN_BUILD_TESTS=OFF -DUAVPLAN_BUILD_BENCH=OFF >/dev/null
+  -DUAVPLAN_BUILD_FUZZ=ON -DUAVPLAN_BUILD_TESTS=ON -DUAVPLAN_BUILD_BENCH=OFF >/dev/null
 cmake --build "$dir" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export LSAN_OPTIONS="suppressions=$UAVPLAN_ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
