@@ -20,6 +20,8 @@ option(UAVPLAN_INSTALL "Install the library, headers, CLI and CMake package"
        ${PROJECT_IS_TOP_LEVEL})
 
 include(GNUInstallDirs)
+# Sanitizer and fuzz builds (UAVPLAN_SANITIZE, UAVPLAN_BUILD_FUZZ): flags for every target.
+include(tests/fuzz/sanitizers.cmake)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -104,4 +106,8 @@ if(UAVPLAN_INSTALL)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/uavplanConfig.cmake
                 ${CMAKE_CURRENT_BINARY_DIR}/uavplanConfigVersion.cmake
           DESTINATION ${UAVPLAN_CMAKE_DIR})
+endif()
+
+if(UAVPLAN_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

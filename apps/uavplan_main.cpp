@@ -3,12 +3,14 @@
 // (solved / feasible), 1 a valid run with no feasible answer, 2 bad input or bad usage, 3 an
 // internal error. Everything here is glue; the model, planners and file formats live in the
 // library so that the tests and the benchmarks see the same code.
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -34,6 +36,7 @@
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/mission_export.hpp"
 #include "uavplan/geo/mission_import.hpp"
+#include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"
@@ -54,6 +57,7 @@ constexpr int kExitNoSolution = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 constexpr int kExitTool = 4;  // a needed external tool (python3 + matplotlib for figures) is missing
+constexpr int kExitIo = 5;    // an output could not be written (disk full, I/O error)
 
 // CLI11's Range validator prints its upper bound, which for "no upper bound" is a 300-digit
 // number; this one says only what is required.
@@ -191,7 +195,10 @@ void print_table(std::ostream& out, const std::vector<std::string>& header,
 // uavplan scenario
 
 int run_scenario(const ScenarioSource& src) {
-  std::cout << scenario_to_json(load_scenario(src)).dump(2) << '\n';
+  // The name may come from a file name that is not UTF-8; JSON output must stay valid.
+  std::cout << scenario_to_json(load_scenario(src))
+                   .dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+            << '\n';
   return kExitOk;
 }
 
@@ -286,8 +293,13 @@ int run_plan(const PlanArgs& args) {
   // The planner is made before the (possibly long) lattice build so that a bad option fails
   // at once.
   const std::unique_ptr<Planner> planner = make_planner(args.algo, options);
-  // A missing matplotlib should fail before the planning, not after it.
-  if (!args.plot_dir.empty()) find_plot_environment();
+  // A missing matplotlib or an unwritable output should fail before the planning, not after it.
+  if (!args.out_json.empty()) check_output_file(args.out_json, "--out");
+  if (!args.out_csv.empty()) check_output_file(args.out_csv, "--csv");
+  if (!args.plot_dir.empty()) {
+    find_plot_environment();
+    check_output_dir(args.plot_dir, "--plot");
+  }
   // Likewise a bad refinement option (its limits against the scenario are checked by refine()).
   RefineOptions refine_options;
   if (args.refine_angle_margin_deg) refine_options.angle_margin_deg = *args.refine_angle_margin_deg;
@@ -334,7 +346,6 @@ int run_plan(const PlanArgs& args) {
     if (result.nodes.empty()) {
       std::cerr << "note: no trajectory to plot into " << args.plot_dir << '\n';
     } else {
-      std::filesystem::create_directories(args.plot_dir);
       const std::string json_path = (std::filesystem::path(args.plot_dir) / "result.json").string();
       write_json_file(json_path, result_to_json(problem, result, reported_refined));
       figures = plot_result_file(json_path, args.plot_dir);
@@ -452,6 +463,7 @@ int run_eval(const EvalArgs& args) {
                            "\"geo_raster\")");
     }
   }
+  if (!args.out_json.empty()) check_output_file(args.out_json, "--json");
   // The evaluator needs the terrain and the placed endpoints, not the lattice tables.
   ProblemOptions options;
   options.build_lattice = false;
@@ -485,7 +497,7 @@ int run_eval(const EvalArgs& args) {
             << "endpoints         S = (" << format_number(s.x) << ", " << format_number(s.y) << ", "
             << format_number(s.z) << "), T = (" << format_number(t.x) << ", " << format_number(t.y)
             << ", " << format_number(t.z) << ")\n"
-            << "trajectory        " << args.path << " (" << to_string(format) << "), "
+            << "trajectory        " << printable(args.path, 200) << " (" << to_string(format) << "), "
             << nodes.size() << " nodes\n";
   if (mission) {
     for (const std::string& note : mission->notes)
@@ -533,6 +545,25 @@ int run_eval(const EvalArgs& args) {
 
 // --------------------------------------------------------------------------------------------
 // uavplan experiment / uavplan plot
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void on_stop_signal(int sig) {
+  if (g_stop_signal != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop_signal = sig;
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 struct ExperimentArgs {
   ScenarioSource scenario;
@@ -590,6 +621,10 @@ int run_experiment_cmd(ExperimentArgs& args) {
                          : std::filesystem::path(args.scenario.file).filename().string();
   o.plots = !args.no_plots;
   o.progress = make_experiment_progress(args.quiet);
+  // SIGINT/SIGTERM stop the experiment between runs; what was measured is written, marked
+  // interrupted. A second signal ends the process at once.
+  install_stop_handlers();
+  o.interrupted = [] { return static_cast<int>(g_stop_signal); };
   const ExperimentOutput out = run_experiment(args.name, o);
   if (o.progress && isatty(STDERR_FILENO) != 0) std::fprintf(stderr, "\r\033[K");
   if (!args.quiet) {
@@ -597,6 +632,12 @@ int run_experiment_cmd(ExperimentArgs& args) {
               << " s\nreport     " << out.report_md << "\nruns       " << out.runs_csv
               << "\nsummary    " << out.summary_json << '\n';
     for (const std::string& f : out.figures) std::cout << "figure     " << f << '\n';
+  }
+  if (out.interrupted_by != 0) {
+    std::cerr << "interrupted by signal " << out.interrupted_by << "; " << out.runs_csv
+              << " holds the runs completed so far, " << out.report_md
+              << " is marked interrupted\n";
+    return 128 + out.interrupted_by;  // the shell's convention for a command ended by a signal
   }
   for (const std::string& w : out.warnings) std::cerr << "error: " << w << '\n';
   return out.warnings.empty() ? kExitOk : kExitTool;
@@ -630,10 +671,9 @@ int run_export(const ExportArgs& args) {
   const MissionFormat format = parse_mission_format(args.format);
   // A mode the format cannot state is a usage error, whatever the result holds.
   check_mission_altitude(format, options.altitude);
-  std::ifstream in(args.result, std::ios::binary);
-  if (!in) throw InputError(args.result, "", "cannot open result file (missing or unreadable)");
-  json result = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (result.is_discarded()) throw InputError(args.result, "", "not valid JSON");
+  // Validated whole (types, finite, plausible) before anything is written.
+  const json result = read_result_file(args.result);
+  check_output_file(args.out, "--out");
   // Not flyable: a valid result with no trajectory to fly, exit 1 as plan's own verdict.
   if (const std::string why = export_refusal(result); !why.empty() && !args.allow_infeasible) {
     std::cerr << "error: " << args.result << ": " << why
@@ -669,7 +709,8 @@ int run(int argc, char** argv) {
       "Units: km for lengths and heights, degrees for angles.\n"
       "Exit codes: 0 solved/feasible, 1 no feasible trajectory or budget exhausted, 2 bad "
       "input or usage, 3 internal error, 4 missing external tool (python3 + matplotlib for "
-      "figures)."};
+      "figures), 5 an output file could not be written (disk full, I/O error; the previous "
+      "file is kept), 128 + N experiment stopped by signal N (its files are complete)."};
   app.set_version_flag("--version", uavplan_version());
   app.require_subcommand(1);
 
@@ -941,6 +982,9 @@ int main(int argc, char** argv) {
     std::cerr << "error: out of memory: the input needs more memory than is available; lower "
                  "the lattice or population sizes, or set a --max-memory the machine can hold\n";
     return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << '\n';
     return kExitInternal;

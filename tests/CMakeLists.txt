@@ -80,3 +80,9 @@ target_include_directories(test_limits PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_limits PRIVATE UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                                                UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_limits uavplan_cli)
+# Hostile inputs, atomic outputs and interrupted experiments (docs/reliability.md).
+uavplan_add_test(test_reliability)
+target_compile_definitions(test_reliability PRIVATE
+                           UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
+add_dependencies(test_reliability uavplan_cli)

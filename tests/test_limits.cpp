@@ -318,10 +318,11 @@ TEST(Memory, RasterHeaderIsCheckedBeforeTheBodyIsRead) {
   uavplan_test::write_text(path,
                            "ncols 20000\nnrows 20000\nxllcorner 0\nyllcorner 0\ncellsize 1\n"
                            "1 2 3\n4 5 6\n7 8 9\n");
-  const std::string msg = error_of<MemoryLimitError>(
+  // Refused before the body is read, by the file-size check of the header (a body too short
+  // for the cells it declares) or by the memory estimate, whichever meets it first.
+  const std::string msg = error_of<InputError>(
       [&] { RasterTerrain::load(path, RasterOptions{}, std::uint64_t{64} << 20); });
   EXPECT_TRUE(contains(msg, "20000 x 20000")) << msg;
-  EXPECT_TRUE(contains(msg, "needs about 6.0 GiB")) << msg;
 }
 
 TEST(Memory, Table2CountsTheLatticesItHoldsTogether) {

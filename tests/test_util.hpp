@@ -77,11 +77,12 @@ struct CliRun {
   std::string err;
 };
 
-// Runs `uavplan ARGS` with stdout and stderr captured in files of dir.
-inline CliRun run_cli(const TempDir& dir, const std::string& args) {
+// Runs `uavplan ARGS` with stdout and stderr captured in files of dir; env, if given, is put
+// before the command (VAR=value ...).
+inline CliRun run_cli(const TempDir& dir, const std::string& args, const std::string& env = "") {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd =
-      quote(UAVPLAN_CLI) + " " + args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
+  const std::string cmd = env + " " + quote(UAVPLAN_CLI) + " " + args + " >" + quote(out) + " 2>" +
+                          quote(err) + " </dev/null";
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -23,6 +23,7 @@
 #include "terrain/detail/gdal_errors.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
+#include "uavplan/terrain/raster_source.hpp"
 
 namespace uavplan {
 
@@ -60,7 +61,8 @@ struct NoPam {
 
 // Opens the raster; errors (the scoped capture of the caller) give GDAL's own reason.
 DatasetPtr open_raster(const std::string& path, std::string& opened,
-                       const detail::GdalErrorCapture& errors) {
+                       const detail::GdalErrorCapture& errors, bool allow_remote) {
+  check_raster_source(path, allow_remote);  // before GDAL: no network, no FIFO, no huge header
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!virtual_path && std::filesystem::is_directory(path)) fail(path, "is a directory");
@@ -291,7 +293,7 @@ void check_points_on_raster(const std::string& path, const GeoRasterOptions& opt
   const detail::GdalErrorCapture gdal_errors;
   NoPam no_pam;
   GeoRasterInfo info;
-  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors);
+  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors, options.allow_remote);
   info.driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "?";
   double gt[6];
   if (ds->GetGeoTransform(gt) != CE_None)
@@ -449,7 +451,7 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
   const detail::GdalErrorCapture gdal_errors;
   NoPam no_pam;
   GeoRasterInfo info;
-  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors);
+  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors, options.allow_remote);
   info.driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "?";
   const int src_cols = ds->GetRasterXSize();
   const int src_rows = ds->GetRasterYSize();

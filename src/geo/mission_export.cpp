@@ -10,8 +10,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include "geo/detail/mavlink.hpp"
 #include "io/detail/geo_scenario_json.hpp"
@@ -20,6 +20,8 @@
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/geo_raster.hpp"
+#include "uavplan/io/atomic_file.hpp"
+#include "uavplan/io/result_json.hpp"
 #include "uavplan/model/problem.hpp"
 
 namespace uavplan {
@@ -60,35 +62,45 @@ void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& ou
   const detail::GdalErrorCapture gdal_errors;  // GDAL's reasons; the host's handler stays
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name);
   if (driver == nullptr) throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
-  VSIUnlink(out.c_str());
-  std::unique_ptr<GDALDataset> ds(driver->Create(out.c_str(), 0, 0, 0, GDT_Unknown, options));
-  if (!ds) throw InputError(out, "", "cannot create: " + gdal_errors.reason());
-  OGRSpatialReference wgs84;
-  wgs84.SetWellKnownGeogCS("WGS84");
-  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  OGRLayer* layer = ds->CreateLayer("trajectory", &wgs84, wkbLineString25D, layer_options);
-  if (layer == nullptr) throw InputError(out, "", "cannot create layer");
-  // "Name" and "Description" are the fields OGR's KML driver writes as <name> and <description>.
-  for (const char* f : {"Name", "Description", "status"}) {
-    OGRFieldDefn field(f, OFTString);
-    layer->CreateField(&field);
-  }
-  OGRFieldDefn feasible("feasible", OFTInteger);
-  feasible.SetSubType(OFSTBoolean);
-  layer->CreateField(&feasible);
-  OGRFeature feature(layer->GetLayerDefn());
-  feature.SetField("Name", label.name.c_str());
-  const std::string description = label.warning.empty()
-                                      ? "uavplan result: status " + label.status + ", feasible"
-                                      : label.warning;
-  feature.SetField("Description", description.c_str());
-  feature.SetField("status", label.status.c_str());
-  feature.SetField("feasible", label.feasible ? 1 : 0);
-  OGRLineString line;
-  for (const MissionNode& n : nodes) line.addPoint(n.lon_deg, n.lat_deg, n.alt_amsl_m);
-  feature.SetGeometry(&line);
-  if (layer->CreateFeature(&feature) != OGRERR_NONE) throw InputError(out, "", "cannot write feature");
-  ds.reset();  // flush and close
+  // The driver writes a temporary of the same extension, which replaces out only when complete.
+  write_file_atomic_via(out, [&](const std::string& temp) {
+    std::unique_ptr<GDALDataset> ds(driver->Create(temp.c_str(), 0, 0, 0, GDT_Unknown, options));
+    if (!ds) throw IoError(out + ": cannot create: " + gdal_errors.reason());
+    OGRSpatialReference wgs84;
+    wgs84.SetWellKnownGeogCS("WGS84");
+    wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    OGRLayer* layer = ds->CreateLayer("trajectory", &wgs84, wkbLineString25D, layer_options);
+    if (layer == nullptr) throw IoError(out + ": cannot create layer");
+    // "Name" and "Description" are the fields OGR's KML driver writes as <name> and <description>.
+    for (const char* f : {"Name", "Description", "status"}) {
+      OGRFieldDefn field(f, OFTString);
+      layer->CreateField(&field);
+    }
+    OGRFieldDefn feasible("feasible", OFTInteger);
+    feasible.SetSubType(OFSTBoolean);
+    layer->CreateField(&feasible);
+    OGRFeature feature(layer->GetLayerDefn());
+    feature.SetField("Name", label.name.c_str());
+    const std::string description = label.warning.empty()
+                                        ? "uavplan result: status " + label.status + ", feasible"
+                                        : label.warning;
+    feature.SetField("Description", description.c_str());
+    feature.SetField("status", label.status.c_str());
+    feature.SetField("feasible", label.feasible ? 1 : 0);
+    OGRLineString line;
+    for (const MissionNode& n : nodes) line.addPoint(n.lon_deg, n.lat_deg, n.alt_amsl_m);
+    feature.SetGeometry(&line);
+    if (layer->CreateFeature(&feature) != OGRERR_NONE) {
+      throw IoError(out + ": cannot write feature");
+    }
+    // GDAL 3.6 reports a failed flush only through its error state.
+    CPLErrorReset();
+    ds->FlushCache();
+    if (CPLGetLastErrorType() >= CE_Failure) {
+      throw IoError(out + ": write failed: " + gdal_errors.reason());
+    }
+    ds.reset();  // close
+  });
 }
 
 }  // namespace
@@ -275,6 +287,8 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
   if (!info.refusal.empty() && !options.allow_infeasible) {
     throw InputError(source, "", info.refusal + "; not exported (allow_infeasible to force)");
   }
+  // Checked whole before anything is written: types, finite numbers, plausible nodes.
+  validate_result_json(result, source);
   const std::string warning =
       info.refusal.empty() ? "" : "NOT FLYABLE, exported on request: " + info.refusal;
   const std::vector<MissionNode> nodes = mission_nodes(result, source);
@@ -292,6 +306,7 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
                          nodes.front().ground_m};
   const bool relative = options.altitude == MissionAltitude::relative;
   auto alt = [&](const MissionNode& n) { return relative ? n.alt_amsl_m - home.ground_m : n.alt_amsl_m; };
+  check_output_file(out, "--out");
   if (format == MissionFormat::kml || format == MissionFormat::geojson) {
     const LineLabel label{name, string_at(result, "status"), info.refusal.empty(), warning};
     CPLStringList opts;
@@ -306,8 +321,7 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
     info.marked = !info.refusal.empty();
     return info;
   }
-  std::ofstream f(out, std::ios::binary | std::ios::trunc);
-  if (!f) throw InputError(out, "", "cannot open file for writing");
+  std::ostringstream f;
   if (format == MissionFormat::qgc) {
     json items = json::array();
     const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
@@ -387,8 +401,7 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
       f << '\n';
     }
   }
-  f.close();
-  if (!f) throw InputError(out, "", "error while writing file");
+  write_file_atomic(out, f.str());
   return info;
 }
 

@@ -24,6 +24,7 @@
 #include "geo/detail/mavlink.hpp"
 #include "io/detail/csv_fields.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/input_file.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/model/problem.hpp"
 
@@ -34,13 +35,9 @@ using namespace detail;
 
 namespace {
 
+// Regular files only (a FIFO blocks, /dev/zero never ends), and a bounded size.
 std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file (missing or unreadable)");
-  std::stringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError(path, "", "error while reading file");
-  std::string text = s.str();
+  std::string text = read_file_capped(path, "mission");
   if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
   return text;
 }
@@ -393,6 +390,7 @@ TrackFormat detect_track_format(const std::string& path) {
 }
 
 Mission read_mission(const std::string& path, TrackFormat format) {
+  require_regular_file(path, "mission");  // before OGR or a stream opens it
   Mission m;
   switch (format) {
     case TrackFormat::csv:

@@ -10,6 +10,7 @@
 #include <initializer_list>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "io/detail/geo_scenario_json.hpp"
 #include "io/detail/json_reader.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/input_file.hpp"
 
 namespace uavplan {
 namespace {
@@ -49,7 +51,7 @@ TerrainSpec read_terrain(const ObjectReader& r, const std::string& base_dir) {
     t.sine.g = r.number("g");
     t.extent = read_extent(r.object("extent_km"));
   } else {
-    r.allow_only({"kind", "path", "xy_to_km", "z_to_km"}, " for kind \"raster\"");
+    r.allow_only({"kind", "path", "xy_to_km", "z_to_km", "allow_remote"}, " for kind \"raster\"");
     t.kind = TerrainKind::raster;
     std::filesystem::path p(r.string("path"));
     if (!p.empty() && p.is_relative() && !base_dir.empty() && base_dir != ".") {
@@ -58,6 +60,7 @@ TerrainSpec read_terrain(const ObjectReader& r, const std::string& base_dir) {
     t.raster_path = p.string();
     t.raster.xy_to_km = r.number("xy_to_km");
     t.raster.z_to_km = r.number("z_to_km");
+    if (r.find("allow_remote") != nullptr) t.raster.allow_remote = r.boolean("allow_remote");
   }
   return t;
 }
@@ -164,6 +167,7 @@ nlohmann::ordered_json scenario_to_json(const Scenario& s) {
                {"path", s.terrain.raster_path},
                {"xy_to_km", s.terrain.raster.xy_to_km},
                {"z_to_km", s.terrain.raster.z_to_km}};
+    if (s.terrain.raster.allow_remote) terrain["allow_remote"] = true;
   }
   json peaks = json::array();
   for (const GaussianPeak& p : s.threats.gaussian_peaks) {
@@ -300,12 +304,13 @@ json read_json_impl(Input&& input, const std::string& field, const JsonReadOptio
                      "number out of range: its magnitude exceeds the largest double (1.8e308)");
   } catch (const json::parse_error& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: ...";
-    // the bracketed id means nothing to a user, the position does.
+    // the bracketed id means nothing to a user, the position does. It quotes the bytes last
+    // read, which may be binary.
     std::string what = e.what();
     if (auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 && pos != what.npos) {
       what = what.substr(pos + 2);
     }
-    throw InputError(field, "", "invalid JSON: " + what + " (byte " + std::to_string(e.byte) + ")");
+    throw InputError(field, "", "invalid JSON: " + printable(what, 200) + " (byte " + std::to_string(e.byte) + ")");
   }
 }
 
@@ -319,15 +324,23 @@ json read_json(const std::string& text, const std::string& field, const JsonRead
   return read_json_impl(text, field, options);
 }
 
+namespace detail {
+
+json read_json_file(const std::string& path, const std::string& field) {
+  // Regular files only (a FIFO blocks, /dev/zero never ends), and a bounded size.
+  const std::string text = read_file_capped(path, field);
+  JsonReadOptions read;
+  read.reject_duplicate_keys = true;
+  return read_json(text, field + " " + printable(path), read);
+}
+
+}  // namespace detail
+
 Scenario load_scenario_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError("scenario", path, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("scenario", path, "cannot open file (missing or unreadable)");
-  JsonReadOptions read;
-  read.reject_duplicate_keys = true;
-  const json j = read_json(in, "scenario " + path, read);
+  const json j = detail::read_json_file(path, "scenario");
   const fs::path parent = fs::path(path).parent_path();
   Scenario s = scenario_from_json(j, parent.empty() ? "." : parent.string());
   if (j.find("name") == j.end()) s.name = fs::path(path).stem().string();

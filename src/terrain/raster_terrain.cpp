@@ -12,6 +12,7 @@
 #include "terrain/detail/gdal_errors.hpp"
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/terrain/raster_source.hpp"
 
 namespace uavplan {
 
@@ -52,6 +53,7 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
                                   std::uint64_t max_memory_bytes) {
   // GDAL's messages for this file, for the reasons below (the host's handler stays in place).
   const detail::GdalErrorCapture gdal_errors;
+  check_raster_source(path, options.allow_remote);
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) {
     throw InputError("terrain.path", path, "file does not exist");

@@ -44,6 +44,7 @@ struct GeoRasterOptions {
   // without file or network access (EPSG:32613, WKT, a PROJ string). Empty: none given. A file
   // that declares a different CRS is refused (InputError naming terrain.crs).
   std::string crs;
+  bool allow_remote = false;      // terrain.allow_remote: let GDAL open URLs etc. (raster_source.hpp)
 };
 
 struct GeoRasterInfo {

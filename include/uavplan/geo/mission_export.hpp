@@ -55,9 +55,11 @@ std::string export_refusal(const nlohmann::json& result);
 // InputError (field "--altitude") when the format cannot state altitude that way.
 void check_mission_altitude(MissionFormat format, MissionAltitude altitude);
 
-// Writes the mission. InputError when the altitude mode does not fit the format (as
-// check_mission_altitude), when the result is refused and options.allow_infeasible is false
-// (field = source), and when the file cannot be written (field = out path).
+// Validates the result (validate_result_json), then writes the mission atomically
+// (io/atomic_file.hpp). InputError when the result is bad, when the altitude mode does not fit
+// the format (as check_mission_altitude), when the result is refused and
+// options.allow_infeasible is false (field = source), or when the place is unwritable; IoError
+// when a write fails (the previous file stays).
 MissionExportInfo export_mission(const nlohmann::json& result, const std::string& source,
                                  MissionFormat format, const std::string& out_path,
                                  const MissionExportOptions& options = {});

@@ -16,6 +16,10 @@ namespace uavplan::detail {
 
 using nlohmann::json;
 
+// Reads and parses a JSON file as the scenario reader does: regular files only, bounded size,
+// duplicate keys refused; InputError(field, path, "invalid JSON: ...") with the position.
+json read_json_file(const std::string& path, const std::string& field);
+
 // Error messages quote the offending JSON value; a whole sub-object would drown the message.
 // Bounded work whatever the value: a long string is cut before it is escaped, and a large
 // array or object is named by its size instead of being dumped.
