@@ -14,7 +14,8 @@ targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then targets=(scenario trajectory_csv result); fi
 dir="$UAVPLAN_ROOT/build-fuzz"
 cmake -S "$UAVPLAN_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DUAVPLAN_BUILD_FUZZ=ON -DUAVPLAN_BUILD_TESTS=ON -DUAVPLAN_BUILD_BENCH=OFF >/dev/null
+  -DUAVPLAN_BUILD_FUZZ=ON -DUAVPLAN_BUILD_TESTS=ON -DUAVPLAN_BUILD_BENCH=OFF \
+  -DUAVPLAN_BUILD_EXAMPLES=OFF -DUAVPLAN_INSTALL=OFF >/dev/null
 cmake --build "$dir" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export LSAN_OPTIONS="suppressions=$UAVPLAN_ROOT/tests/fuzz/lsan.supp:print_suppressions=0"

@@ -12,7 +12,8 @@ dir="$UAVPLAN_ROOT/build-fuzz"
 # RelWithDebInfo: optimised like the suite's Release build (the tests' sizes assume it) with
 # line numbers in the reports.
 cmake -S "$UAVPLAN_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DUAVPLAN_BUILD_FUZZ=ON -DUAVPLAN_BUILD_TESTS=ON -DUAVPLAN_BUILD_BENCH=OFF >/dev/null
+  -DUAVPLAN_BUILD_FUZZ=ON -DUAVPLAN_BUILD_TESTS=ON -DUAVPLAN_BUILD_BENCH=OFF \
+  -DUAVPLAN_BUILD_EXAMPLES=OFF -DUAVPLAN_INSTALL=OFF >/dev/null
 cmake --build "$dir" -j "$(nproc)"
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$UAVPLAN_ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
