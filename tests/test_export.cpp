@@ -74,9 +74,9 @@ class Export : public ::testing::Test {
     dir_ = std::make_unique<TempDir>("export");
     json sc = geo_test::geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.12, -105.49,
                                      40.15, 3800);
-    // Wide enough that the refined path stays off the corridor's edge: a node exactly on the
-    // map's boundary does not survive a lon/lat round trip inside it (see docs/real-terrain.md).
-    sc["frame"]["corridor_half_width_m"] = 1500;
+    // 1000 m: the refined path runs along the corridor's edge here, where the refinement keeps
+    // its nodes 1 cm inside so that they survive the lon/lat round trip of every format.
+    sc["frame"]["corridor_half_width_m"] = 1000;
     // A 45 m planning grid: at the default (a quarter of the 90 m source cell) SLSQP finds no
     // verified improvement of this path, and the refined-is-reported checks need one that moves.
     sc["terrain"]["cell_m"] = 45;

@@ -125,8 +125,12 @@ class RefineModel {
     return t;
   }
   void bounds(std::vector<double>& lo, std::vector<double>& hi) const {
-    const Extent e = terrain_.extent();
-    const double zmax = problem_.scenario().constraints.z_max_km;
+    // 1 cm inside the map's edges and below z_max: a node exactly on a bound does not survive
+    // the lon/lat round trip of an exported mission (export, then eval) inside it.
+    constexpr double kInsetKm = 1e-5;
+    Extent e = terrain_.extent();
+    e.x_min_km += kInsetKm, e.x_max_km -= kInsetKm, e.y_min_km += kInsetKm, e.y_max_km -= kInsetKm;
+    const double zmax = problem_.scenario().constraints.z_max_km - kInsetKm;
     lo.assign(variables(), 0.0);
     hi.assign(variables(), 0.0);
     for (int k = 1; k + 1 < n_; ++k) {
