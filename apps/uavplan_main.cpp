@@ -138,7 +138,7 @@ int run_scenario(const ScenarioSource& src) {
 
 struct PlanArgs {
   ScenarioSource scenario;
-  std::string algo = "dp";
+  std::string algo = "astar";
   std::uint64_t seed = 1;
   int threads = 0;
   double time_limit_s = std::numeric_limits<double>::infinity();
@@ -208,6 +208,9 @@ int run_plan(const PlanArgs& args) {
   problem_options.certified_edges = args.certified_edges;
   problem_options.prune_unreachable = !args.no_prune;
   problem_options.progress = make_progress(args.quiet);
+  // A planner that decides edges on demand does not need the tables; building them would be
+  // most of the work (docs/planners.md, "astar").
+  problem_options.lattice_tables = planner->needs_lattice_tables();
   const Problem problem = Problem::build(scenario, problem_options);
 
   PlanRequest request;
@@ -247,18 +250,25 @@ int run_plan(const PlanArgs& args) {
   }
 
   if (!args.quiet) {
-    const LatticeStats& st = problem.lattice().stats();
+    const Lattice& lat = problem.lattice_geometry();
+    const LatticeStats& st = lat.stats();
     std::cout << "scenario  " << scenario.name << " (" << problem.terrain().describe() << ")\n"
               << (problem.geo_frame() ? "frame     " + problem.geo_frame()->describe() + "\n"
                                       : std::string())
               << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
-              << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, " << st.feasible_edges
-              << " feasible edges of " << st.edges << " (" << st.pruned_edges
-              << " off every S-T path, not evaluated); built in "
-              << format_fixed(problem.lattice_build_seconds(), 3) << " s on " << threads
-              << (threads == 1 ? " thread\n" : " threads\n") << "seed      " << result.seed
-              << "\nbudget    " << result.evaluations << " evaluations; " << result.message
-              << "\n\n";
+              << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, ";
+    if (lat.has_tables()) {
+      std::cout << st.feasible_edges << " feasible edges of " << st.edges << " (" << st.pruned_edges
+                << " off every S-T path, not evaluated); built in "
+                << format_fixed(problem.lattice_build_seconds(), 3) << " s on " << threads
+                << (threads == 1 ? " thread\n" : " threads\n");
+    } else {
+      std::cout << lat.candidate_edges() << " candidate edges, decided on demand (no edge "
+                << "tables); geometry built in " << format_fixed(problem.lattice_build_seconds(), 3)
+                << " s\n";
+    }
+    std::cout << "seed      " << result.seed << "\nbudget    " << result.evaluations
+              << " evaluations; " << result.message << "\n\n";
     const Evaluation& e = result.evaluation;
     // With no trajectory the evaluator's zeros are not measurements; show them as absent.
     const bool have = !result.nodes.empty();

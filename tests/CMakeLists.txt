@@ -37,7 +37,9 @@ target_include_directories(test_ga PRIVATE ${PROJECT_SOURCE_DIR}/src)
 uavplan_add_test(test_geo)
 uavplan_add_test(test_export)
 uavplan_add_test(test_threats)
-foreach(t test_geo test_export test_threats)
+# The best-first planner against the full DP, real terrain included.
+uavplan_add_test(test_astar)
+foreach(t test_geo test_export test_threats test_astar)
   target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
                                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
   add_dependencies(${t} uavplan_cli)

@@ -21,6 +21,7 @@
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/scenario.hpp"
+#include "uavplan/planners/astar_planner.hpp"
 #include "uavplan/planners/dp_planner.hpp"
 #include "uavplan/planners/registry.hpp"
 
@@ -276,6 +277,21 @@ TEST_P(DpMatchesBruteForce, SameOptimumCost) {
   EXPECT_NEAR(e.cost, brute.cost, 1e-9);
 }
 
+// The best-first planner, on a problem built without edge tables, reaches the same optimum.
+TEST_P(DpMatchesBruteForce, AstarSameOptimumCost) {
+  ProblemOptions lazy;
+  lazy.lattice_tables = false;
+  const Problem problem = Problem::build(tiny_scenario(GetParam()), lazy);
+  const BruteResult brute = brute_force(problem);
+  ASSERT_GT(brute.feasible, 0) << "test configuration has no feasible path";
+  const PlanResult r = AstarPlanner().plan(problem, {});
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  EXPECT_NEAR(r.cost, brute.cost, 1e-9);
+  const Evaluation e = evaluate(problem, r.nodes);
+  EXPECT_TRUE(e.feasible);
+  EXPECT_NEAR(e.cost, brute.cost, 1e-9);
+}
+
 INSTANTIATE_TEST_SUITE_P(Tiny, DpMatchesBruteForce, ::testing::ValuesIn(tiny_cases()),
                          [](const auto& info) {
                            return info.param.name + "_turn" +
@@ -433,6 +449,13 @@ void expect_infeasible(const Problem& problem) {
                         r.message.find("plane") != std::string::npos;
   EXPECT_TRUE(says_why) << r.message;
   EXPECT_TRUE(std::isnan(r.cost) || r.nodes.empty() || !r.evaluation.feasible);
+  // The best-first planner explores every reachable state before giving up, so it gives the
+  // DP's report word for word.
+  ProblemOptions lazy;
+  lazy.lattice_tables = false;
+  const PlanResult a = AstarPlanner().plan(Problem::build(problem.scenario(), lazy), PlanRequest{});
+  EXPECT_EQ(a.status, PlanStatus::infeasible);
+  EXPECT_EQ(a.message, r.message);
 }
 
 TEST(DpInfeasible, RidgeAboveTheAirspace) {

@@ -82,6 +82,18 @@ double num(const json& j, const char* key) {
 
 }  // namespace
 
+}  // namespace uavplan::detail
+
+namespace uavplan {
+
+Scenario scaling_scenario(const Scenario& base, const std::string& sweep, int r) {
+  return detail::refine(base, sweep, r);
+}
+
+}  // namespace uavplan
+
+namespace uavplan::detail {
+
 std::string crossing_sentence(double b_dp, double a_dp, double b_dpga, double a_dpga,
                               double edges_min, double edges_max, int dpga_faster, int compared) {
   if (!std::isfinite(b_dp) || !std::isfinite(b_dpga)) return "";

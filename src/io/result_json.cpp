@@ -93,7 +93,7 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result) 
         {"terrain", problem.terrain().describe()},
         {"start", point(problem.start())},
         {"target", point(problem.target())},
-        {"lattice", lattice_stats_to_json(problem.lattice().stats())}}},
+        {"lattice", lattice_stats_to_json(problem.lattice_geometry().stats())}}},
       {"planner", result.planner},
       {"options", result.options.is_null() ? json::object() : result.options},
       {"status", to_string(result.status)},

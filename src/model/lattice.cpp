@@ -42,17 +42,117 @@ bool Lattice::turn_ok(int k, int u, int prev_row, int next_row) const {
   return p.turn[idx] != 0;
 }
 
+long Lattice::candidate_targets(int k, int u) const {
+  const Plane& p = planes_[k];
+  const Plane& next = planes_[k + 1];
+  const int r = p.rows[u], j = p.levels[u];
+  if (k + 1 == planes() - 1) {
+    return std::abs(next.rows[0] - r) <= l_y_ && std::abs(next.levels[0] - j) <= l_z_;
+  }
+  const int rows = std::min(row_max_, r + l_y_) - std::max(row_min_, r - l_y_) + 1;
+  const int levels = std::min(level_max_, j + l_z_) - std::max(0, j - l_z_) + 1;
+  return static_cast<long>(std::max(0, rows)) * std::max(0, levels);
+}
+
+long Lattice::candidate_edges() const {
+  long total = 0;
+  for (int k = 0; k + 1 < planes(); ++k) {
+    for (int u = 0; u < plane_size(k); ++u) total += candidate_targets(k, u);
+  }
+  return total;
+}
+
+EdgeChecker::EdgeChecker(const Problem& problem, const Lattice& lattice)
+    : problem_(problem),
+      lat_(lattice),
+      climb_(problem.scenario().constraints),
+      separate_dive_(problem.scenario().constraints.max_dive_deg.has_value()) {}
+
+long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& lowest) const {
+  const Lattice& lat = lat_;
+  const Lattice::Plane& pl = lat.planes_[k];
+  const Lattice::Plane& next = lat.planes_[k + 1];
+  const Constraints& c = problem_.scenario().constraints;
+  const bool first = k == 0;
+  const bool last = k + 1 == lat.planes() - 1;
+  const int levels_here = first ? 1 : lat.level_max_ + 1;
+  const int none = lat.level_max_ + 1;
+  const int lz = lat.l_z_;
+  const double h_z = problem_.scenario().lattice.h_z_km;
+  lowest.assign(static_cast<std::size_t>(levels_here), none);
+  const int trow = row + di;
+  const int u0 = first ? 0 : (row - lat.row_min_) * levels_here;
+  // Representative target on the line: the first existing level.
+  int v0 = -1;
+  for (int j = 0; j <= lat.level_max_ && v0 < 0; ++j) v0 = lat.node_at(k + 1, trow, j);
+  if (v0 < 0 || trow < next.live_row_lo || trow > next.live_row_hi) return 0;
+  const Vec3& a0 = pl.nodes[u0];
+  const Vec3& b0 = next.nodes[v0];
+  const int m = sample_intervals(horizontal_distance(a0, b0), c.sampling_step_km);
+  // The trajectory's own endpoints are governed by the placement rule, not sampled.
+  detail::LineClearance line(problem_.terrain(), c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
+                             first ? 1 : 0, last ? m - 1 : m);
+  // Clearance is monotone in both altitudes (every sample altitude is non-decreasing in za and
+  // zb, also in floating point), so the lowest clear target level never rises with the source
+  // level and each source level needs only the tests that step below the previous one.
+  int known_clear = none;
+  for (int lu = 0; lu < levels_here; ++lu) {
+    const int u = u0 + lu;
+    if (!lat.live(k, u)) continue;
+    const Vec3& a = pl.nodes[u];
+    const int lev = pl.levels[u];
+    if (last) {
+      lowest[lu] = line.clear(a.z, b0.z) ? next.levels[0] : none;
+      continue;
+    }
+    // Only live target levels are searched; known_clear stays valid whatever the range, since
+    // every level at or above it is clear.
+    const int lo = std::max({0, lev - lz, next.live_level_lo});
+    const int hi = std::min({lat.level_max_, lev + lz, next.live_level_hi});
+    int low = std::max(lo, std::min(known_clear, hi + 1));
+    while (low - 1 >= lo && line.clear(a.z, (low - 1) * h_z)) --low;
+    if (low <= hi) known_clear = low;
+    lowest[lu] = low > hi ? none : low;
+  }
+  return line.samples_evaluated();
+}
+
+EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) const {
+  const Lattice& lat = lat_;
+  const Lattice::Plane& next = lat.planes_[k + 1];
+  const Constraints& c = problem_.scenario().constraints;
+  const int trow = lat.row(k, u) + lat.decision_di(d);
+  const int tlev = lat.level(k, u) + lat.decision_dj(d);
+  if (!lat.live(k, u) || trow < next.live_row_lo || trow > next.live_row_hi ||
+      tlev < next.live_level_lo || tlev > next.live_level_hi) {
+    return EdgeStatus::pruned;
+  }
+  const Vec3& a = lat.node(k, u);
+  const Vec3& b = next.nodes[lat.edge_target(k, u, d)];
+  if (distance(a, b) < c.min_segment_km) return EdgeStatus::min_segment;
+  if (!climb_.allows(a, b)) {
+    return separate_dive_ && b.z < a.z ? EdgeStatus::max_dive : EdgeStatus::max_climb;
+  }
+  const std::vector<NoFlyCylinder>& cylinders = problem_.scenario().threats.no_fly_cylinders;
+  if (!cylinders.empty() && first_cylinder_hit(a, b, cylinders) >= 0) return EdgeStatus::threat;
+  if (tlev < lowest) return EdgeStatus::clearance;
+  if (lat.certified_edges_) {
+    CertifyOptions certify;
+    certify.verdict_only = true;  // only the sign matters for an edge
+    if (certify_segment(problem_.terrain(), a, b, c.clearance_km, certify).verdict !=
+        CertifiedVerdict::clear) {
+      return EdgeStatus::clearance;
+    }
+  }
+  cost = segment_cost(a, b, problem_.scenario().cost);
+  return EdgeStatus::ok;
+}
+
 struct LatticeBuilder {
   const Problem& problem;
   Lattice& lat;
   double h_y, h_z;
-  bool certified;
   bool prune;
-  CertifyOptions certify = [] {
-    CertifyOptions o;
-    o.verdict_only = true;  // only the sign matters for an edge
-    return o;
-  }();
 
   void make_nodes() {
     const int n = problem.n();
@@ -116,8 +216,6 @@ struct LatticeBuilder {
     }
   }
 
-  int lattice_level_of(int k) const { return lat.planes_[k].levels[0]; }
-
   struct PlaneCounts {
     long samples = 0, edges = 0, feasible = 0, pruned = 0;
   };
@@ -126,9 +224,6 @@ struct LatticeBuilder {
   PlaneCounts build_plane(int k) {
     const int n = problem.n();
     const Constraints& c = problem.scenario().constraints;
-    const ClimbLimit climb(c);
-    const bool separate_dive = c.max_dive_deg.has_value();
-    const std::vector<NoFlyCylinder>& cylinders = problem.scenario().threats.no_fly_cylinders;
     const double max_turn = deg_to_rad(c.max_turn_deg);
     const int ly = lat.l_y_, lz = lat.l_z_;
     const int dcount = lat.decisions();
@@ -159,10 +254,7 @@ struct LatticeBuilder {
       }
     }
 
-    if (k == n - 1) return counts;
-    const bool first = k == 0;
-    const bool last = k + 1 == n - 1;
-    const Lattice::Plane& next = lat.planes_[k + 1];
+    if (k == n - 1 || !lat.has_tables_) return counts;
     // Table rows for the live nodes; the others only count their candidate edges (all pruned).
     pl.slot.assign(pl.nodes.size(), -1);
     int live_nodes = 0;
@@ -171,15 +263,7 @@ struct LatticeBuilder {
         pl.slot[u] = live_nodes++;
         continue;
       }
-      const int r = pl.rows[u], j = pl.levels[u];
-      long targets = 0;
-      if (last) {
-        targets = std::abs(next.rows[0] - r) <= ly && std::abs(next.levels[0] - j) <= lz;
-      } else {
-        const int rows = std::min(lat.row_max_, r + ly) - std::max(lat.row_min_, r - ly) + 1;
-        const int levels = std::min(lat.level_max_, j + lz) - std::max(0, j - lz) + 1;
-        targets = static_cast<long>(std::max(0, rows)) * std::max(0, levels);
-      }
+      const long targets = lat.candidate_targets(k, u);
       counts.edges += targets;
       counts.pruned += targets;
     }
@@ -188,99 +272,28 @@ struct LatticeBuilder {
     pl.edge_status.assign(size, EdgeStatus::no_node);
 
     // Nodes of plane k are grouped by row ("columns" of equal x, y); all share one line per di.
-    const int levels_here = first ? 1 : lat.level_max_ + 1;
+    const int levels_here = k == 0 ? 1 : lat.level_max_ + 1;
     const int columns = static_cast<int>(pl.nodes.size()) / levels_here;
-    // Records the edges from live node u on the line to row trow as pruned (not evaluated).
-    auto prune_edges = [&](int u, int di, int trow) {
-      for (int dj = -lz; dj <= lz; ++dj) {
-        if (lat.node_at(k + 1, trow, pl.levels[u] + dj) < 0) continue;
-        pl.edge_status[static_cast<std::size_t>(pl.slot[u]) * dcount + lat.decision(di, dj)] =
-            EdgeStatus::pruned;
-      }
-    };
+    const EdgeChecker checker(problem, lat);
+    std::vector<int> lowest;
     for (int col = 0; col < columns; ++col) {
       const int u0 = col * levels_here;
-      const Vec3& a0 = pl.nodes[u0];
       const int row = pl.rows[u0];
       if (row < pl.live_row_lo || row > pl.live_row_hi) continue;  // no live node in the column
       for (int di = -ly; di <= ly; ++di) {
-        const int trow = row + di;
-        // Representative target on the line: the first existing level.
-        int v0 = -1;
-        for (int j = 0; j <= lat.level_max_ && v0 < 0; ++j) v0 = lat.node_at(k + 1, trow, j);
-        if (v0 < 0) continue;
-        if (trow < next.live_row_lo || trow > next.live_row_hi) {
-          for (int lu = 0; lu < levels_here; ++lu) {
-            if (pl.slot[u0 + lu] >= 0) prune_edges(u0 + lu, di, trow);
-          }
-          continue;
-        }
-        const Vec3& b0 = lat.planes_[k + 1].nodes[v0];
-        const int m = sample_intervals(horizontal_distance(a0, b0), c.sampling_step_km);
-        // The trajectory's own endpoints are governed by the placement rule, not sampled.
-        detail::LineClearance line(problem.terrain(), c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
-                                   first ? 1 : 0, last ? m - 1 : m);
-        // Lowest clear target level per source level. Clearance is monotone in both altitudes
-        // (every sample altitude is non-decreasing in za and zb, also in floating point), so
-        // the lowest clear target level never rises with the source level and each source level
-        // needs only the tests that step below the previous one.
-        const int none = lat.level_max_ + 1;
-        int known_clear = none;
+        counts.samples += checker.lowest_clear_levels(k, row, di, lowest);
         for (int lu = 0; lu < levels_here; ++lu) {
           const int u = u0 + lu;
-          const Vec3& a = pl.nodes[u];
-          const int lev = pl.levels[u];
           if (pl.slot[u] < 0) continue;  // not live: no table row, every edge pruned
-          int lowest;
-          if (last) {
-            lowest = line.clear(a.z, b0.z) ? lattice_level_of(k + 1) : none;
-          } else {
-            // Only live target levels are searched; known_clear stays valid whatever the range,
-            // since every level at or above it is clear.
-            const int lo = std::max({0, lev - lz, next.live_level_lo});
-            const int hi = std::min({lat.level_max_, lev + lz, next.live_level_hi});
-            lowest = std::max(lo, std::min(known_clear, hi + 1));
-            while (lowest - 1 >= lo && line.clear(a.z, (lowest - 1) * h_z)) --lowest;
-            if (lowest <= hi) known_clear = lowest;
-            if (lowest > hi) lowest = none;
-          }
           for (int dj = -lz; dj <= lz; ++dj) {
-            const int v = lat.node_at(k + 1, trow, lev + dj);
-            if (v < 0) continue;
-            const std::size_t e =
-                static_cast<std::size_t>(pl.slot[u]) * dcount + lat.decision(di, dj);
-            const Vec3& b = lat.planes_[k + 1].nodes[v];
-            if (lev + dj < next.live_level_lo || lev + dj > next.live_level_hi) {
-              pl.edge_status[e] = EdgeStatus::pruned;
-              continue;
-            }
-            if (distance(a, b) < c.min_segment_km) {
-              pl.edge_status[e] = EdgeStatus::min_segment;
-              continue;
-            }
-            if (!climb.allows(a, b)) {
-              pl.edge_status[e] =
-                  separate_dive && b.z < a.z ? EdgeStatus::max_dive : EdgeStatus::max_climb;
-              continue;
-            }
-            if (!cylinders.empty() && first_cylinder_hit(a, b, cylinders) >= 0) {
-              pl.edge_status[e] = EdgeStatus::threat;
-              continue;
-            }
-            if (lev + dj < lowest) {
-              pl.edge_status[e] = EdgeStatus::clearance;
-              continue;
-            }
-            if (certified && certify_segment(problem.terrain(), a, b, c.clearance_km, certify)
-                                     .verdict != CertifiedVerdict::clear) {
-              pl.edge_status[e] = EdgeStatus::clearance;
-              continue;
-            }
-            pl.edge_status[e] = EdgeStatus::ok;
-            pl.edge_cost[e] = segment_cost(a, b, problem.scenario().cost);
+            const int d = lat.decision(di, dj);
+            if (lat.edge_target(k, u, d) < 0) continue;
+            const std::size_t e = static_cast<std::size_t>(pl.slot[u]) * dcount + d;
+            double cost = Lattice::kInfinity;
+            pl.edge_status[e] = checker.check(k, u, d, lowest[lu], cost);
+            if (pl.edge_status[e] == EdgeStatus::ok) pl.edge_cost[e] = cost;
           }
         }
-        counts.samples += line.samples_evaluated();
       }
     }
     for (const EdgeStatus s : pl.edge_status) {
@@ -309,7 +322,9 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
   lat->row_max_ = static_cast<int>(std::floor(ext.y_max_km / h_y + 1e-9));
   lat->level_max_ = static_cast<int>(std::floor(sc.constraints.z_max_km / h_z + 1e-9));
 
-  LatticeBuilder b{problem, *lat, h_y, h_z, options.certified_edges, options.prune_unreachable};
+  lat->has_tables_ = options.tables;
+  lat->certified_edges_ = options.certified_edges;
+  LatticeBuilder b{problem, *lat, h_y, h_z, options.prune_unreachable};
   b.make_nodes();
   const int n = problem.n();
   std::vector<LatticeBuilder::PlaneCounts> counts(n);

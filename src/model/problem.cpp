@@ -34,9 +34,17 @@ double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constra
   return std::ceil(z / h_z_km - 1e-9) * h_z_km;
 }
 
-const Lattice& Problem::lattice() const {
+const Lattice& Problem::lattice_geometry() const {
   if (!lattice_) throw std::logic_error("Problem built without its lattice (ProblemOptions)");
   return *lattice_;
+}
+
+const Lattice& Problem::lattice() const {
+  const Lattice& lat = lattice_geometry();
+  if (!lat.has_tables()) {
+    throw std::logic_error("Problem built without the lattice's edge tables (ProblemOptions)");
+  }
+  return lat;
 }
 
 double Problem::plane_x(int k) const {
@@ -120,6 +128,7 @@ Problem Problem::build(const Scenario& input, const ProblemOptions& options) {
     lo.threads = options.threads;
     lo.certified_edges = options.certified_edges;
     lo.prune_unreachable = options.prune_unreachable;
+    lo.tables = options.lattice_tables;
     lo.progress = options.progress;
     p.lattice_ = Lattice::build(p, lo);
     p.lattice_build_seconds_ = watch.seconds();

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "planners/detail/diagnose.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/lattice.hpp"
@@ -17,15 +18,16 @@
 
 namespace uavplan {
 
-namespace {
+namespace detail {
 
 // Why plane `k` has no reachable state, in terms a pilot can act on: per constraint, how many
 // nodes of the plane and how many candidate edges from the reachable states of plane k - 1 it
 // removes, and the smallest change of clearance or z_max that would make the plane passable where
 // one can be read off the tables (spec: "no feasible trajectory: ..." with the reason). Lengths
 // are printed in km, and also in metres for a geo-referenced scenario.
-std::string diagnose(const Problem& problem, const Lattice& lat, int k,
-                     const std::vector<double>& f_prev, int dy) {
+std::string diagnose_unreachable(const Problem& problem, const Lattice& lat, int k,
+                                 const std::vector<double>& f_prev, int dy,
+                                 const EdgeStatusFn& edge_status) {
   const Scenario& sc = problem.scenario();
   const Constraints& c = sc.constraints;
   const Terrain& terrain = problem.terrain();
@@ -62,7 +64,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
       if (!std::isfinite(f_prev[u * dy + a])) continue;
       reachable = true;
       for (int d = 0; d < lat.decisions(); ++d) {
-        switch (lat.edge_status(k - 1, u, d)) {
+        switch (edge_status(k - 1, u, d)) {
           case EdgeStatus::no_node: ++no_node; break;
           case EdgeStatus::pruned: ++pruned; break;
           case EdgeStatus::min_segment: ++min_seg; break;
@@ -84,7 +86,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
     if (!reachable) continue;
     // Once per reachable node: the clearance each of its clearance-failed edges actually has.
     for (int d = 0; d < lat.decisions(); ++d) {
-      if (lat.edge_status(k - 1, u, d) != EdgeStatus::clearance) continue;
+      if (edge_status(k - 1, u, d) != EdgeStatus::clearance) continue;
       const Vec3& p = lat.node(k - 1, u);
       const Vec3& q = lat.node(k, lat.edge_target(k - 1, u, d));
       const int m = sample_intervals(horizontal_distance(p, q), c.sampling_step_km);
@@ -150,7 +152,7 @@ std::string diagnose(const Problem& problem, const Lattice& lat, int k,
   return os.str();
 }
 
-}  // namespace
+}  // namespace detail
 
 PlanResult DpPlanner::plan(const Problem& problem, const PlanRequest& request) const {
   Stopwatch watch;
@@ -212,7 +214,9 @@ PlanResult DpPlanner::plan(const Problem& problem, const PlanRequest& request) c
     }
     if (!any) {
       result.status = PlanStatus::infeasible;
-      result.message = diagnose(problem, lat, k + 1, fk, dy);
+      result.message = detail::diagnose_unreachable(
+          problem, lat, k + 1, fk, dy,
+          [&lat](int kk, int uu, int dd) { return lat.edge_status(kk, uu, dd); });
       result.evaluations = relaxations;
       result.wall_seconds = watch.seconds();
       return result;

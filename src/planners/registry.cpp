@@ -2,6 +2,7 @@
 #include "uavplan/planners/registry.hpp"
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/planners/astar_planner.hpp"
 #include "uavplan/planners/dp_planner.hpp"
 #include "uavplan/planners/dpga_planner.hpp"
 #include "uavplan/planners/ga_planner.hpp"
@@ -34,6 +35,13 @@ void reject_unknown(const nlohmann::json& options, const std::string& planner,
 
 const std::vector<PlannerEntry>& planner_registry() {
   static const std::vector<PlannerEntry> entries = {
+      {"astar",
+       "exact best-first search over the DP's states, edges decided on demand (same optimum as "
+       "dp, no edge tables)",
+       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
+         reject_unknown(options, "astar", {});
+         return std::make_unique<AstarPlanner>(AstarOptions{});
+       }},
       {"dp", "exact dynamic programming over the lattice (paper eq. 7-8, turn-aware state)",
        [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
          reject_unknown(options, "dp", {});

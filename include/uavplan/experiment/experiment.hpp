@@ -78,6 +78,11 @@ ExperimentOutput run_scaling(const ExperimentOptions& options);
 ExperimentOutput run_all(const ExperimentOptions& options);
 
 // By name: table2, stages, table4, scaling, all; InputError("NAME", ...) otherwise.
+// The scenario of the scaling study at refinement factor r: sweep "a" refines rows and levels on
+// the same planes (h_y / r, h_z / r, lambda * r), sweep "b" adds planes (h_x / r, L_min / r,
+// h_y / r, n - 1 = (n_1 - 1) r); r = 1 is the base scenario.
+Scenario scaling_scenario(const Scenario& base, const std::string& sweep, int r);
+
 ExperimentOutput run_experiment(const std::string& name, const ExperimentOptions& options);
 const std::vector<std::string>& experiment_names();
 

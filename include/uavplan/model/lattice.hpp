@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "uavplan/core/vec3.hpp"
+#include "uavplan/model/segment.hpp"
 
 namespace uavplan {
 
@@ -35,6 +36,10 @@ struct LatticeOptions {
   // Skip the edges of nodes no S-T path can visit (EdgeStatus::pruned). No planner's result can
   // change: every S-T path uses live nodes only. It halves the tables on the paper preset.
   bool prune_unreachable = true;
+  // Build the edge tables. Without them the lattice holds its geometry (nodes, live ranges,
+  // turn tables) only, and a planner decides edges on demand through EdgeChecker, with the
+  // tables' own code; edge_cost / edge_status must not be called (has_tables()).
+  bool tables = true;
   // Called (never concurrently) after each plane's tables are built, with the fraction of planes
   // done; may be empty. The tables do not depend on it.
   std::function<void(double fraction, const std::string& what)> progress = {};
@@ -98,6 +103,11 @@ class Lattice {
   bool live(int k, int u) const;
 
   const LatticeStats& stats() const { return stats_; }
+  bool has_tables() const { return has_tables_; }
+  bool certified_edges() const { return certified_edges_; }
+  // Candidate edges (node pairs within the perturbation limits, pruned ones included): what
+  // stats().edges counts when the tables are built, computed from the geometry alone.
+  long candidate_edges() const;
   int row_min() const { return row_min_; }
   int row_max() const { return row_max_; }
   int level_max() const { return level_max_; }
@@ -120,7 +130,11 @@ class Lattice {
     int live_row_lo = 0, live_row_hi = -1, live_level_lo = 0, live_level_hi = -1;
   };
   friend struct LatticeBuilder;
+  friend class EdgeChecker;
+  long candidate_targets(int k, int u) const;  // candidate edges of node u of plane k
   std::vector<Plane> planes_;
+  bool has_tables_ = false;
+  bool certified_edges_ = false;
   int l_y_ = 1;
   int l_z_ = 1;
   std::vector<int> decision_di_, decision_dj_;
@@ -128,6 +142,33 @@ class Lattice {
   int row_max_ = 0;
   int level_max_ = 0;
   LatticeStats stats_;
+};
+
+// The one edge check of the lattice: the table builder calls it for every edge, a planner that
+// works without tables calls it for the edges it relaxes, so both accept exactly the same edges.
+// Clearance is decided per horizontal line (a source column of plane k to a row of plane k + 1),
+// whose terrain samples every altitude pair over it shares.
+class EdgeChecker {
+ public:
+  EdgeChecker(const Problem& problem, const Lattice& lattice);
+
+  // Lowest clear target level per source level of the line from column `row` of plane k to row
+  // row + di of plane k + 1: lowest[lu] for the lu-th node of the column (lu = level on an
+  // interior plane, 0 for S), or level_max() + 1 when no live target level within l_z is clear.
+  // Entries of nodes that are not live are level_max() + 1. Clearance is monotone in both
+  // altitudes, so every live target level at or above lowest[lu] is clear and every one below
+  // is not. Returns the terrain samples evaluated (spec section 3 samples, slope-bound skipping).
+  long lowest_clear_levels(int k, int row, int di, std::vector<int>& lowest) const;
+
+  // Status of the edge from live node u of plane k by decision d, whose target exists, given
+  // lowest = lowest_clear_levels(...)[lu] of its line; cost is the eq. 4 term when ok.
+  EdgeStatus check(int k, int u, int d, int lowest, double& cost) const;
+
+ private:
+  const Problem& problem_;
+  const Lattice& lat_;
+  ClimbLimit climb_;
+  bool separate_dive_;
 };
 
 }  // namespace uavplan

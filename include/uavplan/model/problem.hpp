@@ -26,6 +26,9 @@ struct ProblemOptions {
   bool prune_unreachable = true;
   // Progress of the lattice build (LatticeOptions::progress); may be empty.
   std::function<void(double fraction, const std::string& what)> progress = {};
+  // Build the lattice's edge tables (LatticeOptions::tables). Without them only a planner that
+  // decides edges on demand (Planner::needs_lattice_tables() false) can run on the problem.
+  bool lattice_tables = true;
 };
 
 class Problem {
@@ -37,7 +40,11 @@ class Problem {
   const Scenario& scenario() const { return scenario_; }
   const Terrain& terrain() const { return *terrain_; }
   std::shared_ptr<const Terrain> terrain_ptr() const { return terrain_; }
-  const Lattice& lattice() const;  // throws std::logic_error if built without a lattice
+  // The lattice with its edge tables; throws std::logic_error if built without a lattice or
+  // without tables (ProblemOptions::lattice_tables).
+  const Lattice& lattice() const;
+  // The lattice, with or without tables: its geometry, turn tables and stats are always there.
+  const Lattice& lattice_geometry() const;
   const Vec3& start() const { return start_; }
   const Vec3& target() const { return target_; }
   int n() const { return n_; }            // planes, S and T included

@@ -50,6 +50,9 @@ class Planner {
   virtual std::string name() const = 0;
   virtual nlohmann::json options_json() const = 0;
   virtual PlanResult plan(const Problem& problem, const PlanRequest& request) const = 0;
+  // Whether plan() reads the lattice's edge tables (Problem::lattice()); a planner that decides
+  // edges on demand returns false, and the problem can then be built without them.
+  virtual bool needs_lattice_tables() const { return true; }
 };
 
 // Shared head of every plan(): a result carrying the planner's name, its options as used and the
