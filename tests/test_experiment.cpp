@@ -242,8 +242,16 @@ TEST(Experiment, ScalingReportsSizesGapsAndExponents) {
   for (const json& sw : s["sweeps"]) {
     ASSERT_EQ(sw["points"].size(), 2u);  // r = 1, 2 (the DP stays far below 60 s)
     EXPECT_LT(sw["points"][0]["edges"].get<long>(), sw["points"][1]["edges"].get<long>());
-    for (const char* p : {"dp", "ga", "dpga"}) {
+    for (const char* p : {"dp", "ga", "dpga", "astar"}) {
       EXPECT_TRUE(sw["exponents"][p]["search_vs_edges"].is_number()) << p;
+    }
+    // The best-first planner reaches the DP optimum at every size, checking fewer edges than
+    // the tables hold.
+    for (const json& pt : sw["points"]) {
+      const json& a = pt["planners"]["astar"];
+      EXPECT_EQ(a["solved"].get<long>(), 1);
+      EXPECT_EQ(a["optimal_runs"].get<long>(), 1);
+      EXPECT_LT(pt["astar_edge_checks"].get<long>(), pt["edges"].get<long>());
     }
   }
   const std::string md = slurp(out.report_md);
@@ -254,6 +262,24 @@ TEST(Experiment, ScalingReportsSizesGapsAndExponents) {
   for (const json& sw : s["sweeps"]) faster += sw["dpga_faster_than_dp_search"].get<int>();
   EXPECT_EQ(md.find("does not hold at any size measured") != std::string::npos, faster == 0);
   EXPECT_EQ(md.find("holds here only at the sizes counted above") != std::string::npos, faster > 0);
+}
+
+// Past the DP's memory limit only the best-first planner goes on, and the table says so.
+TEST(Experiment, ScalingGoesOnWithTheExactPlannerAloneWhenTheTablesWouldNotFit) {
+  ExperimentOptions o = tiny("scaling_astar_only");
+  o.max_lattice_mb = 1.0;  // r = 1 needs about 1.2 MB of tables
+  const uavplan::ExperimentOutput out = uavplan::run_scaling(o);
+  const json s = json::parse(slurp(out.summary_json))["experiments"]["scaling"];
+  const json& pts = s["sweeps"][0]["points"];
+  ASSERT_EQ(pts.size(), 2u);
+  for (const json& pt : pts) {
+    EXPECT_FALSE(pt["tables"].get<bool>());
+    EXPECT_FALSE(pt["planners"].contains("dp"));
+    EXPECT_EQ(pt["planners"]["astar"]["solved"].get<long>(), 1);
+  }
+  EXPECT_NE(s["sweeps"][0]["stopped"].get<std::string>().find("--max-lattice-mb"),
+            std::string::npos);
+  EXPECT_NE(slurp(out.report_md).find("not run"), std::string::npos);
 }
 
 TEST(Experiment, AllRunsEveryExperimentWithProgress) {

@@ -1,5 +1,7 @@
 """The scaling study: planner time against the size of the lattice (candidate edges), log axes,
-one panel per sweep; lattice build time and DP time including the build drawn too.
+one panel per sweep; lattice build time and times including the build drawn too. Only solved
+runs are drawn as measurements; a planner stopped unfinished (the DP past its time limit) is a
+hollow marker at the time it had used, labelled "unfinished": a lower bound, not a measurement.
 
 usage: scaling.py SCALING_SUMMARY.json OUT_BASE
 """
@@ -11,27 +13,41 @@ data_path, base = args(2, "scaling.py SCALING_SUMMARY.json OUT_BASE")
 d = load(data_path)
 sweeps = d["sweeps"]
 fig, axes = plt.subplots(1, len(sweeps), figsize=(6.6 * len(sweeps), 4.8), squeeze=False)
-style = {"dp": ("k", "o"), "ga": ("tab:blue", "s"), "dpga": ("tab:red", "^")}
+style = {"dp": ("k", "o"), "ga": ("tab:blue", "s"), "dpga": ("tab:red", "^"),
+         "astar": ("tab:green", "D")}
+names = {"dp": "DP", "ga": "GA", "dpga": "DPGA", "astar": "A* (no tables)"}
 for ax, sw in zip(axes[0], sweeps):
     pts = sw["points"]
-    edges = [p["edges"] for p in pts]
-    ax.plot(edges, [p["lattice_s"] for p in pts], ":", color="gray", marker=".",
-            label="lattice build (shared)")
+    tabled = [p for p in pts if p.get("lattice_s") is not None]
+    ax.plot([p["edges"] for p in tabled], [p["lattice_s"] for p in tabled], ":", color="gray",
+            marker=".", label="lattice tables build (DP, GA, DPGA)")
     for name, (c, m) in style.items():
-        xs, ys, ys_tot = [], [], []
+        xs, ys, ys_tot, ux, uy = [], [], [], [], []
         for p in pts:
             r = p["planners"].get(name)
-            if r and r.get("median_s") is not None:
+            if not r or r.get("median_s") is None:
+                continue
+            if r.get("solved", 0) > 0:
                 xs.append(p["edges"])
                 ys.append(max(r["median_s"], 1e-5))
                 ys_tot.append(r["median_total_s"])
+            else:
+                ux.append(p["edges"])
+                uy.append(max(r["median_s"], 1e-5))
         if xs:
             slope = sw.get("exponents", {}).get(name, {}).get("search_vs_edges")
-            lab = name.upper() + " search" + ("" if slope is None else " (slope %.2f)" % slope)
+            lab = names[name] + " search" + ("" if slope is None else " (slope %.2f)" % slope)
             ax.plot(xs, ys, "-", color=c, marker=m, label=lab)
             ax.plot(xs, ys_tot, "--", color=c, marker=m, alpha=0.5,
-                    label=name.upper() + " incl. lattice build")
-    for p in pts:
+                    label=names[name] + (" incl. geometry" if name == "astar"
+                                         else " incl. lattice build"))
+        if ux:
+            ax.plot(ux, uy, linestyle="none", marker=m, markerfacecolor="none", color=c,
+                    label=names[name] + " unfinished (time used)")
+            for x, y in zip(ux, uy):
+                ax.annotate("unfinished", (x, y), fontsize=7, xytext=(3, 3),
+                            textcoords="offset points", color=c)
+    for p in tabled:
         ax.annotate("r=%d" % p["r"], (p["edges"], p["lattice_s"]), fontsize=7,
                     xytext=(2, -9), textcoords="offset points", color="gray")
     ax.set_xscale("log")

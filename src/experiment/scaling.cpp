@@ -132,7 +132,8 @@ void scaling(Context& ctx) {
       {"b", "(b) more planes: h_x / r, L_min / r, h_y / r, n - 1 = (n_1 - 1) r"}};
   const Config dp{"dp", json::object(), "DP"};
   const Config ga{"ga", json::object(), "GA"};
-  ctx.begin("scaling", static_cast<long>(sweeps.size()) * o.max_r * (1 + 2 * runs) + 1);
+  const Config astar{"astar", json::object(), "A*"};
+  ctx.begin("scaling", static_cast<long>(sweeps.size()) * o.max_r * (2 + 2 * runs) + 1);
 
   struct Point {
     std::string sweep;
@@ -145,72 +146,86 @@ void scaling(Context& ctx) {
   std::string literal_b_message;
   for (const Sweep& sw : sweeps) {
     std::string stop = "reached --max-r = " + std::to_string(o.max_r);
+    // DP, GA and DPGA need the edge tables; once the DP has stopped (time or memory), the
+    // best-first planner, which needs none, goes on alone up to --max-r.
+    bool tabled = true;
     for (int r = 1; r <= o.max_r; ++r) {
       const Scenario s = refine(o.scenario, sw.key, r);
-      // Geometry first (no tables), to refuse a lattice that would not fit in memory.
+      const std::string variant = "sweep " + sw.key + " r=" + std::to_string(r);
+      // Geometry first (no tables): the best-first planner runs on it, and it tells whether the
+      // tables would fit in memory.
       ProblemOptions geo;
-      geo.build_lattice = false;
+      geo.threads = o.threads;
+      geo.lattice_tables = false;
       const Problem shape = Problem::build(s, geo);
-      const Extent e = shape.terrain().extent();
-      const double hy = s.lattice.h_y_km, hz = s.lattice.h_z_km;
-      const double rows =
-          std::floor(e.y_max_km / hy + 1e-9) - std::ceil(e.y_min_km / hy - 1e-9) + 1;
-      const double levels = std::floor(s.constraints.z_max_km / hz + 1e-9) + 1;
-      const double decisions = (2.0 * shape.l_y() + 1) * (2.0 * shape.l_z() + 1);
+      const Lattice& lat = shape.lattice_geometry();
+      const double rows = lat.row_max() - lat.row_min() + 1;
+      const double levels = lat.level_max() + 1;
+      const double decisions = static_cast<double>(lat.decisions());
       // 9 bytes (cost, status) per decision of every node: an upper bound, as only live nodes
       // have table rows.
       const double est_mb = shape.n() * rows * levels * decisions * 9.0 / 1e6;
-      if (est_mb > o.max_lattice_mb) {
-        stop = "r = " + std::to_string(r) + " would need about " + fmt(est_mb, 0) +
-               " MB of lattice tables, over --max-lattice-mb = " + fmt(o.max_lattice_mb, 0);
-        break;
+      if (tabled && est_mb > o.max_lattice_mb) {
+        stop = "the DP stopped before r = " + std::to_string(r) + ", which would need about " +
+               fmt(est_mb, 0) + " MB of lattice tables, over --max-lattice-mb = " +
+               fmt(o.max_lattice_mb, 0);
+        tabled = false;
       }
-      std::unique_ptr<Problem> problem = ctx.build_problem(s);
-      const std::string variant = "sweep " + sw.key + " r=" + std::to_string(r);
+      const std::size_t astar_idx = ctx.run_jobs({{&shape, variant, astar, 0}}).front();
+      const RunRecord& astar_rec = ctx.records()[astar_idx];
+      json info = {{"r", r},
+                   {"n", shape.n()},
+                   {"l_y", shape.l_y()},
+                   {"l_z", shape.l_z()},
+                   {"h_x_km", s.lattice.h_x_km},
+                   {"h_y_km", s.lattice.h_y_km},
+                   {"h_z_km", s.lattice.h_z_km},
+                   {"min_segment_km", s.constraints.min_segment_km},
+                   {"rows", rows},
+                   {"levels", levels},
+                   {"nodes", lat.stats().nodes},
+                   {"edges", lat.candidate_edges()},
+                   {"geometry_s", shape.lattice_build_seconds()},
+                   {"astar_status", to_string(astar_rec.result.status)},
+                   {"astar_edge_checks", astar_rec.result.details.value("edge_checks", 0L)},
+                   {"astar_terrain_samples", astar_rec.result.details.value("terrain_samples", 0L)},
+                   {"astar_expansions", astar_rec.result.details.value("expansions", 0L)},
+                   {"tables", tabled}};
+      if (!tabled) {
+        points.push_back({sw.key, r, variant, info});
+        continue;
+      }
+      const std::unique_ptr<Problem> owned = ctx.build_problem(s);
+      const Problem* problem = owned.get();
       const int q = std::min(o.table4_q, problem->n() - 1);
       const Config dpga{"dpga", json{{"q", q}}, "DPGA q=" + std::to_string(q)};
       const double lattice_s = problem->lattice_build_seconds();
       std::vector<Job> jobs;
       // The DP's limit covers build + search, so its search gets what the build left.
-      jobs.push_back(
-          {problem.get(), variant, dp, 0, std::max(1e-3, o.dp_time_limit_s - lattice_s)});
+      jobs.push_back({problem, variant, dp, 0, std::max(1e-3, o.dp_time_limit_s - lattice_s)});
       for (int run = 0; run < runs; ++run) {
-        jobs.push_back({problem.get(), variant, ga, run});
-        jobs.push_back({problem.get(), variant, dpga, run});
+        jobs.push_back({problem, variant, ga, run});
+        jobs.push_back({problem, variant, dpga, run});
       }
       const std::vector<std::size_t> idx = ctx.run_jobs(jobs);
       const RunRecord& dp_rec = ctx.records()[idx.front()];
       const LatticeStats& st = problem->lattice().stats();
-      points.push_back(
-          {sw.key,
-           r,
-           variant,
-           {{"r", r},
-            {"n", problem->n()},
-            {"l_y", problem->l_y()},
-            {"l_z", problem->l_z()},
-            {"h_x_km", s.lattice.h_x_km},
-            {"h_y_km", s.lattice.h_y_km},
-            {"h_z_km", s.lattice.h_z_km},
-            {"min_segment_km", s.constraints.min_segment_km},
-            {"rows", rows},
-            {"levels", levels},
-            {"nodes", st.nodes},
-            {"edges", st.edges},
-            {"feasible_edges", st.feasible_edges},
-            {"dp_states",
-             dp_rec.result.details.is_object() ? dp_rec.result.details.value("states", 0L) : 0L},
-            {"memory_mb", st.memory_bytes / 1e6},
-            {"lattice_s", lattice_s},
-            {"dpga_q", q},
-            {"dp_status", to_string(dp_rec.result.status)},
-            {"dp_message", dp_rec.result.message}}});
+      info["feasible_edges"] = st.feasible_edges;
+      info["dp_states"] =
+          dp_rec.result.details.is_object() ? dp_rec.result.details.value("states", 0L) : 0L;
+      info["table_terrain_samples"] = st.terrain_samples;
+      info["memory_mb"] = st.memory_bytes / 1e6;
+      info["lattice_s"] = lattice_s;
+      info["dpga_q"] = q;
+      info["dp_status"] = to_string(dp_rec.result.status);
+      info["dp_message"] = dp_rec.result.message;
+      points.push_back({sw.key, r, variant, info});
       const bool dp_done = dp_rec.result.status != PlanStatus::budget_exhausted;
       if (!dp_done || dp_rec.total_s() > o.dp_time_limit_s) {
-        stop = "the DP passed --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) +
-               " s at r = " + std::to_string(r) + " (" + fmt(dp_rec.total_s(), 2) +
-               " s incl. lattice" + (dp_done ? ")" : ", stopped unfinished)");
-        break;
+        stop = "the DP passed --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) + " s at r = " +
+               std::to_string(r) + " (" + fmt(dp_rec.total_s(), 2) + " s incl. lattice" +
+               (dp_done ? ")" : ", stopped unfinished)");
+        tabled = false;
       }
     }
     stops[sw.key] = stop;
@@ -230,14 +245,18 @@ void scaling(Context& ctx) {
   json jsweeps = json::array();
   std::string md = "## Scaling: how each planner's time grows with the lattice\n\n";
   md +=
-      "The paper's claim is that DPGA avoids the DP's \"curse of dimension\". Here all three "
-      "planners run on the same lattice at growing sizes. At each size: the DP once (it is "
-      "deterministic), GA and DPGA " +
+      "The paper's claim is that DPGA avoids the DP's \"curse of dimension\". Here the "
+      "planners run on the same lattice at growing sizes. At each size: the DP and the "
+      "best-first exact planner (A*) once (both are deterministic), GA and DPGA " +
       std::to_string(runs) +
-      " seeded runs each (median time, median and worst gap to the DP optimum). The DP's "
-      "budget is --dp-time-limit = " +
+      " seeded runs each (median time, median and worst gap to the DP optimum). A* runs on the "
+      "lattice's geometry without edge tables (its time includes its cost-to-go bound; "
+      "\"lattice/s\" is the table build the others share). The DP's budget is "
+      "--dp-time-limit = " +
       fmt(o.dp_time_limit_s, 1) +
-      " s for lattice build + search; the sweep stops after the first size past it. DPGA uses "
+      " s for lattice build + search; after the first size past it (or whose tables would "
+      "exceed --max-lattice-mb) only A* goes on, up to --max-r; a DP stopped by the limit is "
+      "shown as unfinished with the time it had used. DPGA uses "
       "q = " +
       std::to_string(o.table4_q) +
       " with its fixed default budget, the GA its "
@@ -255,49 +274,71 @@ void scaling(Context& ctx) {
     std::vector<std::vector<std::string>> rows;
     std::map<std::string, std::vector<double>> t_search, t_total, edges_of, r_of;
     int dpga_faster_search = 0, dpga_faster_total = 0, compared = 0;
+    int dpga_beats_astar = 0, compared_astar = 0;
     for (const Point& p : points) {
       if (p.sweep != sw.key) continue;
       json info = p.info;
       json pl = json::object();
-      for (const Config& c : {dp, ga}) pl[c.planner] = group_summary(ctx.select(p.variant, c));
-      const int q = info["dpga_q"].get<int>();
-      pl["dpga"] = group_summary(ctx.select(p.variant, Config{"dpga", json{{"q", q}}, ""}));
+      const bool tabled = info["tables"].get<bool>();
+      pl["astar"] = group_summary(ctx.select(p.variant, astar));
+      if (tabled) {
+        for (const Config& c : {dp, ga}) pl[c.planner] = group_summary(ctx.select(p.variant, c));
+        const int q = info["dpga_q"].get<int>();
+        pl["dpga"] = group_summary(ctx.select(p.variant, Config{"dpga", json{{"q", q}}, ""}));
+      }
       info["planners"] = pl;
-      for (const char* name : {"dp", "ga", "dpga"}) {
-        const json& g = pl[name];
-        const bool ok = num(g, "solved") > 0;
-        t_search[name].push_back(ok ? num(g, "median_s") : kNaN);
-        t_total[name].push_back(ok ? num(g, "median_total_s") : kNaN);
+      for (const char* name : {"dp", "ga", "dpga", "astar"}) {
+        const bool ok = pl.contains(name) && num(pl[name], "solved") > 0;
+        t_search[name].push_back(ok ? num(pl[name], "median_s") : kNaN);
+        t_total[name].push_back(ok ? num(pl[name], "median_total_s") : kNaN);
         edges_of[name].push_back(info["edges"].get<double>());
         r_of[name].push_back(p.r);
       }
-      const double dps = num(pl["dp"], "median_s"), dpt = num(pl["dp"], "median_total_s");
-      const double gs = num(pl["dpga"], "median_s"), gt = num(pl["dpga"], "median_total_s");
-      const bool dp_ok = num(pl["dp"], "solved") > 0;
-      if (dp_ok && std::isfinite(gs)) {
-        ++compared;
-        if (gs < dps) ++dpga_faster_search;
-        if (gt < dpt) ++dpga_faster_total;
+      const double as = num(pl["astar"], "median_s");
+      const bool astar_ok = num(pl["astar"], "solved") > 0;
+      std::string dp_cell = "not run", lattice_cell = "-", memory_cell = "-";
+      std::vector<std::string> tail = {"-", "-", "-", "-", "-", "-"};
+      if (tabled) {
+        const double dps = num(pl["dp"], "median_s"), dpt = num(pl["dp"], "median_total_s");
+        const double gs = num(pl["dpga"], "median_s"), gt = num(pl["dpga"], "median_total_s");
+        const bool dp_ok = num(pl["dp"], "solved") > 0;
+        if (dp_ok && std::isfinite(gs)) {
+          ++compared;
+          if (gs < dps) ++dpga_faster_search;
+          if (gt < dpt) ++dpga_faster_total;
+        }
+        // Equal quality: every DPGA run reached the optimum.
+        if (astar_ok && std::isfinite(gs) && num(pl["dpga"], "solved") > 0) {
+          ++compared_astar;
+          const bool all_optimal = num(pl["dpga"], "optimal_runs") == num(pl["dpga"], "runs");
+          if (all_optimal && gs < as) ++dpga_beats_astar;
+        }
+        auto gap = [&](const char* name) {
+          const json& g = pl[name];
+          return pct(num(g, "gap_median_pct"), 1) + " [" + pct(num(g, "gap_worst_pct"), 1) + "]";
+        };
+        // An unfinished DP is a lower bound on its time, never a measurement of it.
+        dp_cell = dp_ok ? fmt(dps, 4) : "unfinished (> " + fmt(dps, 1) + ")";
+        lattice_cell = fmt(info["lattice_s"].get<double>(), 3);
+        memory_cell = fmt(info["memory_mb"].get<double>(), 1);
+        tail = {fmt(num(pl["ga"], "median_s"), 4), gap("ga"), fmt(gs, 4), gap("dpga"),
+                dp_ok ? fmt(gs / dps, 2) : "-", dp_ok ? fmt(gt / dpt, 2) : "-"};
       }
-      auto gap = [&](const char* name) {
-        const json& g = pl[name];
-        return pct(num(g, "gap_median_pct"), 1) + " [" + pct(num(g, "gap_worst_pct"), 1) + "]";
-      };
-      rows.push_back(
-          {std::to_string(p.r), std::to_string(info["n"].get<int>()),
-           fmt(info["rows"].get<double>(), 0) + " x " + fmt(info["levels"].get<double>(), 0),
-           std::to_string(info["l_y"].get<int>()) + ", " + std::to_string(info["l_z"].get<int>()),
-           std::to_string(info["nodes"].get<long>()), std::to_string(info["edges"].get<long>()),
-           info["dp_states"].get<long>() > 0 ? std::to_string(info["dp_states"].get<long>()) : "-",
-           fmt(info["memory_mb"].get<double>(), 1), fmt(info["lattice_s"].get<double>(), 3),
-           dp_ok ? fmt(dps, 4) : info["dp_status"].get<std::string>(),
-           fmt(num(pl["ga"], "median_s"), 4), gap("ga"), fmt(gs, 4), gap("dpga"),
-           dp_ok ? fmt(gs / dps, 2) : "-", dp_ok ? fmt(gt / dpt, 2) : "-"});
+      std::vector<std::string> row = {
+          std::to_string(p.r), std::to_string(info["n"].get<int>()),
+          fmt(info["rows"].get<double>(), 0) + " x " + fmt(info["levels"].get<double>(), 0),
+          std::to_string(info["l_y"].get<int>()) + ", " + std::to_string(info["l_z"].get<int>()),
+          std::to_string(info["nodes"].get<long>()), std::to_string(info["edges"].get<long>()),
+          memory_cell, lattice_cell, dp_cell,
+          astar_ok ? fmt(as, 4) : info["astar_status"].get<std::string>(),
+          std::to_string(info["astar_edge_checks"].get<long>())};
+      row.insert(row.end(), tail.begin(), tail.end());
+      rows.push_back(row);
       pts.push_back(info);
     }
     json exps = json::object();
     std::vector<std::vector<std::string>> erows;
-    for (const char* name : {"dp", "ga", "dpga"}) {
+    for (const char* name : {"dp", "ga", "dpga", "astar"}) {
       const double se = loglog_slope(edges_of[name], t_search[name]);
       const double te = loglog_slope(edges_of[name], t_total[name]);
       const double sr = loglog_slope(r_of[name], t_search[name]);
@@ -306,7 +347,7 @@ void scaling(Context& ctx) {
                     {"total_vs_edges", finite_or_null(te)},
                     {"search_vs_r", finite_or_null(sr)},
                     {"total_vs_r", finite_or_null(tr)}};
-      std::string upper = name;
+      std::string upper = name == std::string("astar") ? "A*" : name;
       std::transform(upper.begin(), upper.end(), upper.begin(), ::toupper);
       erows.push_back({upper, fmt(sr, 2), fmt(tr, 2), fmt(se, 2), fmt(te, 2)});
     }
@@ -317,11 +358,14 @@ void scaling(Context& ctx) {
                        {"stopped", stops[sw.key]},
                        {"dpga_faster_than_dp_search", dpga_faster_search},
                        {"dpga_faster_than_dp_total", dpga_faster_total},
-                       {"sizes_compared", compared}});
+                       {"sizes_compared", compared},
+                       {"dpga_optimal_and_faster_than_astar", dpga_beats_astar},
+                       {"sizes_compared_astar", compared_astar}});
     md += "### Sweep " + sw.label + "\n\n";
-    md += md_table({"r", "n", "rows x levels", "l_y, l_z", "nodes", "edges", "DP states",
-                    "memory/MB", "lattice/s", "DP search/s", "GA/s", "GA gap median [worst]",
-                    "DPGA/s", "DPGA gap median [worst]", "DPGA/DP search", "DPGA/DP incl. lattice"},
+    md += md_table({"r", "n", "rows x levels", "l_y, l_z", "nodes", "edges", "tables/MB",
+                    "lattice/s", "DP search/s", "A*/s", "A* edge checks", "GA/s",
+                    "GA gap median [worst]", "DPGA/s", "DPGA gap median [worst]",
+                    "DPGA/DP search", "DPGA/DP incl. lattice"},
                    rows);
     md += "\nStopped: " + stops[sw.key].get<std::string>() + ".\n\n";
     md +=
@@ -349,7 +393,10 @@ void scaling(Context& ctx) {
     verdict += "* Sweep (" + sw.key + "): DPGA was faster than the DP at " +
                std::to_string(dpga_faster_search) + " of " + std::to_string(compared) +
                " sizes in search time and at " + std::to_string(dpga_faster_total) + " of " +
-               std::to_string(compared) + " including the lattice build." + cross + "\n";
+               std::to_string(compared) + " including the lattice build." + cross +
+               " Against the best-first exact planner (A*, no tables), sizes at which DPGA reached "
+               "the optimum in every run and took less time: " +
+               std::to_string(dpga_beats_astar) + " of " + std::to_string(compared_astar) + ".\n";
     faster_anywhere += dpga_faster_search;
   }
   json& sum = ctx.summary("scaling");
