@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/dp_planner.hpp"
 #include "uavplan/planners/dpga_planner.hpp"
@@ -164,6 +166,26 @@ TEST(Dpga, BadOptionsNameTheOption) {
     ADD_FAILURE() << "q = 25 accepted on n = 20";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "options.q");
+  }
+}
+
+// A lattice with more than 1024 decisions per node (n = 5, lambda 4: l_y = l_z = 19, 39 x 39)
+// is planned like any other: the GA operators' candidate lists follow the lattice's size.
+TEST(Dpga, MoreThan1024DecisionsPerNodeSolve) {
+  Scenario s = Scenario::paper();
+  s.lattice.n = 5;
+  s.lattice.lambda_y = 4.0;
+  s.lattice.lambda_z = 4.0;
+  const Problem p = Problem::build(s);
+  ASSERT_GT(p.lattice().decisions(), 1024);
+  const double optimum = DpPlanner().plan(p, {}).cost;
+  for (const char* algo : {"ga", "dpga"}) {
+    const auto planner =
+        std::string(algo) == "dpga" ? make_planner(algo, {{"q", 2}}) : make_planner(algo);
+    const PlanResult r = planner->plan(p, plan_request(1, 2));
+    ASSERT_EQ(r.status, PlanStatus::solved) << algo << ": " << r.message;
+    EXPECT_TRUE(r.evaluation.feasible) << algo;
+    EXPECT_GE(r.cost, optimum - 1e-9) << algo;
   }
 }
 

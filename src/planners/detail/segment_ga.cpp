@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <vector>
 #include <stdexcept>
 
 #include "uavplan/core/random.hpp"
@@ -19,7 +20,14 @@ namespace {
 
 constexpr double kInf = Lattice::kInfinity;
 constexpr long kParallelWork = 16384;  // individuals x nodes per generation
-constexpr int kMaxDecisions = 1024;    // (2 l_y + 1)(2 l_z + 1); checked in SegmentGa
+
+// Scratch list of candidate decisions, one per thread (the operators run inside OpenMP regions),
+// sized to the lattice's (2 l_y + 1)(2 l_z + 1) decisions, so no lattice is too fine for them.
+int* candidate_buffer(int decisions) {
+  thread_local std::vector<int> buffer;
+  if (buffer.size() < static_cast<std::size_t>(decisions)) buffer.resize(decisions);
+  return buffer.data();
+}
 
 // Turn at node u of plane k between rows prev_row and next_row; planes 0 and n-1 have none.
 bool turn_fine(const Lattice& lat, int k, int u, int prev_row, int next_row) {
@@ -49,9 +57,6 @@ class SegmentGa {
         ly_(lat.l_y()),
         dy_(2 * lat.l_y() + 1) {
     src_prev_row_ = lat.row(seg.k0, seg.u0) - (seg.a0 - ly_);
-    if (lat.decisions() > kMaxDecisions) {
-      throw std::runtime_error("segment GA: more than 1024 decisions per node");
-    }
   }
 
   // Arrival offset index at the target of a path.
@@ -88,7 +93,7 @@ class SegmentGa {
   bool random_walk(Rng& rng, int* path) const {
     path[0] = seg_.u0;
     int a = seg_.a0;
-    int cand[kMaxDecisions];
+    int* cand = candidate_buffer(lat_.decisions());
     for (int i = 0; i + 1 < len_; ++i) {
       const int k = seg_.k0 + i;
       const int u = path[i];
@@ -146,7 +151,7 @@ class SegmentGa {
     const int k = seg_.k0 + i;
     const int prev = path[i - 1], next = path[i + 1];
     const int prev_prev_row = i == 1 ? src_prev_row_ : lat_.row(k - 2, path[i - 2]);
-    int cand[kMaxDecisions];
+    int* cand = candidate_buffer(lat_.decisions());
     int count = 0;
     for (int d = 0; d < lat_.decisions(); ++d) {
       if (lat_.edge_cost(k - 1, prev, d) == kInf) continue;
