@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds in Release, and plans the paper scenario with the exact DP.
+# Installs what is missing, builds in Release, and plans the paper scenario (exact optimum, astar).
 # Extra arguments go to `uavplan plan` (e.g. ./run.sh --n 10 --out result.json).
 set -euo pipefail
 UAVPLAN_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
