@@ -129,6 +129,11 @@ TEST(Astar, TargetOutOfReachOfTheMovesSaysSo) {
 TEST(Astar, DpRefusesAProblemWithoutTables) {
   const Problem p = Problem::build(paper_n(10), without_tables());
   EXPECT_THROW(DpPlanner().plan(p, {}), std::logic_error);
+  // The stats say so, and still give the candidate edges.
+  EXPECT_FALSE(p.lattice_geometry().stats().tables);
+  EXPECT_EQ(p.lattice_geometry().stats().edges,
+            Problem::build(paper_n(10)).lattice().stats().edges);
+  EXPECT_EQ(p.lattice_geometry().stats().feasible_edges, 0);
   EXPECT_FALSE(AstarPlanner().needs_lattice_tables());
   EXPECT_TRUE(DpPlanner().needs_lattice_tables());
 }

@@ -31,7 +31,8 @@ json violation_to_json(const Violation& v) {
 }
 
 json lattice_stats_to_json(const LatticeStats& s) {
-  return {{"nodes", s.nodes},
+  return {{"tables", s.tables},
+          {"nodes", s.nodes},
           {"edges", s.edges},
           {"feasible_edges", s.feasible_edges},
           {"pruned_edges", s.pruned_edges},

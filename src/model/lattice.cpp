@@ -365,6 +365,9 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
                        p.slot.size() * sizeof(int) +
                        p.edge_cost.size() * (sizeof(double) + sizeof(EdgeStatus)) + p.turn.size();
   }
+  st.tables = options.tables;
+  // Without tables nothing is evaluated; the candidate edges are still known from the geometry.
+  if (!options.tables) st.edges = lat->candidate_edges();
   st.build_seconds = watch.seconds();
   return lat;
 }

@@ -46,6 +46,7 @@ struct LatticeOptions {
 };
 
 struct LatticeStats {
+  bool tables = true;       // edge tables built (LatticeOptions::tables); else only edges is set
   long nodes = 0;           // all nodes, S and T included
   long edges = 0;           // node pairs within the perturbation limits
   long feasible_edges = 0;
