@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -23,12 +25,15 @@
 #include <thread>
 #include <vector>
 
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/experiment/experiment.hpp"
 #include "uavplan/experiment/plot.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/mission_export.hpp"
+#include "uavplan/geo/mission_import.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"
@@ -60,6 +65,63 @@ CLI::Validator at_least(int min) {
         return v >= min ? "" : "must be >= " + std::to_string(min);
       },
       ">= " + std::to_string(min));
+}
+
+// [min, max] with both bounds in the message (CLI11's Range prints them, but as 300-digit
+// numbers for "no bound").
+CLI::Validator in_range(long long min, long long max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  return CLI::Validator(
+      [min, max, range](std::string& text) -> std::string {
+        long long v = 0;
+        if (!CLI::detail::lexical_cast(text, v)) return "expected an integer in " + range;
+        return v >= min && v <= max ? "" : "must be in " + range;
+      },
+      range);
+}
+
+// A seed is any integer in [0, 2^64 - 1], written in decimal; "-1" and 2^64 are refused
+// rather than wrapped or saturated to 2^64 - 1.
+CLI::Validator seed_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto res = std::from_chars(text.data(), end, v);
+        if (text.empty() || res.ec != std::errc() || res.ptr != end) {
+          return "expected an integer in [0, 18446744073709551615] (2^64 - 1)";
+        }
+        return "";
+      },
+      "0..2^64-1");
+}
+
+// --max-memory: bytes, or K/M/G/T (powers of 1024); parse_memory_size's rule in the message.
+CLI::Validator memory_size() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          parse_memory_size(text, "--max-memory");
+        } catch (const InputError& e) {
+          return e.rule();
+        }
+        return "";
+      },
+      "SIZE");
+}
+
+void add_memory_option(CLI::App* cmd, std::string& out) {
+  cmd->add_option("--max-memory", out,
+                  "Memory limit for every input-sized allocation (terrain grid, lattice tables, "
+                  "planner tables and populations), checked before allocating: bytes or K, M, "
+                  "G, T (powers of 1024). Default: half of the physical memory (" +
+                      format_bytes(static_cast<double>(default_memory_limit_bytes())) + " here)")
+      ->type_name("SIZE")
+      ->check(memory_size());
+}
+
+std::uint64_t memory_limit(const std::string& text) {
+  return text.empty() ? 0 : parse_memory_size(text, "--max-memory");
 }
 
 // Where the scenario comes from; shared by every subcommand that needs one.
@@ -148,9 +210,11 @@ struct PlanArgs {
   std::string out_csv;
   std::string plot_dir;
   bool refine = false;
+  std::optional<double> refine_angle_margin_deg;  // RefineOptions::angle_margin_deg
   bool certified_edges = false;
   bool no_prune = false;
   bool quiet = false;
+  std::string max_memory;
 };
 
 // --opt values are JSON when they parse as JSON, so that numbers and booleans arrive typed;
@@ -167,7 +231,9 @@ json planner_options(const PlanArgs& args) {
       throw InputError("--opt", opt,
                        key == "q" && args.q ? "q is already given by --q" : "key given twice");
     }
-    json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+    JsonReadOptions read;
+    read.discard_syntax_errors = true;
+    json value = read_json(text, "--opt " + key, read);
     options[key] = value.is_discarded() ? json(text) : value;
   }
   return options;
@@ -189,6 +255,26 @@ std::function<void(double, const std::string&)> make_progress(bool quiet) {
   };
 }
 
+// Geo scenarios: what the evaluator's source check measured (metres, over the source DEM itself)
+// and what of the trajectory rests on filled no-data cells. label_width aligns with the caller.
+void print_source_check(std::ostream& out, const Evaluation& e, const std::string& label,
+                        std::size_t label_width) {
+  if (!e.source_checked) return;
+  auto pad = [&](const std::string& l) { return l + std::string(label_width - l.size(), ' '); };
+  out << pad(label + "source") << "min clearance "
+      << format_fixed(e.source_min_clearance_km * 1e3, 2) << " m over the source DEM (every "
+      << format_number(e.source_step_km * 1e3) << " m, " << e.source_samples
+      << " samples); clearance rule "
+      << (e.certified_rule ? "certified (whole segments)" : "sampled (spec section 3)") << '\n'
+      << pad(label + "nodata") << e.filled_legs << " legs, " << e.filled_samples
+      << " samples over filled no-data cells";
+  if (e.filled_legs > 0) {
+    out << "; largest void crossed " << e.largest_void_cells << " cells (~"
+        << format_fixed(e.largest_void_m2, 0) << " m^2)";
+  }
+  out << '\n';
+}
+
 // Planners may already lead their message with the verdict; saying it twice reads as a bug.
 std::string with_prefix(const std::string& prefix, const std::string& message) {
   return message.starts_with(prefix) ? message : prefix + message;
@@ -202,6 +288,10 @@ int run_plan(const PlanArgs& args) {
   const std::unique_ptr<Planner> planner = make_planner(args.algo, options);
   // A missing matplotlib should fail before the planning, not after it.
   if (!args.plot_dir.empty()) find_plot_environment();
+  // Likewise a bad refinement option (its limits against the scenario are checked by refine()).
+  RefineOptions refine_options;
+  if (args.refine_angle_margin_deg) refine_options.angle_margin_deg = *args.refine_angle_margin_deg;
+  refine_options.validate();
   const int threads = resolve_threads(args.threads);
   ProblemOptions problem_options;
   problem_options.threads = threads;
@@ -211,30 +301,35 @@ int run_plan(const PlanArgs& args) {
   // A planner that decides edges on demand does not need the tables; building them would be
   // most of the work (docs/planners.md, "astar").
   problem_options.lattice_tables = planner->needs_lattice_tables();
+  problem_options.max_memory_bytes = memory_limit(args.max_memory);
   const Problem problem = Problem::build(scenario, problem_options);
+  // Warnings go to stderr even with --quiet: they qualify the result, like errors do.
+  for (const std::string& w : problem.warnings()) std::cerr << "warning: " << w << '\n';
 
   PlanRequest request;
   request.seed = args.seed;
   request.threads = threads;
   request.time_limit_s = args.time_limit_s;
+  request.max_memory_bytes = problem_options.max_memory_bytes;
   request.progress = make_progress(args.quiet);
   const PlanResult result = planner->plan(problem, request);
   if (request.progress) request.progress(1.0, "");
-  // --refine: continuous refinement of the planner's trajectory (refine/refine.hpp); the result
-  // file gains a "refinement" object and --csv writes the refined nodes.
+  // --refine: continuous refinement of the planner's trajectory (refine/refine.hpp). The refined
+  // trajectory is then the one reported: the result file's top level, --csv and --plot carry
+  // it, and the planner's lattice path is kept under "lattice_path".
   std::optional<RefineResult> refined;
-  if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes);
+  if (args.refine && !result.nodes.empty()) refined = refine(problem, result.nodes, refine_options);
+  const RefineResult* reported_refined = refined ? &*refined : nullptr;
+  const Trajectory& reported_nodes = refined ? refined->nodes : result.nodes;
 
   if (!args.out_json.empty()) {
-    json j = result_to_json(problem, result);
-    if (refined) j["refinement"] = refine_result_to_json(*refined);
-    write_json_file(args.out_json, j);
+    write_json_file(args.out_json, result_to_json(problem, result, reported_refined));
   }
   if (!args.out_csv.empty()) {
-    if (result.nodes.empty()) {
+    if (reported_nodes.empty()) {
       std::cerr << "note: no trajectory to write to " << args.out_csv << '\n';
     } else {
-      write_trajectory_csv(args.out_csv, refined ? refined->nodes : result.nodes);
+      write_trajectory_csv(args.out_csv, reported_nodes);
     }
   }
   std::vector<std::string> figures;
@@ -244,7 +339,7 @@ int run_plan(const PlanArgs& args) {
     } else {
       std::filesystem::create_directories(args.plot_dir);
       const std::string json_path = (std::filesystem::path(args.plot_dir) / "result.json").string();
-      write_json_file(json_path, result_to_json(problem, result));
+      write_json_file(json_path, result_to_json(problem, result, reported_refined));
       figures = plot_result_file(json_path, args.plot_dir);
     }
   }
@@ -269,18 +364,39 @@ int run_plan(const PlanArgs& args) {
     }
     std::cout << "seed      " << result.seed << "\nbudget    " << result.evaluations
               << " evaluations; " << result.message << "\n\n";
-    const Evaluation& e = result.evaluation;
     // With no trajectory the evaluator's zeros are not measurements; show them as absent.
     const bool have = !result.nodes.empty();
     auto metric = [have](double v, int digits) { return have ? format_fixed(v, digits) : "-"; };
+    auto row = [&](const std::string& trajectory, const Evaluation& e, std::size_t nodes,
+                   double seconds) -> std::vector<std::string> {
+      return {result.planner,
+              trajectory,
+              to_string(result.status),
+              e.feasible ? "yes" : "no",
+              metric(e.cost, 4),
+              metric(e.length_km, 3),
+              metric(e.max_turn_deg, 2),
+              metric(e.max_climb_deg, 2),
+              metric(e.min_clearance_km, 3),
+              std::to_string(nodes),
+              format_fixed(seconds, 3)};
+    };
+    // "reported" marks the trajectory the result file's top level, --csv and export carry.
+    std::vector<std::vector<std::string>> rows;
+    rows.push_back(row(refined ? "lattice_path" : "lattice_path (reported)", result.evaluation,
+                       result.nodes.size(), result.wall_seconds));
+    if (refined) {
+      rows.push_back(row("refined (reported)", refined->evaluation, refined->nodes.size(),
+                         refined->wall_seconds));
+    }
     print_table(std::cout,
-                {"planner", "status", "feasible", "cost", "length_km", "max_turn_deg",
+                {"planner", "trajectory", "status", "feasible", "cost", "length_km", "max_turn_deg",
                  "max_climb_deg", "min_clearance_km", "nodes", "time_s"},
-                {{result.planner, to_string(result.status), e.feasible ? "yes" : "no",
-                  metric(e.cost, 4), metric(e.length_km, 3), metric(e.max_turn_deg, 2),
-                  metric(e.max_climb_deg, 2), metric(e.min_clearance_km, 3),
-                  std::to_string(result.nodes.size()), format_fixed(result.wall_seconds, 3)}},
-                "lllrrrrrrr");
+                rows, "llllrrrrrrr");
+    if (have) {
+      std::cout << '\n';
+      print_source_check(std::cout, result.evaluation, "", 10);
+    }
     if (refined) {
       const RefineResult& r = *refined;
       std::cout << "\nrefined   cost " << format_fixed(r.start_cost, 4) << " -> "
@@ -293,6 +409,7 @@ int run_plan(const PlanArgs& args) {
       if (!r.evaluation.certified_note.empty()) {
         std::cout << "          " << r.evaluation.certified_note << '\n';
       }
+      print_source_check(std::cout, r.evaluation, "r.", 10);
     }
     if (!figures.empty()) {
       std::cout << "\nfigures  ";
@@ -319,46 +436,87 @@ int run_plan(const PlanArgs& args) {
 
 struct EvalArgs {
   ScenarioSource scenario;
-  std::string csv;
+  std::string path;
+  std::string format = "auto";
   std::string out_json;
   bool certified = false;
+  std::string max_memory;
 };
 
 int run_eval(const EvalArgs& args) {
   const Scenario scenario = load_scenario(args.scenario);
-  // Read before the lattice build so that a bad file fails at once.
-  const Trajectory nodes = read_trajectory_csv(args.csv);
+  // Read before the terrain is loaded so that a bad file fails at once.
+  const TrackFormat format =
+      args.format == "auto" ? detect_track_format(args.path) : parse_track_format(args.format);
+  std::optional<Mission> mission;
+  Trajectory nodes;
+  if (format == TrackFormat::xyz) {
+    nodes = read_trajectory_csv(args.path);
+  } else {
+    mission = read_mission(args.path, format);
+    if (!scenario.geo) {
+      throw InputError("--scenario",
+                       args.scenario.file.empty() ? args.scenario.preset : args.scenario.file,
+                       std::string("a ") + to_string(format) +
+                           " mission is in lon/lat: it needs a geo scenario (terrain.kind "
+                           "\"geo_raster\")");
+    }
+  }
   // The evaluator needs the terrain and the placed endpoints, not the lattice tables.
   ProblemOptions options;
   options.build_lattice = false;
+  options.max_memory_bytes = memory_limit(args.max_memory);
   const Problem problem = Problem::build(scenario, options);
+  // Missions: lon/lat/AMSL into the problem's local frame, the one the planner worked in.
+  if (mission) nodes = mission_to_local(problem, *mission);
   EvaluateOptions eval_options;
   eval_options.certified = args.certified;
   const Evaluation e = evaluate(problem, nodes, eval_options);
-  if (!args.out_json.empty()) write_json_file(args.out_json, evaluation_to_json(e));
+  if (!args.out_json.empty()) {
+    // What was judged, so that a script re-checking a mission sees a skipped take-off item too.
+    json j = evaluation_to_json(e);
+    j["input"] = {{"path", args.path},
+                  {"format", to_string(format)},
+                  {"notes", mission ? json(mission->notes) : json::array()}};
+    write_json_file(args.out_json, j);
+  }
 
   const Vec3& s = problem.start();
   const Vec3& t = problem.target();
+  // With a node off the map the evaluator stops before the segments: the segment metrics were
+  // not measured, and printing the evaluator's zeros would read as measurements.
+  bool off_map = false;
+  for (const Violation& v : e.violations) off_map = off_map || v.kind == ConstraintKind::off_map;
+  auto metric = [off_map](double v, int digits) {
+    return off_map ? std::string("n/a (a node is off the map)") : format_fixed(v, digits);
+  };
   std::cout << "scenario          " << scenario.name << " (" << problem.terrain().describe()
             << ")\n"
             << "endpoints         S = (" << format_number(s.x) << ", " << format_number(s.y) << ", "
             << format_number(s.z) << "), T = (" << format_number(t.x) << ", " << format_number(t.y)
             << ", " << format_number(t.z) << ")\n"
-            << "trajectory        " << args.csv << ", " << nodes.size() << " nodes\n"
-            << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
+            << "trajectory        " << args.path << " (" << to_string(format) << "), "
+            << nodes.size() << " nodes\n";
+  if (mission) {
+    for (const std::string& note : mission->notes)
+      std::cout << "note              " << note << '\n';
+  }
+  std::cout << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
             << "cost              " << format_fixed(e.cost, 4)
-            << (e.feasible ? ""
-                           : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
+            << (e.feasible
+                    ? ""
+                    : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
             << '\n'
-            << "length_km         " << format_fixed(e.length_km, 3) << '\n'
-            << "min_segment_km    " << format_fixed(e.min_segment_km, 3) << '\n'
-            << "max_turn_deg      " << format_fixed(e.max_turn_deg, 2) << '\n'
-            << "max_climb_deg     " << format_fixed(e.max_climb_deg, 2) << '\n'
-            << "min_clearance_km  " << format_fixed(e.min_clearance_km, 3) << '\n'
+            << "length_km         " << metric(e.length_km, 3) << '\n'
+            << "min_segment_km    " << metric(e.min_segment_km, 3) << '\n'
+            << "max_turn_deg      " << metric(e.max_turn_deg, 2) << '\n'
+            << "max_climb_deg     " << metric(e.max_climb_deg, 2) << '\n'
+            << "min_clearance_km  " << metric(e.min_clearance_km, 3) << '\n'
             << "altitude_km       " << format_fixed(e.min_altitude_km, 3) << " .. "
             << format_fixed(e.max_altitude_km, 3) << '\n'
             << "samples_checked   " << e.samples_checked << '\n'
             << "violations        " << e.violations.size() << '\n';
+  print_source_check(std::cout, e, "", 18);
   if (e.certified_checked) {
     // Lower bound over every point of every segment (model/certified.hpp); the verdict above
     // stays the spec's sampled one.
@@ -392,6 +550,7 @@ struct ExperimentArgs {
   ExperimentOptions options;
   bool no_plots = false;
   bool quiet = false;
+  std::string max_memory;
 };
 
 std::string duration(double s) {
@@ -434,6 +593,7 @@ std::function<void(const ExperimentProgress&)> make_experiment_progress(bool qui
 
 int run_experiment_cmd(ExperimentArgs& args) {
   ExperimentOptions& o = args.options;
+  o.max_memory_bytes = memory_limit(args.max_memory);
   o.scenario = load_scenario(args.scenario);
   o.scenario_label = args.scenario.file.empty()
                          ? args.scenario.preset
@@ -464,18 +624,42 @@ int run_plot_cmd(const std::string& result, const std::string& out_dir) {
 // --------------------------------------------------------------------------------------------
 // uavplan export
 
-int run_export(const std::string& result_path, const std::string& format, const std::string& out,
-               const std::string& altitude) {
-  std::ifstream in(result_path, std::ios::binary);
-  if (!in) throw InputError(result_path, "", "cannot open result file (missing or unreadable)");
+struct ExportArgs {
+  std::string result;
+  std::string format;
+  std::string out;
+  std::string altitude = "amsl";
+  bool allow_infeasible = false;
+};
+
+int run_export(const ExportArgs& args) {
+  MissionExportOptions options;
+  options.altitude =
+      args.altitude == "relative" ? MissionAltitude::relative : MissionAltitude::amsl;
+  options.allow_infeasible = args.allow_infeasible;
+  const MissionFormat format = parse_mission_format(args.format);
+  // A mode the format cannot state is a usage error, whatever the result holds.
+  check_mission_altitude(format, options.altitude);
+  std::ifstream in(args.result, std::ios::binary);
+  if (!in) throw InputError(args.result, "", "cannot open result file (missing or unreadable)");
   json result = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (result.is_discarded()) throw InputError(result_path, "", "not valid JSON");
-  if (altitude != "amsl" && altitude != "relative") {
-    throw InputError("--altitude", altitude, "expected amsl or relative");
+  if (result.is_discarded()) throw InputError(args.result, "", "not valid JSON");
+  // Not flyable: a valid result with no trajectory to fly, exit 1 as plan's own verdict.
+  if (const std::string why = export_refusal(result); !why.empty() && !args.allow_infeasible) {
+    std::cerr << "error: " << args.result << ": " << why
+              << "; not exported (--allow-infeasible writes it anyway, marked where the format "
+                 "allows)\n";
+    return kExitNoSolution;
   }
-  export_mission(result, result_path, parse_mission_format(format), out,
-                 altitude == "relative" ? MissionAltitude::relative : MissionAltitude::amsl);
-  std::cout << out << '\n';
+  const MissionExportInfo info = export_mission(result, args.result, format, args.out, options);
+  if (!info.refusal.empty()) {
+    std::cerr << "warning: " << args.out << ": " << info.refusal << "; written on request ("
+              << (info.marked ? "the file says so"
+                              : std::string("a ") + to_string(format) +
+                                    " file has no place to say so: it looks flyable")
+              << ")\n";
+  }
+  std::cout << args.out << '\n';
   return kExitOk;
 }
 
@@ -519,14 +703,16 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember(algo_names));
   plan_cmd->add_option("--seed", plan.seed, "Seed of every random engine the planner uses")
       ->type_name("S")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(seed_value());
   plan_cmd
       ->add_option("--threads", plan.threads,
                    "Worker threads for the lattice build and the planner; 0 = all hardware "
                    "threads. Results do not depend on it")
       ->type_name("T")
       ->capture_default_str()
-      ->check(at_least(0));
+      ->check(in_range(0, kMaxThreads));
+  add_memory_option(plan_cmd, plan.max_memory);
   plan_cmd
       ->add_option("--time-limit", plan.time_limit_s,
                    "Wall-time budget of the planner in seconds (default: none); a planner "
@@ -573,14 +759,27 @@ int run(int argc, char** argv) {
   plan_cmd->add_flag("--refine", plan.refine,
                      "Refine the planner's trajectory continuously (nodes off the lattice, NLopt "
                      "SLSQP) under every constraint with certified clearance; prints both costs");
+  plan_cmd->add_option("--refine-angle-margin-deg", plan.refine_angle_margin_deg,
+                       "With --refine: degrees the refined trajectory keeps inside every angle "
+                       "limit (turn, climb, dive); default 0.01");
 
   EvalArgs eval;
   auto* eval_cmd = app.add_subcommand(
       "eval",
-      "Evaluate a trajectory CSV (header x,y,z; km) against a scenario: cost (paper eq. 4) and "
-      "every constraint of spec section 3, listing each violation. Exit 0 feasible, 1 "
-      "infeasible.");
-  eval_cmd->add_option("PATH.csv", eval.csv, "Trajectory CSV file")->required();
+      "Evaluate a trajectory (CSV x,y,z in km) or a mission (QGC .plan, WPL, GeoJSON, lon/lat "
+      "CSV; against a geo scenario) against a scenario: cost (paper eq. 4) and every constraint "
+      "of spec section 3, listing each violation. Exit 0 feasible, 1 infeasible.");
+  eval_cmd
+      ->add_option("PATH", eval.path,
+                   "Trajectory CSV (header x,y,z; km) or a mission as `uavplan export` writes "
+                   "it (csv, qgc, wpl, geojson; lon/lat, altitude AMSL) for a geo scenario")
+      ->required();
+  eval_cmd
+      ->add_option("--format", eval.format,
+                   "auto (from the extension .plan/.waypoints/.wpl/.geojson, else the content), "
+                   "xyz (km trajectory), csv (lon,lat,alt_amsl_m), qgc, wpl or geojson")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "xyz", "csv", "qgc", "wpl", "geojson"}));
   add_scenario_options(eval_cmd, eval.scenario);
   eval_cmd->add_option("--json", eval.out_json, "Also write the evaluation as JSON to this file")
       ->type_name("FILE");
@@ -588,6 +787,7 @@ int run(int argc, char** argv) {
                      "Also certify clearance over the whole continuous segments (not only the "
                      "samples) and report the certified minimum margin; the verdict stays the "
                      "sampled one");
+  add_memory_option(eval_cmd, eval.max_memory);
 
   auto* planners_cmd = app.add_subcommand("planners", "List the planners --algo accepts.");
 
@@ -614,14 +814,16 @@ int run(int argc, char** argv) {
       ->check(at_least(1));
   exp_cmd->add_option("--seed", exp.options.seed, "Base seed; run i uses derive_seed(S, {i})")
       ->type_name("S")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(seed_value());
   exp_cmd
       ->add_option("--threads", exp.options.threads,
                    "Threads per run (lattice build and planner); runs go one at a time. 1 "
                    "keeps the time ratios between planners fair")
       ->type_name("T")
       ->capture_default_str()
-      ->check(at_least(1));
+      ->check(in_range(1, kMaxThreads));
+  add_memory_option(exp_cmd, exp.max_memory);
   exp_cmd->add_option("--out", exp.options.out_dir, "Output directory (created)")
       ->type_name("DIR")
       ->capture_default_str();
@@ -678,25 +880,30 @@ int run(int argc, char** argv) {
                    "Directory for the figures (default: the result file's directory)")
       ->type_name("DIR");
 
-  std::string export_result, export_format, export_out, export_altitude = "amsl";
+  ExportArgs export_args;
   auto* export_cmd = app.add_subcommand(
       "export",
       "Write the trajectory of a geo-referenced result (`uavplan plan --out` of a geo scenario) "
       "as a mission: qgc (QGroundControl .plan), wpl (MAVLink QGC WPL 110), kml (3-D "
       "LineString, absolute altitudes), geojson (LineString with altitude), csv (lon, lat, "
       "altitude AMSL, height above ground, heading, leg length).");
-  export_cmd->add_option("RESULT.json", export_result, "Result file of `uavplan plan --out`")
+  export_cmd->add_option("RESULT.json", export_args.result, "Result file of `uavplan plan --out`")
       ->required();
-  export_cmd->add_option("--format", export_format, "qgc, wpl, kml, geojson or csv")
+  export_cmd->add_option("--format", export_args.format, "qgc, wpl, kml, geojson or csv")
       ->required()
       ->check(CLI::IsMember({"qgc", "wpl", "kml", "geojson", "csv"}));
-  export_cmd->add_option("--out", export_out, "Output file")->required()->type_name("FILE");
+  export_cmd->add_option("--out", export_args.out, "Output file")->required()->type_name("FILE");
   export_cmd
-      ->add_option("--altitude", export_altitude,
-                   "qgc and wpl: amsl (MAV_FRAME_GLOBAL) or relative (MAV_FRAME_GLOBAL_"
-                   "RELATIVE_ALT, above home = the ground under S)")
+      ->add_option("--altitude", export_args.altitude,
+                   "amsl (MAV_FRAME_GLOBAL) or, qgc and wpl only, relative (MAV_FRAME_GLOBAL_"
+                   "RELATIVE_ALT, above home = the ground under S); kml, geojson and csv refuse "
+                   "relative (exit 2)")
       ->capture_default_str()
       ->check(CLI::IsMember({"amsl", "relative"}));
+  export_cmd->add_flag("--allow-infeasible", export_args.allow_infeasible,
+                       "Also write a result that is not solved and feasible (refused with exit 1 "
+                       "otherwise); qgc, geojson and kml then say so in the file, wpl and csv "
+                       "cannot");
 
   try {
     app.parse(argc, argv);
@@ -723,9 +930,7 @@ int run(int argc, char** argv) {
   if (planners_cmd->parsed()) return run_planners();
   if (exp_cmd->parsed()) return run_experiment_cmd(exp);
   if (plot_cmd->parsed()) return run_plot_cmd(plot_result, plot_out);
-  if (export_cmd->parsed()) {
-    return run_export(export_result, export_format, export_out, export_altitude);
-  }
+  if (export_cmd->parsed()) return run_export(export_args);
   return kExitInternal;
 }
 
@@ -740,6 +945,12 @@ int main(int argc, char** argv) {
   } catch (const ToolError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kExitTool;
+  } catch (const std::bad_alloc&) {
+    // Every input-sized allocation is estimated and checked first (core/budget.hpp); one that
+    // still fails is an input too large for this machine rather than a bug.
+    std::cerr << "error: out of memory: the input needs more memory than is available; lower "
+                 "the lattice or population sizes, or set a --max-memory the machine can hold\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << '\n';
     return kExitInternal;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "geo_test_util.hpp"
+#include "uavplan/core/budget.hpp"
 #include "uavplan/experiment/experiment.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/evaluator.hpp"
@@ -147,6 +148,32 @@ TEST(Astar, MemoryEstimateCoversTheStatesOfTheLattice) {
   // Per allocated state at least its cost (8 bytes).
   EXPECT_GE(bytes, static_cast<std::size_t>(a.details.at("states_allocated").get<long>()) * 8);
   EXPECT_GE(bytes, static_cast<std::size_t>(a.details.at("states").get<long>()) * 8);
+}
+
+// constraints.certified_clearance (the default of geo scenarios) certifies the edges A* relaxes
+// exactly as it certifies the DP's tables: the lattice's flag, set by Problem::build.
+TEST(Astar, CertifiedClearanceFromTheScenario) {
+  Scenario s = paper_n(10);
+  s.constraints.certified_clearance = true;
+  EXPECT_TRUE(Problem::build(s, without_tables()).lattice_geometry().certified_edges());
+  expect_same_optimum(s);
+}
+
+// The estimate is checked against the memory limit before the search allocates anything, as
+// the DP's tables are (core/budget.hpp).
+TEST(Astar, RefusesPastTheMemoryLimitBeforeAllocating) {
+  const Problem p = Problem::build(paper_n(20), without_tables());
+  PlanRequest request;
+  request.max_memory_bytes = 1024;
+  try {
+    AstarPlanner().plan(p, request);
+    ADD_FAILURE() << "planned within 1 KiB";
+  } catch (const MemoryLimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("astar"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("needs about"), std::string::npos) << e.what();
+  }
+  request.max_memory_bytes = 0;  // the default limit
+  EXPECT_EQ(AstarPlanner().plan(p, request).status, PlanStatus::solved);
 }
 
 using geo_test::data_file;

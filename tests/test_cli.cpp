@@ -24,39 +24,12 @@ namespace {
 using nlohmann::json;
 using uavplan_test::TempDir;
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using uavplan_test::CliRun;
+using uavplan_test::quote;
+using uavplan_test::read_text;
+using uavplan_test::run_cli;
 
 json read_json(const std::string& path) { return json::parse(read_text(path)); }
-
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `uavplan ARGS` with stdout and stderr captured in files of dir.
-CliRun run_cli(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd =
-      quote(UAVPLAN_CLI) + " " + args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
 
 class Cli : public ::testing::Test {
  protected:
@@ -248,6 +221,13 @@ TEST_F(Cli, ScenarioFileRoundTripPlansToSameCostAndCsvEvaluatesToIt) {
   EXPECT_NEAR(b.at("cost").get<double>(), cost, 1e-9);
   EXPECT_EQ(a.at("status"), "solved");
   EXPECT_EQ(a.at("problem").at("n"), 20);
+  // The paper lattice climbs at most atan(2 x 0.5 / 5.1) = 11.1 deg against theta_2 = 50 deg:
+  // plan says so on stderr, also with --quiet, and the result file keeps it.
+  EXPECT_NE(r.err.find("warning: the lattice caps the climb and dive at 11."), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("lattice.lambda_z >= "), std::string::npos) << r.err;
+  ASSERT_EQ(b.at("warnings").size(), 1u) << b.dump();
+  EXPECT_NE(r.err.find(b.at("warnings")[0].get<std::string>()), std::string::npos) << r.err;
 
   r = run_cli(dir_,
               "eval " + quote(csv) + " --scenario " + quote(scn) + " --json " + quote(e_json));
@@ -288,6 +268,30 @@ TEST_F(Cli, ImpossibleScenarioExitsOne) {
   const CliRun r = run_cli(dir_, "plan --quiet --scenario " + quote(path));
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("no feasible trajectory"), std::string::npos) << r.err;
+}
+
+// plan --refine reports the refined trajectory: the result's top level, --csv and the table's
+// "reported" row are the refined path; the lattice path is kept under "lattice_path".
+TEST_F(Cli, PlanRefineReportsTheRefinedTrajectory) {
+  const std::string r_json = dir_.file("refined.json"), csv = dir_.file("refined.csv");
+  const CliRun r = run_cli(dir_, "plan --preset paper --n 8 --threads 1 --refine --out " +
+                                     quote(r_json) + " --csv " + quote(csv));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = read_json(r_json);
+  EXPECT_EQ(j.at("reported_trajectory"), "refined");
+  EXPECT_EQ(j.at("cost"), j.at("evaluation").at("cost"));
+  EXPECT_DOUBLE_EQ(j.at("cost").get<double>(), j.at("refinement").at("refined_cost").get<double>());
+  EXPECT_LE(j.at("cost").get<double>(), j.at("lattice_path").at("cost").get<double>());
+  EXPECT_EQ(j.at("lattice_path").at("nodes").size(), j.at("nodes").size());
+  EXPECT_FALSE(j.at("refinement").contains("nodes"));  // not a second copy of the top level
+  // --csv holds the top-level nodes, and eval of it gives the top-level cost.
+  const CliRun e = run_cli(
+      dir_, "eval " + quote(csv) + " --preset paper --n 8 --json " + quote(dir_.file("e.json")));
+  ASSERT_EQ(e.code, 0) << e.err << e.out;
+  EXPECT_NEAR(read_json(dir_.file("e.json")).at("cost").get<double>(), j.at("cost").get<double>(),
+              1e-9);
+  EXPECT_NE(r.out.find("refined (reported)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lattice_path"), std::string::npos) << r.out;
 }
 
 }  // namespace

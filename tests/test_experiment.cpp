@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "experiment/context.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/experiment/experiment.hpp"
@@ -113,7 +115,10 @@ void expect_dp_minimum(const std::vector<Row>& rows) {
 
 ExperimentOptions tiny(const std::string& name) {
   ExperimentOptions o;
-  o.out_dir = (fs::temp_directory_path() / ("uavplan_test_experiment_" + name)).string();
+  // The process id keeps concurrent runs of the suite (other checkouts, CI jobs) apart.
+  o.out_dir = (fs::temp_directory_path() /
+               ("uavplan_test_experiment_" + name + "_" + std::to_string(::getpid())))
+                  .string();
   fs::remove_all(o.out_dir);
   o.runs = 2;
   o.table2_n = {10, 20};
@@ -267,7 +272,8 @@ TEST(Experiment, ScalingReportsSizesGapsAndExponents) {
 // Past the DP's memory limit only the best-first planner goes on, and the table says so.
 TEST(Experiment, ScalingGoesOnWithTheExactPlannerAloneWhenTheTablesWouldNotFit) {
   ExperimentOptions o = tiny("scaling_astar_only");
-  o.max_lattice_mb = 1.0;  // r = 1 needs about 1.2 MB of tables
+  // r = 1 needs about 0.78 MB of tables by estimate_lattice_memory (live nodes only).
+  o.max_lattice_mb = 0.5;
   const uavplan::ExperimentOutput out = uavplan::run_scaling(o);
   const json s = json::parse(slurp(out.summary_json))["experiments"]["scaling"];
   const json& pts = s["sweeps"][0]["points"];

@@ -158,13 +158,20 @@ void scaling(Context& ctx) {
       geo.threads = o.threads;
       geo.lattice_tables = false;
       const Problem shape = Problem::build(s, geo);
+      if (r == 1) ctx.require_table4_q(shape);  // n only grows with r
       const Lattice& lat = shape.lattice_geometry();
       const double rows = lat.row_max() - lat.row_min() + 1;
       const double levels = lat.level_max() + 1;
-      const double decisions = static_cast<double>(lat.decisions());
-      // 9 bytes (cost, status) per decision of every node: an upper bound, as only live nodes
-      // have table rows.
-      const double est_mb = shape.n() * rows * levels * decisions * 9.0 / 1e6;
+      // The tables' own estimate (core/budget.hpp), the one Lattice::build checks.
+      LatticeOptions lo;
+      lo.threads = o.threads;
+      const double est_mb =
+          estimate_lattice_memory(make_lattice_shape(shape.scenario(), shape.terrain().extent(),
+                                                     shape.start(), shape.target(), shape.n(),
+                                                     shape.l_y(), shape.l_z()),
+                                  lo)
+              .bytes /
+          1e6;
       if (tabled && est_mb > o.max_lattice_mb) {
         stop = "the DP stopped before r = " + std::to_string(r) + ", which would need about " +
                fmt(est_mb, 0) + " MB of lattice tables, over --max-lattice-mb = " +
@@ -195,7 +202,9 @@ void scaling(Context& ctx) {
         points.push_back({sw.key, r, variant, info});
         continue;
       }
-      const std::unique_ptr<Problem> owned = ctx.build_problem(s);
+      // The geometry above is still held while the tables are built.
+      const std::unique_ptr<Problem> owned =
+          ctx.build_problem(s, static_cast<double>(lat.stats().memory_bytes));
       const Problem* problem = owned.get();
       const int q = std::min(o.table4_q, problem->n() - 1);
       const Config dpga{"dpga", json{{"q", q}}, "DPGA q=" + std::to_string(q)};

@@ -3,6 +3,7 @@
 // scenario always lands in the same frame whatever raster it is planned over.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/model/geo_resolve.hpp"
@@ -19,10 +20,40 @@ const char* to_string(StageAxis axis) {
   return "?";
 }
 
+const char* to_string(ClearanceCheck check) {
+  switch (check) {
+    case ClearanceCheck::certified:
+      return "certified";
+    case ClearanceCheck::sampled:
+      return "sampled";
+  }
+  return "?";
+}
+
 const char* to_string(AltitudeRef ref) {
   switch (ref) {
     case AltitudeRef::agl: return "agl";
     case AltitudeRef::amsl: return "amsl";
+  }
+  return "?";
+}
+
+const char* to_string(VehicleType type) {
+  switch (type) {
+    case VehicleType::multirotor:
+      return "multirotor";
+    case VehicleType::fixed_wing:
+      return "fixed_wing";
+  }
+  return "?";
+}
+
+const char* to_string(Firmware firmware) {
+  switch (firmware) {
+    case Firmware::px4:
+      return "px4";
+    case Firmware::ardupilot:
+      return "ardupilot";
   }
   return "?";
 }
@@ -61,6 +92,8 @@ void validate_geo_scenario(const Scenario& s) {
   if (g.raster.cell_m) positive("terrain.cell_m", *g.raster.cell_m);
   if (g.raster.nodata == NodataPolicy::fill_value) finite("terrain.nodata", g.raster.fill_value_m);
   positive("frame.corridor_half_width_m", g.corridor_half_width_m);
+  non_negative("frame.track_tolerance_m", g.raster.track_tolerance_m);
+  positive("constraints.source_step_m", g.source_step_m);
   non_negative("frame.margin_m", g.margin_m);
   for (const char* which : {"start", "target"}) {
     const GeoEndpoint& e = std::string(which) == "start" ? g.start : g.target;
@@ -106,6 +139,16 @@ void validate_geo_scenario(const Scenario& s) {
   positive("constraints.sampling_step_m", g.sampling_step_m);
   non_negative("cost.w1", s.cost.w1);
   non_negative("cost.w2", s.cost.w2);
+  if (g.vehicle) {
+    positive("vehicle.cruise_speed_mps", g.vehicle->cruise_speed_mps);
+    if (g.vehicle->hover_speed_mps) {
+      positive("vehicle.hover_speed_mps", *g.vehicle->hover_speed_mps);
+      if (g.vehicle->type != VehicleType::multirotor) {
+        throw InputError("vehicle.hover_speed_mps", format_number(*g.vehicle->hover_speed_mps),
+                         "applies to a multirotor only (vehicle.type is \"fixed_wing\")");
+      }
+    }
+  }
 }
 
 GeoResolution resolve_geo_scenario(const Scenario& in) {
@@ -131,8 +174,30 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
   const double margin = g.margin_m * 1e-3, half = g.corridor_half_width_m * 1e-3;
   const Extent region{std::min(sx, tx) - margin, std::max(sx, tx) + margin,
                       std::min(sy, ty) - half, std::max(sy, ty) + half};
-  auto raster = std::make_shared<RasterTerrain>(
-      load_geo_raster(g.raster_path, *frame, region, g.raster, &out.raster));
+  // S and T first: off the raster, the user hears which endpoint and how far, not a pixel range.
+  check_points_on_raster(g.raster_path, g.raster,
+                         {{"start", g.start.lon_deg, g.start.lat_deg},
+                          {"target", g.target.lon_deg, g.target.lat_deg}});
+  GeoRasterOptions raster_options = g.raster;
+  // Unknown ground is a wall above the airspace: no edge over it passes any clearance check.
+  if (g.avoid_filled) raster_options.filled_wall_m = g.z_max_m + 1000.0;
+  GeoRaster loaded = load_geo_raster(g.raster_path, *frame, region, raster_options);
+  auto raster = std::make_shared<RasterTerrain>(std::move(loaded.planning));
+  out.source = std::move(loaded.source);
+  out.raster = std::move(loaded.info);
+  if (g.avoid_filled) {
+    for (const auto& [which, x, y] : {std::tuple{"start", sx, sy}, std::tuple{"target", tx, ty}}) {
+      std::int32_t id = -1;
+      double z = 0.0;
+      out.source->sample(1, &x, &y, &z, &id);
+      if (id >= 0 || raster->height_km(x, y) > g.z_max_m * 1e-3) {
+        throw InputError("terrain.avoid_filled", "true",
+                         std::string(which) +
+                             " lies over or next to filled no-data cells, which "
+                             "no edge may touch while terrain.avoid_filled is true");
+      }
+    }
+  }
 
   s.terrain.kind = TerrainKind::geo_raster;
   s.terrain.raster_path = g.raster_path;
@@ -143,6 +208,7 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
   s.constraints.clearance_km = g.clearance_m * 1e-3;
   s.constraints.z_max_km = g.z_max_m * 1e-3;
   s.constraints.sampling_step_km = g.sampling_step_m * 1e-3;
+  s.constraints.certified_clearance = g.clearance_check == ClearanceCheck::certified;
   s.threats = Threats{};
   for (const GeoPeak& p : g.gaussian_peaks) {
     GaussianPeak q;

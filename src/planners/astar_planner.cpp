@@ -31,7 +31,9 @@
 
 #include "planners/detail/diagnose.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/budget.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/model/boundary.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
@@ -58,8 +60,14 @@ std::vector<std::vector<double>> cost_to_go_bound(const Problem& problem, const 
   const double h_y = problem.scenario().lattice.h_y_km;
   const double h_z = problem.scenario().lattice.h_z_km;
   std::vector<double> ky(2 * ly + 1), kz(2 * lz + 1);
-  for (int di = -ly; di <= ly; ++di) ky[di + ly] = w.w1 * (di * h_y) * (di * h_y);
-  for (int dj = -lz; dj <= lz; ++dj) kz[dj + lz] = w.w1 * (dj * h_z) * (dj * h_z);
+  // A move of di rows spans at least |di| h_y less twice the boundary tolerance: the boundary
+  // rule (model/boundary.hpp) may have snapped either end onto the map or z_max by up to it.
+  auto step = [](int i, double h) {
+    const double d = std::max(0.0, std::abs(i) * h - 2.0 * kBoundaryToleranceKm);
+    return d * d;
+  };
+  for (int di = -ly; di <= ly; ++di) ky[di + ly] = w.w1 * step(di, h_y);
+  for (int dj = -lz; dj <= lz; ++dj) kz[dj + lz] = w.w1 * step(dj, h_z);
 
   std::vector<std::vector<double>> h(n);
   h[n - 1].assign(1, 0.0);
@@ -82,8 +90,9 @@ std::vector<std::vector<double>> cost_to_go_bound(const Problem& problem, const 
     const std::vector<double>& hn = h[k + 1];
     const double x_next = problem.plane_x(k + 1);
     for (int r = 0; r < rows; ++r) {
-      const double ground =
-          problem.terrain().height_km(x_next, (lat.row_min() + r) * h_y) + clearance - kNodeSlack;
+      // The column's own y (the boundary rule may have snapped the edge row onto the map).
+      const double y = lat.node(k + 1, r * levels).y;
+      const double ground = problem.terrain().height_km(x_next, y) + clearance - kNodeSlack;
       for (int j = 0; j < levels; ++j) {
         const std::size_t v = static_cast<std::size_t>(r) * levels + j;
         const double z = lat.node(k + 1, static_cast<int>(v)).z;
@@ -114,7 +123,8 @@ std::vector<std::vector<double>> cost_to_go_bound(const Problem& problem, const 
         for (int j = 0; j < levels; ++j) hr[j] = std::min(hr[j], kyr + ar[j]);
       }
       for (int j = 0; j < levels; ++j) {
-        if (hr[j] < kInf) hr[j] += along + 0.5 * w.w2 * (j * h_z);
+        // The node's own z (snapped onto z_max by the boundary rule at the top level).
+        if (hr[j] < kInf) hr[j] += along + 0.5 * w.w2 * lat.node(k, r * levels + j).z;
       }
     }
   }
@@ -191,6 +201,11 @@ PlanResult AstarPlanner::plan(const Problem& problem, const PlanRequest& request
                      "more states per plane than the best-first search indexes (2^32)");
   }
 
+  // Every state, line memo and the bound, said before any of it is allocated (core/budget.hpp).
+  MemoryEstimate need;
+  need.add(1.0, static_cast<double>(astar_memory_bytes(n, rows, levels, ly)));
+  check_memory(need, request.max_memory_bytes, "astar: state, line and cost-to-go tables",
+               lattice_size_keys(problem.geo_frame() != nullptr));
   const std::vector<std::vector<double>> h = cost_to_go_bound(problem, lat);
   const double bound_s = watch.seconds();
 

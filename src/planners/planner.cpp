@@ -2,7 +2,10 @@
 #include "uavplan/planners/planner.hpp"
 
 #include <cmath>
+#include <string>
 
+#include "uavplan/core/error.hpp"
+#include "uavplan/core/parallel.hpp"
 #include "uavplan/model/problem.hpp"
 
 namespace uavplan {
@@ -17,6 +20,10 @@ const char* to_string(PlanStatus status) {
 }
 
 PlanResult make_result(const Planner& planner, const PlanRequest& request) {
+  if (request.threads > kMaxThreads) {
+    throw InputError("threads", std::to_string(request.threads),
+                     "must be at most " + std::to_string(kMaxThreads));
+  }
   PlanResult result;
   result.planner = planner.name();
   result.options = planner.options_json();
@@ -27,6 +34,19 @@ PlanResult make_result(const Planner& planner, const PlanRequest& request) {
 void finalize_result(const Problem& problem, PlanResult& result) {
   if (result.nodes.empty()) return;
   result.evaluation = evaluate(problem, result.nodes);
+  const Evaluation& ev = result.evaluation;
+  if (result.status == PlanStatus::solved && !ev.feasible && !ev.certified_rule &&
+      !ev.violations.empty() && ev.violations.front().kind == ConstraintKind::source_clearance) {
+    // Not a bug: the spec's sampled rule judges clearance at the samples only, and the source
+    // check found the DEM higher between them.
+    result.status = PlanStatus::infeasible;
+    result.message =
+        "the lattice optimum passes the sampled clearance rule "
+        "(constraints.clearance_check \"sampled\") but dips below the clearance over "
+        "the source DEM: " +
+        ev.violations.front().message + "; the certified rule (the default) plans clear of it";
+    return;
+  }
   if (result.status == PlanStatus::solved && !result.evaluation.feasible) {
     result.status = PlanStatus::infeasible;
     result.message = "internal error: planner returned a trajectory the evaluator rejects: " +

@@ -3,9 +3,11 @@
 // lattice's shared edge tables built once for every planner.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/model/scenario.hpp"
@@ -15,15 +17,20 @@ namespace uavplan {
 
 class Lattice;
 class GeoFrame;
+class SourceRaster;
 
 struct ProblemOptions {
   int threads = 1;            // threads used to build the lattice tables (results do not depend on it)
   bool build_lattice = true;  // false: evaluation only (lattice() must not be called)
   // Also require every lattice edge to pass the certified clearance check (model/certified.hpp)
   // over the whole segment, not only the spec's samples: the lattice optimum is then certified.
+  // Always on when the scenario's constraints.certified_clearance is (geo scenarios' default).
   bool certified_edges = false;
   // Leave out the edges of nodes no S-T path can visit (LatticeOptions::prune_unreachable).
   bool prune_unreachable = true;
+  // Memory limit in bytes for the terrain grid and the lattice tables (core/budget.hpp); 0 = the
+  // default, half of the physical memory. Past it Problem::build throws MemoryLimitError.
+  std::uint64_t max_memory_bytes = 0;
   // Progress of the lattice build (LatticeOptions::progress); may be empty.
   std::function<void(double fraction, const std::string& what)> progress = {};
   // Build the lattice's edge tables (LatticeOptions::tables). Without them only a planner that
@@ -31,11 +38,37 @@ struct ProblemOptions {
   bool lattice_tables = true;
 };
 
+// An aircraft limit the lattice cannot express: the steepest climb or dive a lattice move makes,
+// atan(l_z h_z / dx), or the largest turn between two moves, 2 atan(l_y h_y / dx) (dx the plane
+// spacing), lies below the scenario's limit, so no lattice planner can use the aircraft's full
+// manoeuvre. Keys are the user's own (lattice.h_z_km, or lattice.h_z_m for a geo scenario).
+struct LatticeCap {
+  enum class Kind { climb, dive, turn } kind = Kind::climb;
+  std::string limit_key;  // "constraints.max_climb_deg", ... (climb/dive: one key if shared)
+  double limit_deg = 0.0;
+  double expressible_deg = 0.0;  // what the lattice's moves reach
+  std::string lambda_key;        // "lattice.lambda_z" or "lattice.lambda_y"
+  double lambda_needed = 0.0;    // smallest lambda that expresses the limit (steps unchanged)
+  std::string step_key;          // "lattice.h_z_km" / "lattice.h_y_m" ...
+  double step_needed = 0.0;      // smallest step (km) that expresses it (lambda unchanged)
+  std::string message;           // the warning sentence, in the user's keys and units
+};
+
 class Problem {
  public:
   // Validates the scenario, loads the terrain, places S and T, builds the lattice.
   // Throws InputError on bad input.
   static Problem build(const Scenario& scenario, const ProblemOptions& options = {});
+  // The same over a terrain of the caller's own (any Terrain subclass): it replaces the terrain
+  // the scenario names (scenario.terrain is still validated, then unused, and is what a result
+  // file echoes). The scenario's Gaussian peaks are folded in over it (eq. 3, as over a raster)
+  // and its no-fly cylinders are checked as always; clear scenario.threats for the bare terrain.
+  // S and T must lie in terrain->extent(). A km scenario only: a geo scenario (Scenario::geo)
+  // takes its terrain from its DEM and is InputError here, as is a null terrain or one whose
+  // extent or slope bound is not a number. height_km must be finite on the whole extent; an
+  // infinite slope_bound() is allowed (every clearance sample is then evaluated).
+  static Problem build(const Scenario& scenario, std::shared_ptr<const Terrain> terrain,
+                       const ProblemOptions& options = {});
 
   const Scenario& scenario() const { return scenario_; }
   const Terrain& terrain() const { return *terrain_; }
@@ -57,9 +90,21 @@ class Problem {
   const GeoFrame* geo_frame() const { return geo_frame_.get(); }
   std::shared_ptr<const GeoFrame> geo_frame_ptr() const { return geo_frame_; }
   const GeoRasterInfo& geo_raster_info() const { return geo_raster_info_; }
+  // The aircraft limits the lattice's steps cannot express (empty when it expresses them all).
+  const std::vector<LatticeCap>& lattice_caps() const { return lattice_caps_; }
+  // Everything about the problem the user should hear before trusting a result: one sentence
+  // each (the lattice caps' messages). `plan` prints them to stderr and the result file keeps
+  // them under "warnings".
+  std::vector<std::string> warnings() const;
+  // Geo scenarios only (nullptr otherwise): the source raster itself, which the evaluator's
+  // source check samples (the terrain() above is the planning grid, an upper envelope of it).
+  const SourceRaster* source_raster() const { return source_raster_.get(); }
 
  private:
   Problem() = default;
+  // Both build() overloads: user_terrain null means the scenario's own terrain.
+  static Problem build_over(const Scenario& scenario, std::shared_ptr<const Terrain> user_terrain,
+                            const ProblemOptions& options);
   Scenario scenario_;
   std::shared_ptr<const Terrain> terrain_;
   std::shared_ptr<const Lattice> lattice_;
@@ -71,14 +116,18 @@ class Problem {
   double lattice_build_seconds_ = 0.0;
   std::shared_ptr<const GeoFrame> geo_frame_;
   GeoRasterInfo geo_raster_info_;
+  std::vector<LatticeCap> lattice_caps_;
+  std::shared_ptr<const SourceRaster> source_raster_;
 };
 
 // Altitude of an endpoint: terrain + max(agl, clearance), raised to the next multiple of h_z.
 double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constraints& c,
                         double h_z_km);
 
-// Loads the terrain of a scenario (sine, raster, or a geo raster warped into its frame) with its
-// threats folded in (eq. 3).
-std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario);
+// Loads the terrain of a scenario (sine, raster, or a geo raster's planning grid) with its
+// threats folded in (eq. 3). A raster grid is checked against max_memory_bytes (0 = default,
+// core/budget.hpp) before it is read.
+std::shared_ptr<const Terrain> make_terrain(const Scenario& scenario,
+                                            std::uint64_t max_memory_bytes = 0);
 
 }  // namespace uavplan

@@ -13,7 +13,8 @@
 
 namespace uavplan {
 
-// geo_raster: a geo-referenced raster warped into the scenario's GeoFrame (Scenario::geo).
+// geo_raster: a geo-referenced raster, planned on as an upper envelope in the scenario's GeoFrame
+// (Scenario::geo).
 enum class TerrainKind { sine, raster, geo_raster };
 
 struct TerrainSpec {
@@ -50,6 +51,10 @@ struct Constraints {
   // aggregate initialisers written before it existed keep their meaning.
   std::optional<double> max_dive_deg = std::nullopt;
   double dive_deg() const { return max_dive_deg.value_or(max_climb_deg); }
+  // Judge clearance along the whole segment (model/certified.hpp) instead of at the samples:
+  // lattice edges and the evaluator's verdict. Geo scenarios set it by default
+  // (constraints.clearance_check); the km layout keeps the spec's sampled rule.
+  bool certified_clearance = false;
 };
 
 struct CostWeights {
@@ -75,5 +80,17 @@ struct Scenario {
   // Throws InputError naming the first bad field.
   void validate() const;
 };
+
+// The length fields a message may have to name. A geo scenario spells them in metres under
+// other keys (lattice.h_z_m, constraints.clearance_m, ...), and its user must read those, never
+// the km keys it is converted into.
+enum class LengthField { h_x, h_y, h_z, min_segment, clearance, z_max, sampling_step };
+// The field's JSON key in the user's own layout: "lattice.h_z_km", or "lattice.h_z_m" for a geo
+// scenario.
+std::string length_key(const Scenario& s, LengthField field);
+// A length in the user's own unit, with the unit: "0.2 km", or "200 m" for a geo scenario.
+std::string user_length(const Scenario& s, double km);
+// The number alone in that unit (km, or metres for a geo scenario), for InputError values.
+std::string user_length_number(const Scenario& s, double km);
 
 }  // namespace uavplan
