@@ -46,7 +46,9 @@ uavplan_add_test(test_threats)
 uavplan_add_test(test_weakening)
 # The source DEM is the truth: an independent GDAL/OGR reader of exported missions.
 uavplan_add_test(test_source_truth)
-foreach(t test_geo test_export test_threats test_weakening test_source_truth)
+# The best-first planner against the full DP, real terrain included.
+uavplan_add_test(test_astar)
+foreach(t test_geo test_export test_threats test_weakening test_source_truth test_astar)
   target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
   add_dependencies(${t} uavplan_cli)

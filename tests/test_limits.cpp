@@ -370,19 +370,22 @@ TEST(Parallel, LowestFailingIndexIsRethrownWhateverTheThreadCount) {
   }
 }
 
-TEST(Parallel, ExceptionInADpgaStageReachesTheCaller) {
-  // More than 1024 decisions per node: the segment GA throws inside DPGA's parallel region,
-  // which aborted the process.
+TEST(Parallel, DpgaStagesWithMoreThan1024DecisionsRunOnAnyThreadCount) {
+  // More than 1024 decisions per node used to make the segment GA throw inside DPGA's parallel
+  // region (which aborted the process, then became an InputError). The GA operators' candidate
+  // lists now follow the lattice's size (per-thread buffers), so the stages run, and give the
+  // same result on one thread as on two. The rethrow itself is tested just above.
   Scenario s = small_paper(5);
   s.lattice.lambda_y = 3.3;  // l_y = l_z = round(3.3 * 24.25 / 5) = 16: 33^2 = 1089 decisions
   s.lattice.lambda_z = 3.3;
   const Problem p = Problem::build(s);
+  ASSERT_GT(p.lattice().decisions(), 1024);
   const auto dpga = make_planner("dpga", {{"q", 2}});
-  for (int threads : {1, 2}) {
-    const std::string msg =
-        error_of([&] { dpga->plan(p, uavplan_test::plan_request(1, threads)); });
-    EXPECT_TRUE(contains(msg, "lattice.lambda_y")) << msg;
-  }
+  const PlanResult one = dpga->plan(p, uavplan_test::plan_request(1, 1));
+  const PlanResult two = dpga->plan(p, uavplan_test::plan_request(1, 2));
+  ASSERT_EQ(one.status, PlanStatus::solved) << one.message;
+  ASSERT_EQ(two.status, PlanStatus::solved) << two.message;
+  EXPECT_EQ(one.cost, two.cost);
 }
 
 TEST(Parallel, ExceptionInALatticeWorkerReachesTheCaller) {

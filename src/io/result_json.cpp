@@ -37,7 +37,8 @@ json violation_to_json(const Violation& v) {
 }
 
 json lattice_stats_to_json(const LatticeStats& s) {
-  return {{"nodes", s.nodes},
+  return {{"tables", s.tables},
+          {"nodes", s.nodes},
           {"edges", s.edges},
           {"feasible_edges", s.feasible_edges},
           {"pruned_edges", s.pruned_edges},
@@ -114,7 +115,7 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result,
         {"terrain", problem.terrain().describe()},
         {"start", point(problem.start())},
         {"target", point(problem.target())},
-        {"lattice", lattice_stats_to_json(problem.lattice().stats())}}},
+        {"lattice", lattice_stats_to_json(problem.lattice_geometry().stats())}}},
       {"planner", result.planner},
       {"options", result.options.is_null() ? json::object() : result.options},
       {"status", to_string(result.status)},

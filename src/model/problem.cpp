@@ -42,9 +42,17 @@ double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constra
   return first_multiple_index(z, h_z_km) * h_z_km;
 }
 
-const Lattice& Problem::lattice() const {
+const Lattice& Problem::lattice_geometry() const {
   if (!lattice_) throw std::logic_error("Problem built without its lattice (ProblemOptions)");
   return *lattice_;
+}
+
+const Lattice& Problem::lattice() const {
+  const Lattice& lat = lattice_geometry();
+  if (!lat.has_tables()) {
+    throw std::logic_error("Problem built without the lattice's edge tables (ProblemOptions)");
+  }
+  return lat;
 }
 
 double Problem::plane_x(int k) const {
@@ -277,6 +285,7 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
   lo.threads = options.threads;
   lo.certified_edges = options.certified_edges || scenario.constraints.certified_clearance;
   lo.prune_unreachable = options.prune_unreachable;
+  lo.tables = options.lattice_tables;
   lo.max_memory_bytes = options.max_memory_bytes;
   lo.progress = options.progress;
   // The memory a lattice needs is said before any count limit, so that an over-large lattice is
