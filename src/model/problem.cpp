@@ -39,7 +39,7 @@ double place_endpoint_z(const Terrain& terrain, const Endpoint& e, const Constra
   const double z = terrain.height_km(e.x_km, e.y_km) + std::max(e.agl_km, c.clearance_km);
   // The boundary rule keeps an altitude that is already a multiple of h_z (up to rounding) in
   // place.
-  return first_multiple_index(z, h_z_km) * h_z_km;
+  return first_multiple(z, h_z_km) * h_z_km;
 }
 
 const Lattice& Problem::lattice_geometry() const {
@@ -116,7 +116,8 @@ std::vector<LatticeCap> find_lattice_caps(const Scenario& s, double dx, int l_y,
     if (!(expressible < limit_deg - 1e-9)) return;
     const double need_tan = std::tan(deg_to_rad(half ? 0.5 * limit_deg : limit_deg));
     // Perturbation that reaches the limit, and the lambda giving it (l = round(lambda dx / h_x)).
-    const int l_needed = static_cast<int>(std::ceil(need_tan * dx / h - 1e-9));
+    // In double: a tiny step needs a perturbation past any int (the count rules refuse it later).
+    const double l_needed = std::ceil(need_tan * dx / h - 1e-9);
     LatticeCap cap;
     cap.kind = kind;
     cap.limit_key = key;
