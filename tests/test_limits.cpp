@@ -161,9 +161,8 @@ TEST(Counts, TinyOrHugeStepsAreRefusedWithTheEstimate) {
         s.lattice.h_x_km = 1e-300;
       },
       "lattice tables: needs");
-  // h_z 5e-324: the level count is past any double, so the estimate refuses it first.
-  refused([](Scenario& s) { s.lattice.h_z_km = 5e-324; }, "lattice tables: needs");
-  // Refused earlier, by the rule that meets it first.
+  // Refused earlier, by the rule that meets them first (S placed at an infinite multiple of h_z).
+  refused([](Scenario& s) { s.lattice.h_z_km = 5e-324; }, "start");
   refused([](Scenario& s) { s.terrain.extent.y_max_km = 1e308; }, "terrain.extent_km");
 }
 
