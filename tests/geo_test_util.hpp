@@ -4,6 +4,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
 #include <cmath>
@@ -99,6 +100,26 @@ inline std::string grid_with_one_hole() {
     grid += "\n";
   }
   return grid;
+}
+
+// Lon/lat (WGS 84) of the point at fractions (fx, fy) of a projected raster's extent, read with
+// GDAL directly (for placing S and T on a raster whose CRS is not geographic).
+inline void lonlat_at_fraction(const std::string& path, double fx, double fy, double& lon,
+                               double& lat) {
+  GDALAllRegister();
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "NO");
+  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  ASSERT_TRUE(ds) << path;
+  double gt[6];
+  ds->GetGeoTransform(gt);
+  OGRSpatialReference src(*ds->GetSpatialRef()), wgs;
+  src.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  wgs.SetWellKnownGeogCS("WGS84");
+  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&src, &wgs));
+  lon = gt[0] + fx * ds->GetRasterXSize() * gt[1];
+  lat = gt[3] + fy * ds->GetRasterYSize() * gt[5];
+  ct->Transform(1, &lon, &lat);
 }
 
 }  // namespace geo_test

@@ -98,25 +98,9 @@ INSTANTIATE_TEST_SUITE_P(RealData, GeoRasters, ::testing::ValuesIn(kCases),
 TEST(GeoRasterUtm, GeoTiffInProjectedCrsPlans) {
   UAVPLAN_REQUIRE_DATA();
   const std::string path = data_file("ChrismasTerrain.tif");
-  GDALAllRegister();
-  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "NO");
-  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
-  ASSERT_TRUE(ds);
-  double gt[6];
-  ds->GetGeoTransform(gt);
-  OGRSpatialReference utm(*ds->GetSpatialRef()), wgs;
-  utm.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  wgs.SetWellKnownGeogCS("WGS84");
-  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&utm, &wgs));
-  auto at = [&](double fx, double fy, double& lon, double& lat) {
-    lon = gt[0] + fx * ds->GetRasterXSize() * gt[1];
-    lat = gt[3] + fy * ds->GetRasterYSize() * gt[5];
-    ct->Transform(1, &lon, &lat);
-  };
   double ls, as, lt, at_;
-  at(0.3, 0.35, ls, as);
-  at(0.7, 0.65, lt, at_);
+  geo_test::lonlat_at_fraction(path, 0.3, 0.35, ls, as);
+  geo_test::lonlat_at_fraction(path, 0.7, 0.65, lt, at_);
   json j = geo_scenario(path, ls, as, lt, at_, 800, 40);
   j["terrain"]["cell_m"] = 25;
   j["frame"]["corridor_half_width_m"] = 400;
