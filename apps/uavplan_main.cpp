@@ -56,8 +56,9 @@ constexpr int kExitOk = 0;
 constexpr int kExitNoSolution = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
-constexpr int kExitTool = 4;  // a needed external tool (python3 + matplotlib for figures) is missing
-constexpr int kExitIo = 5;    // an output could not be written (disk full, I/O error)
+constexpr int kExitTool =
+    4;                      // a needed external tool (python3 + matplotlib for figures) is missing
+constexpr int kExitIo = 5;  // an output could not be written (disk full, I/O error)
 
 // CLI11's Range validator prints its upper bound, which for "no upper bound" is a 300-digit
 // number; this one says only what is required.
@@ -507,8 +508,8 @@ int run_eval(const EvalArgs& args) {
             << "endpoints         S = (" << format_number(s.x) << ", " << format_number(s.y) << ", "
             << format_number(s.z) << "), T = (" << format_number(t.x) << ", " << format_number(t.y)
             << ", " << format_number(t.z) << ")\n"
-            << "trajectory        " << printable(args.path, 200) << " (" << to_string(format) << "), "
-            << nodes.size() << " nodes\n";
+            << "trajectory        " << printable(args.path, 200) << " (" << to_string(format)
+            << "), " << nodes.size() << " nodes\n";
   if (mission) {
     for (const std::string& note : mission->notes)
       std::cout << "note              " << note << '\n';
@@ -532,8 +533,8 @@ int run_eval(const EvalArgs& args) {
   if (e.certified_checked) {
     // Lower bound over every point of every segment (model/certified.hpp); the verdict above
     // stays the spec's sampled one.
-    std::cout << "certified         " << to_string(e.certified_verdict) << ": min margin >= "
-              << format_number(e.certified_min_margin_km) << " km (attained "
+    std::cout << "certified         " << to_string(e.certified_verdict)
+              << ": min margin >= " << format_number(e.certified_min_margin_km) << " km (attained "
               << format_number(e.certified_attained_margin_km) << " km on segment "
               << e.certified_worst_segment << " at t = " << format_fixed(e.certified_worst_t, 6)
               << "; " << e.certified_evaluations << " terrain evaluations)\n";
@@ -868,13 +869,11 @@ int run(int argc, char** argv) {
   exp_cmd->add_option("--out", exp.options.out_dir, "Output directory (created)")
       ->type_name("DIR")
       ->capture_default_str();
-  exp_cmd
-      ->add_option("--table2-n", exp.options.table2_n, "Node counts of table2 (n >= 3)")
+  exp_cmd->add_option("--table2-n", exp.options.table2_n, "Node counts of table2 (n >= 3)")
       ->type_name("N,...")
       ->delimiter(',')
       ->capture_default_str();
-  exp_cmd
-      ->add_option("--stages-q", exp.options.stages_q, "Stage counts of stages (q >= 1)")
+  exp_cmd->add_option("--stages-q", exp.options.stages_q, "Stage counts of stages (q >= 1)")
       ->type_name("Q,...")
       ->delimiter(',')
       ->capture_default_str();
@@ -893,8 +892,7 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(at_least(1));
   exp_cmd
-      ->add_option("--scaling-runs", exp.options.scaling_runs,
-                   "scaling: GA and DPGA runs per size")
+      ->add_option("--scaling-runs", exp.options.scaling_runs, "scaling: GA and DPGA runs per size")
       ->type_name("R")
       ->capture_default_str()
       ->check(at_least(1));

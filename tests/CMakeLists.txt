@@ -29,6 +29,10 @@ uavplan_add_test(test_ga)
 uavplan_add_test(test_dpga)
 # One contract every registered planner passes (solved / reproducible / budget / infeasible).
 uavplan_add_test(test_planner_contract)
+# Every planner's paper-preset results against the stored ones, bit for bit (restructuring guard).
+uavplan_add_test(test_stored_results)
+target_compile_definitions(test_stored_results
+  PRIVATE UAVPLAN_STORED_RESULTS="${CMAKE_CURRENT_SOURCE_DIR}/data/paper_results.json")
 # Certified clearance and continuous refinement.
 uavplan_add_test(test_certified)
 uavplan_add_test(test_refine)

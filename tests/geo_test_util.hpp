@@ -3,16 +3,15 @@
 // string plus the stated rotation), so that readers are not checked against the code under test.
 #pragma once
 
-#include <gtest/gtest.h>
 #include <gdal_priv.h>
+#include <gtest/gtest.h>
 #include <ogr_spatialref.h>
 
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #ifndef UAVPLAN_DATA_DIR
 #error "UAVPLAN_DATA_DIR must name ../shared/data"
@@ -26,12 +25,12 @@ inline std::string data_file(const std::string& name) {
   return (std::filesystem::path(UAVPLAN_DATA_DIR) / name).string();
 }
 
-#define UAVPLAN_REQUIRE_DATA()                                                        \
-  do {                                                                                \
-    if (!std::filesystem::is_directory(UAVPLAN_DATA_DIR)) {                           \
-      GTEST_SKIP() << "real elevation data not found at " << UAVPLAN_DATA_DIR         \
-                   << " (expected ../shared/data beside the clone)";                  \
-    }                                                                                 \
+#define UAVPLAN_REQUIRE_DATA()                                                \
+  do {                                                                        \
+    if (!std::filesystem::is_directory(UAVPLAN_DATA_DIR)) {                   \
+      GTEST_SKIP() << "real elevation data not found at " << UAVPLAN_DATA_DIR \
+                   << " (expected ../shared/data beside the clone)";          \
+    }                                                                         \
   } while (0)
 
 // A small geo scenario: S -> T with the given corridor, steps and limits in metres.
@@ -44,11 +43,19 @@ inline json geo_scenario(const std::string& path, double lon_s, double lat_s, do
           {"start", {{"lon_deg", lon_s}, {"lat_deg", lat_s}, {"alt_m", 50}, {"alt_ref", "agl"}}},
           {"target", {{"lon_deg", lon_t}, {"lat_deg", lat_t}, {"alt_m", 50}, {"alt_ref", "agl"}}},
           {"lattice",
-           {{"n", "auto"}, {"h_x_m", 400}, {"h_y_m", 200}, {"h_z_m", 50}, {"lambda_y", 2},
+           {{"n", "auto"},
+            {"h_x_m", 400},
+            {"h_y_m", 200},
+            {"h_z_m", 50},
+            {"lambda_y", 2},
             {"lambda_z", 2}}},
           {"constraints",
-           {{"min_segment_m", 200}, {"max_turn_deg", 50}, {"max_climb_deg", 30},
-            {"max_dive_deg", 25}, {"clearance_m", clearance_m}, {"z_max_m", z_max_m},
+           {{"min_segment_m", 200},
+            {"max_turn_deg", 50},
+            {"max_climb_deg", 30},
+            {"max_dive_deg", 25},
+            {"clearance_m", clearance_m},
+            {"z_max_m", z_max_m},
             {"sampling_step_m", 30}}},
           {"cost", {{"w1", 0.2}, {"w2", 0.8}}}};
 }
@@ -91,8 +98,9 @@ inline double metres_apart(double lon1, double lat1, double lon2, double lat2) {
 // A 40 x 40 ESRI ASCII grid at 0.001 deg over (10.0, 45.0), geographic by the no-.prj rule,
 // heights 300 + row + column metres, with one no-data cell (-9999) at row 20, column 20.
 inline std::string grid_with_one_hole() {
-  std::string grid = "ncols 40\nnrows 40\nxllcorner 10.0\nyllcorner 45.0\ncellsize 0.001\n"
-                     "NODATA_value -9999\n";
+  std::string grid =
+      "ncols 40\nnrows 40\nxllcorner 10.0\nyllcorner 45.0\ncellsize 0.001\n"
+      "NODATA_value -9999\n";
   for (int r = 0; r < 40; ++r) {
     for (int c = 0; c < 40; ++c) {
       grid += (r == 20 && c == 20 ? "-9999" : std::to_string(300 + r + c)) + " ";

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "test_util.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
@@ -15,8 +16,6 @@
 #include "uavplan/planners/dpga_planner.hpp"
 #include "uavplan/planners/ga_planner.hpp"
 #include "uavplan/planners/registry.hpp"
-
-#include "test_util.hpp"
 
 namespace {
 

@@ -3,6 +3,7 @@
 // on its problem; probabilities lie in [0, 1]. Figures are checked only where python3 with
 // matplotlib is installed. No wall-time assertions: the machine is shared.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -13,8 +14,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include "experiment/context.hpp"
 #include "uavplan/core/error.hpp"

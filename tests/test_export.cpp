@@ -29,7 +29,8 @@ struct Expected {
 };
 
 int run(const std::string& args) {
-  const int status = std::system((std::string(UAVPLAN_CLI) + " " + args + " >/dev/null 2>&1").c_str());
+  const int status =
+      std::system((std::string(UAVPLAN_CLI) + " " + args + " >/dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -111,8 +112,8 @@ class Export : public ::testing::Test {
   // OGR read-back of a 3-D LineString (KML, GeoJSON).
   void check_ogr(const std::string& path) {
     GDALAllRegister();
-    std::unique_ptr<GDALDataset> ds(
-        static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr)));
+    std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(
+        GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr)));
     ASSERT_TRUE(ds) << path;
     OGRLayer* layer = ds->GetLayer(0);
     ASSERT_NE(layer, nullptr);
@@ -124,7 +125,8 @@ class Export : public ::testing::Test {
     ASSERT_TRUE(g->Is3D());
     const OGRLineString* line = g->toLineString();
     ASSERT_EQ(static_cast<std::size_t>(line->getNumPoints()), expected_.size());
-    for (int i = 0; i < line->getNumPoints(); ++i) near(i, line->getX(i), line->getY(i), line->getZ(i));
+    for (int i = 0; i < line->getNumPoints(); ++i)
+      near(i, line->getX(i), line->getY(i), line->getZ(i));
   }
   // Writes a copy of the result with edit applied; returns its path.
   template <class F>
@@ -171,7 +173,7 @@ TEST_F(Export, QgcPlanAmslAndRelative) {
     for (std::size_t i = 1; i < items.size(); ++i) {
       const json& it = items[i];
       EXPECT_EQ(it["type"], "SimpleItem");
-      EXPECT_EQ(it["command"], 16);  // MAV_CMD_NAV_WAYPOINT
+      EXPECT_EQ(it["command"], 16);                    // MAV_CMD_NAV_WAYPOINT
       EXPECT_EQ(it["frame"], mode == "amsl" ? 0 : 3);  // MAV_FRAME_GLOBAL / _RELATIVE_ALT
       const double lat = it["params"][4], lon = it["params"][5], alt = it["params"][6];
       near(i - 1, lon, lat, mode == "amsl" ? alt : alt + expected_[0].ground);

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "planners/detail/segment_ga.hpp"
+#include "test_util.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/random.hpp"
 #include "uavplan/model/evaluator.hpp"
@@ -18,8 +19,6 @@
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/ga_planner.hpp"
 #include "uavplan/planners/registry.hpp"
-
-#include "test_util.hpp"
 
 namespace {
 

@@ -176,8 +176,8 @@ TEST(GeoBadInput, MissingNotRasterNodataOutsideNameTheFile) {
   EXPECT_EQ(input_error_of(j), "");
 
   // An endpoint off the tile is named, with its edge (tests/test_weakening.cpp: the distance).
-  e = input_error_of(geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.55, 40.10, -105.30,
-                                  40.15, 3800));
+  e = input_error_of(
+      geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.55, 40.10, -105.30, 40.15, 3800));
   EXPECT_NE(e.find("target: "), std::string::npos) << e;
   EXPECT_NE(e.find("beyond its east edge"), std::string::npos) << e;
   // Both endpoints on the tile, the corridor (600 m either side) across its south edge.
@@ -236,8 +236,7 @@ TEST(GeoScenarioJson, StrictKeysAndRoundTrip) {
 TEST(GeoInfeasible, LowCeilingIsDiagnosed) {
   UAVPLAN_REQUIRE_DATA();
   // A ridge of about 3000 m lies between S (2680 m) and T (2620 m).
-  json j = geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.17, -105.48, 40.17,
-                         2850);
+  json j = geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.17, -105.48, 40.17, 2850);
   const Problem problem = Problem::build(scenario_from_json(j));
   const PlanResult r = make_planner("dp")->plan(problem, PlanRequest{});
   ASSERT_EQ(r.status, PlanStatus::infeasible);

@@ -79,8 +79,8 @@ void expect_tables_match_dense_check(const Problem& p, bool pruned = true) {
             << "plane " << k << " node " << u << " decision " << d;
         if (want == EdgeStatus::ok) {
           ++feasible;
-          const double len2 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) +
-                              (b.z - a.z) * (b.z - a.z);
+          const double len2 =
+              (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z);
           EXPECT_NEAR(lat.edge_cost(k, u, d),
                       p.scenario().cost.w1 * len2 + p.scenario().cost.w2 * (a.z + b.z) / 2, 1e-12);
         } else {
@@ -108,9 +108,11 @@ void expect_turn_table_matches(const Problem& p) {
       const int r = lat.row(k, u);
       for (int a = -lat.l_y(); a <= lat.l_y(); ++a) {
         for (int b = -lat.l_y(); b <= lat.l_y(); ++b) {
-          const Vec3 prev = k == 1 ? p.start() : Vec3{p.plane_x(k - 1), (r - a) * p.scenario().lattice.h_y_km, 0};
-          const Vec3 next =
-              k + 2 == lat.planes() ? p.target() : Vec3{p.plane_x(k + 1), (r + b) * p.scenario().lattice.h_y_km, 0};
+          const Vec3 prev =
+              k == 1 ? p.start() : Vec3{p.plane_x(k - 1), (r - a) * p.scenario().lattice.h_y_km, 0};
+          const Vec3 next = k + 2 == lat.planes()
+                                ? p.target()
+                                : Vec3{p.plane_x(k + 1), (r + b) * p.scenario().lattice.h_y_km, 0};
           const Vec3 cur = lat.node(k, u);
           const double h1 = std::atan2(cur.y - prev.y, cur.x - prev.x);
           const double h2 = std::atan2(next.y - cur.y, next.x - cur.x);

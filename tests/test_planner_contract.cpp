@@ -12,13 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "test_util.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/model/evaluator.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/dp_planner.hpp"
 #include "uavplan/planners/registry.hpp"
-
-#include "test_util.hpp"
 
 namespace {
 

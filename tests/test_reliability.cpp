@@ -219,7 +219,8 @@ TEST(RasterSource, RemoteAndSpecialPathsAreRefused) {
         std::string("/vsistdin/"), std::string("http://127.0.0.1:9/dem.tif")}) {
     try {
       uavplan::scenario_from_json(raster_scenario(p));
-      uavplan::Problem::build(uavplan::scenario_from_json(raster_scenario(p)), uavplan::ProblemOptions{});
+      uavplan::Problem::build(uavplan::scenario_from_json(raster_scenario(p)),
+                              uavplan::ProblemOptions{});
       FAIL() << p;
     } catch (const uavplan::InputError& e) {
       EXPECT_EQ(e.field(), "terrain.path");
@@ -229,7 +230,8 @@ TEST(RasterSource, RemoteAndSpecialPathsAreRefused) {
   const std::string fifo = dir.file("dem.asc");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   try {
-    uavplan::Problem::build(uavplan::scenario_from_json(raster_scenario(fifo)), uavplan::ProblemOptions{});
+    uavplan::Problem::build(uavplan::scenario_from_json(raster_scenario(fifo)),
+                            uavplan::ProblemOptions{});
     FAIL() << "opened a FIFO";
   } catch (const uavplan::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("FIFO"), std::string::npos) << e.what();
@@ -256,7 +258,8 @@ TEST(RasterSource, EsriHeaderDeclaringMoreCellsThanTheFileHoldsIsRefused) {
              "ncols 20000\nnrows 20000\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4 5 6\n7 8 "
              "9\n");
   try {
-    uavplan::Problem::build(uavplan::scenario_from_json(raster_scenario(asc)), uavplan::ProblemOptions{});
+    uavplan::Problem::build(uavplan::scenario_from_json(raster_scenario(asc)),
+                            uavplan::ProblemOptions{});
     FAIL() << "allocated 20000 x 20000 cells for a 3-line body";
   } catch (const uavplan::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("declares 20000 x 20000"), std::string::npos) << e.what();

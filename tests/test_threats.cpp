@@ -143,7 +143,7 @@ TEST(GeoCli, InfeasibleExitsOneAndBadFilesExitTwo) {
   uavplan_test::TempDir dir("geo_cli");
   // A ceiling of 2850 m AMSL across a 3000 m ridge: some plane lies wholly below the terrain.
   json j = geo_test::geo_scenario(geo_test::data_file("srtmgl3_boulder_co.asc"), -105.53, 40.17,
-                                  -105.48, 40.17,  2850);
+                                  -105.48, 40.17, 2850);
   std::ofstream(dir.file("low.json")) << j.dump();
   std::string err;
   EXPECT_EQ(cli(dir, "plan --quiet --threads 1 --scenario " + dir.file("low.json"), err), 1);

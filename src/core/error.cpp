@@ -1,9 +1,9 @@
 // Number formatting shared by error messages and tables.
+#include "uavplan/core/error.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <sstream>
-
-#include "uavplan/core/error.hpp"
 
 namespace uavplan {
 

@@ -111,12 +111,11 @@ std::string crossing_sentence(double b_dp, double a_dp, double b_dpga, double a_
   }
   // The fits put DPGA ahead at every size above e, so from here on they must be set against
   // the measured comparison, which they may contradict.
-  const std::string where = e < edges_min ? ", below the smallest size measured (" +
-                                                fmt(edges_min, 0) + ")"
-                                          : ", inside the measured range";
+  const std::string where = e < edges_min
+                                ? ", below the smallest size measured (" + fmt(edges_min, 0) + ")"
+                                : ", inside the measured range";
   if (dpga_faster == 0) {
-    return at + where + ", yet the DP was faster at every one of the " +
-           std::to_string(compared) +
+    return at + where + ", yet the DP was faster at every one of the " + std::to_string(compared) +
            " measured sizes: the straight-line fits describe the times poorly, and the measured "
            "comparison is what counts.";
   }
@@ -166,16 +165,16 @@ void scaling(Context& ctx) {
       LatticeOptions lo;
       lo.threads = o.threads;
       const double est_mb =
-          estimate_lattice_memory(make_lattice_shape(shape.scenario(), shape.terrain().extent(),
-                                                     shape.start(), shape.target(), shape.n(),
-                                                     shape.l_y(), shape.l_z()),
-                                  lo)
+          estimate_lattice_memory(
+              make_lattice_shape(shape.scenario(), shape.terrain().extent(), shape.start(),
+                                 shape.target(), shape.n(), shape.l_y(), shape.l_z()),
+              lo)
               .bytes /
           1e6;
       if (tabled && est_mb > o.max_lattice_mb) {
         stop = "the DP stopped before r = " + std::to_string(r) + ", which would need about " +
-               fmt(est_mb, 0) + " MB of lattice tables, over --max-lattice-mb = " +
-               fmt(o.max_lattice_mb, 0);
+               fmt(est_mb, 0) +
+               " MB of lattice tables, over --max-lattice-mb = " + fmt(o.max_lattice_mb, 0);
         tabled = false;
       }
       const std::size_t astar_idx = ctx.run_jobs({{&shape, variant, astar, 0}}).front();
@@ -231,9 +230,9 @@ void scaling(Context& ctx) {
       points.push_back({sw.key, r, variant, info});
       const bool dp_done = dp_rec.result.status != PlanStatus::budget_exhausted;
       if (!dp_done || dp_rec.total_s() > o.dp_time_limit_s) {
-        stop = "the DP passed --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) + " s at r = " +
-               std::to_string(r) + " (" + fmt(dp_rec.total_s(), 2) + " s incl. lattice" +
-               (dp_done ? ")" : ", stopped unfinished)");
+        stop = "the DP passed --dp-time-limit = " + fmt(o.dp_time_limit_s, 1) +
+               " s at r = " + std::to_string(r) + " (" + fmt(dp_rec.total_s(), 2) +
+               " s incl. lattice" + (dp_done ? ")" : ", stopped unfinished)");
         tabled = false;
       }
     }
@@ -330,15 +329,23 @@ void scaling(Context& ctx) {
         dp_cell = dp_ok ? fmt(dps, 4) : "unfinished (> " + fmt(dps, 1) + ")";
         lattice_cell = fmt(info["lattice_s"].get<double>(), 3);
         memory_cell = fmt(info["memory_mb"].get<double>(), 1);
-        tail = {fmt(num(pl["ga"], "median_s"), 4), gap("ga"), fmt(gs, 4), gap("dpga"),
-                dp_ok ? fmt(gs / dps, 2) : "-", dp_ok ? fmt(gt / dpt, 2) : "-"};
+        tail = {fmt(num(pl["ga"], "median_s"), 4),
+                gap("ga"),
+                fmt(gs, 4),
+                gap("dpga"),
+                dp_ok ? fmt(gs / dps, 2) : "-",
+                dp_ok ? fmt(gt / dpt, 2) : "-"};
       }
       std::vector<std::string> row = {
-          std::to_string(p.r), std::to_string(info["n"].get<int>()),
+          std::to_string(p.r),
+          std::to_string(info["n"].get<int>()),
           fmt(info["rows"].get<double>(), 0) + " x " + fmt(info["levels"].get<double>(), 0),
           std::to_string(info["l_y"].get<int>()) + ", " + std::to_string(info["l_z"].get<int>()),
-          std::to_string(info["nodes"].get<long>()), std::to_string(info["edges"].get<long>()),
-          memory_cell, lattice_cell, dp_cell,
+          std::to_string(info["nodes"].get<long>()),
+          std::to_string(info["edges"].get<long>()),
+          memory_cell,
+          lattice_cell,
+          dp_cell,
           astar_ok ? fmt(as, 4) : info["astar_status"].get<std::string>(),
           std::to_string(info["astar_edge_checks"].get<long>())};
       row.insert(row.end(), tail.begin(), tail.end());
@@ -371,11 +378,11 @@ void scaling(Context& ctx) {
                        {"dpga_optimal_and_faster_than_astar", dpga_beats_astar},
                        {"sizes_compared_astar", compared_astar}});
     md += "### Sweep " + sw.label + "\n\n";
-    md += md_table({"r", "n", "rows x levels", "l_y, l_z", "nodes", "edges", "tables/MB",
-                    "lattice/s", "DP search/s", "A*/s", "A* edge checks", "GA/s",
-                    "GA gap median [worst]", "DPGA/s", "DPGA gap median [worst]",
-                    "DPGA/DP search", "DPGA/DP incl. lattice"},
-                   rows);
+    md +=
+        md_table({"r", "n", "rows x levels", "l_y, l_z", "nodes", "edges", "tables/MB", "lattice/s",
+                  "DP search/s", "A*/s", "A* edge checks", "GA/s", "GA gap median [worst]",
+                  "DPGA/s", "DPGA gap median [worst]", "DPGA/DP search", "DPGA/DP incl. lattice"},
+                 rows);
     md += "\nStopped: " + stops[sw.key].get<std::string>() + ".\n\n";
     md +=
         "Growth exponents (least-squares slope of log time against log r and against log "
@@ -396,8 +403,8 @@ void scaling(Context& ctx) {
       }
       const auto [bd, ad] = loglog_fit(ed, td);
       const auto [bg, ag] = loglog_fit(eg, tg);
-      cross = crossing_sentence(bd, ad, bg, ag, min_of(ed), max_of(ed), dpga_faster_search,
-                                compared);
+      cross =
+          crossing_sentence(bd, ad, bg, ag, min_of(ed), max_of(ed), dpga_faster_search, compared);
     }
     verdict += "* Sweep (" + sw.key + "): DPGA was faster than the DP at " +
                std::to_string(dpga_faster_search) + " of " + std::to_string(compared) +

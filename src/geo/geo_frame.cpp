@@ -23,8 +23,8 @@ std::string number17(double v) {
 
 }  // namespace
 
-GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg,
-                   double false_easting_m, double false_northing_m)
+GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg, double false_easting_m,
+                   double false_northing_m)
     : lon0_(lon0_deg),
       lat0_(lat0_deg),
       rotation_deg_(rotation_deg),
@@ -41,8 +41,8 @@ GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg,
                      "(-90, 90) degrees");
   }
   proj_ = "+proj=tmerc +lat_0=" + number17(lat0_deg) + " +lon_0=" + number17(lon0_deg) +
-          " +k=1 +x_0=" + number17(false_easting_m) +
-          " +y_0=" + number17(false_northing_m) + " +datum=WGS84 +units=m +no_defs";
+          " +k=1 +x_0=" + number17(false_easting_m) + " +y_0=" + number17(false_northing_m) +
+          " +datum=WGS84 +units=m +no_defs";
   projected_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   wgs84_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   if (projected_->importFromProj4(proj_.c_str()) != OGRERR_NONE ||
@@ -58,8 +58,8 @@ GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg,
 
 GeoFrame::~GeoFrame() = default;
 
-std::unique_ptr<GeoFrame> GeoFrame::through(double lon_a, double lat_a, double lon_b,
-                                            double lat_b, bool align_x) {
+std::unique_ptr<GeoFrame> GeoFrame::through(double lon_a, double lat_a, double lon_b, double lat_b,
+                                            bool align_x) {
   // The midpoint in degrees is as good a centre as any for a few hundred km: the projection is
   // exact in angle and its scale error grows with the square of the distance from lon_0.
   const double lon0 = 0.5 * (lon_a + lon_b), lat0 = 0.5 * (lat_a + lat_b);

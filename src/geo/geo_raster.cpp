@@ -1,11 +1,12 @@
 // Geo-referenced raster -> local-frame planning grid + source sampler. Steps: open (a .zip
-// through /vsizip/, PAM off so that read-only data is never written to), find the CRS (the file's; else the
-// scenario's terrain.crs; else an ESRI ASCII grid without .prj whose corners are valid
-// longitudes/latitudes is taken as WGS 84 geographic), trace every planning node into source pixel coordinates (one batched PROJ call),
-// read the source window that the nodes' footprints need, apply the no-data policy there, then
-// give each node the maximum of the source cell-centre values whose bilinear support touches its
-// footprint (the four planning cells around it, padded for the map's curvature and the track
-// tolerance). docs/real-terrain.md proves that the grid's bilinear surface is then >= the source.
+// through /vsizip/, PAM off so that read-only data is never written to), find the CRS (the file's;
+// else the scenario's terrain.crs; else an ESRI ASCII grid without .prj whose corners are valid
+// longitudes/latitudes is taken as WGS 84 geographic), trace every planning node into source pixel
+// coordinates (one batched PROJ call), read the source window that the nodes' footprints need,
+// apply the no-data policy there, then give each node the maximum of the source cell-centre values
+// whose bilinear support touches its footprint (the four planning cells around it, padded for the
+// map's curvature and the track tolerance). docs/real-terrain.md proves that the grid's bilinear
+// surface is then >= the source.
 #include "uavplan/geo/geo_raster.hpp"
 
 #include <gdal_priv.h>
@@ -29,10 +30,14 @@ namespace uavplan {
 
 const char* to_string(NodataPolicy p) {
   switch (p) {
-    case NodataPolicy::error: return "error";
-    case NodataPolicy::fill_min: return "fill_min";
-    case NodataPolicy::fill_nearest: return "fill_nearest";
-    case NodataPolicy::fill_value: return "fill_value";
+    case NodataPolicy::error:
+      return "error";
+    case NodataPolicy::fill_min:
+      return "fill_min";
+    case NodataPolicy::fill_nearest:
+      return "fill_nearest";
+    case NodataPolicy::fill_value:
+      return "fill_value";
     case NodataPolicy::fill_border:
       return "fill_border";
   }
@@ -67,8 +72,8 @@ DatasetPtr open_raster(const std::string& path, std::string& opened,
   if (!virtual_path && !std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!virtual_path && std::filesystem::is_directory(path)) fail(path, "is a directory");
   opened = path;
-  const bool zip = !virtual_path && path.size() > 4 &&
-                   (path.ends_with(".zip") || path.ends_with(".ZIP"));
+  const bool zip =
+      !virtual_path && path.size() > 4 && (path.ends_with(".zip") || path.ends_with(".ZIP"));
   if (zip) opened = "/vsizip/" + std::filesystem::absolute(path).string();
   // GDAL_OF_VERBOSE_ERROR: a file no driver recognises says so, for the error below.
   DatasetPtr ds(static_cast<GDALDataset*>(
@@ -79,8 +84,8 @@ DatasetPtr open_raster(const std::string& path, std::string& opened,
     char** list = VSIReadDir(opened.c_str());
     for (int i = 0; list != nullptr && list[i] != nullptr && !ds; ++i) {
       const std::string member = opened + "/" + list[i];
-      ds.reset(static_cast<GDALDataset*>(GDALOpenEx(member.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY,
-                                                    nullptr, nullptr, nullptr)));
+      ds.reset(static_cast<GDALDataset*>(GDALOpenEx(
+          member.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
       if (ds) opened = member;
     }
     CSLDestroy(list);
@@ -167,7 +172,8 @@ double vertical_unit_m(GDALRasterBand* band, const std::string& path) {
       unit == "meters") {
     return 1.0;
   }
-  if (unit == "ft" || unit == "foot" || unit == "feet" || unit == "international foot") return 0.3048;
+  if (unit == "ft" || unit == "foot" || unit == "feet" || unit == "international foot")
+    return 0.3048;
   if (unit == "us-ft" || unit == "us survey foot") return 1200.0 / 3937.0;
   fail(path, "height unit \"" + unit + "\" is not metres or feet");
 }
@@ -456,7 +462,8 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
   const int src_cols = ds->GetRasterXSize();
   const int src_rows = ds->GetRasterYSize();
   double gt[6];
-  if (ds->GetGeoTransform(gt) != CE_None) fail(path, "raster has no geotransform (not geo-referenced)");
+  if (ds->GetGeoTransform(gt) != CE_None)
+    fail(path, "raster has no geotransform (not geo-referenced)");
 
   const OGRSpatialReference src_srs = source_crs(*ds, gt, path, options, info);
   // Source cell size in metres, to choose the planning grid's step.
@@ -595,7 +602,8 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
   GDALRasterBand* band = ds->GetRasterBand(1);
   const double unit_m = vertical_unit_m(band, path);
   std::vector<double> win(static_cast<std::size_t>(ww) * wh);
-  if (band->RasterIO(GF_Read, wx0, wy0, ww, wh, win.data(), ww, wh, GDT_Float64, 0, 0, nullptr) != CE_None) {
+  if (band->RasterIO(GF_Read, wx0, wy0, ww, wh, win.data(), ww, wh, GDT_Float64, 0, 0, nullptr) !=
+      CE_None) {
     fail(path, "read failed: " + gdal_errors.reason());
   }
   int has_nodata = 0;

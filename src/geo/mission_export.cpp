@@ -61,7 +61,8 @@ void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& ou
                     const LineLabel& label) {
   const detail::GdalErrorCapture gdal_errors;  // GDAL's reasons; the host's handler stays
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name);
-  if (driver == nullptr) throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
+  if (driver == nullptr)
+    throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
   // The driver writes a temporary of the same extension, which replaces out only when complete.
   write_file_atomic_via(out, [&](const std::string& temp) {
     std::unique_ptr<GDALDataset> ds(driver->Create(temp.c_str(), 0, 0, 0, GDT_Unknown, options));
@@ -146,8 +147,9 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
 
 std::vector<MissionNode> mission_nodes(const json& result, const std::string& source) {
   if (!result.is_object() || !result.contains("geo") || !result["geo"].is_object()) {
-    throw InputError(source, "", "not a geo-referenced result (no \"geo\" section): export needs "
-                                 "a result of a geo scenario (terrain.kind \"geo_raster\")");
+    throw InputError(source, "",
+                     "not a geo-referenced result (no \"geo\" section): export needs "
+                     "a result of a geo scenario (terrain.kind \"geo_raster\")");
   }
   const json& geo = result["geo"];
   const auto frame = GeoFrame::from_json(geo.value("frame", json()), source + ": geo.frame");
@@ -194,12 +196,12 @@ json fence_circles(const json& result, const std::string& source) {
         throw InputError(source, field + "." + key, "expected a number (geo scenario layout)");
       }
     }
-    circles.push_back({{"circle",
-                        {{"center", json::array({c["lat_deg"].get<double>(),
-                                                 c["lon_deg"].get<double>()})},
-                         {"radius", c["radius_m"].get<double>()}}},
-                       {"inclusion", false},
-                       {"version", 1}});
+    circles.push_back(
+        {{"circle",
+          {{"center", json::array({c["lat_deg"].get<double>(), c["lon_deg"].get<double>()})},
+           {"radius", c["radius_m"].get<double>()}}},
+         {"inclusion", false},
+         {"version", 1}});
   }
   return circles;
 }
@@ -305,7 +307,9 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
   const MissionNode home{nodes.front().lon_deg, nodes.front().lat_deg, nodes.front().ground_m,
                          nodes.front().ground_m};
   const bool relative = options.altitude == MissionAltitude::relative;
-  auto alt = [&](const MissionNode& n) { return relative ? n.alt_amsl_m - home.ground_m : n.alt_amsl_m; };
+  auto alt = [&](const MissionNode& n) {
+    return relative ? n.alt_amsl_m - home.ground_m : n.alt_amsl_m;
+  };
   check_output_file(out, "--out");
   if (format == MissionFormat::kml || format == MissionFormat::geojson) {
     const LineLabel label{name, string_at(result, "status"), info.refusal.empty(), warning};
@@ -393,7 +397,8 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
         << num(n.alt_amsl_m - n.ground_m, 4) << ',';
       if (i + 1 < nodes.size()) {
         const Vec3 a{km[i][0].get<double>(), km[i][1].get<double>(), km[i][2].get<double>()};
-        const Vec3 b{km[i + 1][0].get<double>(), km[i + 1][1].get<double>(), km[i + 1][2].get<double>()};
+        const Vec3 b{km[i + 1][0].get<double>(), km[i + 1][1].get<double>(),
+                     km[i + 1][2].get<double>()};
         f << num(bearing_deg(n, nodes[i + 1]), 3) << ',' << num(distance(a, b) * 1e3, 3);
       } else {
         f << ',';  // the last node has no leg leaving it

@@ -93,7 +93,8 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
 
   const ObjectReader t = root.object("terrain");
-  t.allow_only({"kind", "path", "nodata", "cell_m", "crs", "avoid_filled", "allow_remote"}, " for kind \"geo_raster\"");
+  t.allow_only({"kind", "path", "nodata", "cell_m", "crs", "avoid_filled", "allow_remote"},
+               " for kind \"geo_raster\"");
   if (t.find("allow_remote") != nullptr) g.raster.allow_remote = t.boolean("allow_remote");
   std::filesystem::path p(t.string("path"));
   if (!p.empty() && p.is_relative() && p.string().rfind("/vsi", 0) != 0) {
@@ -159,8 +160,8 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
     for (std::size_t i = 0; i < cyl.size(); ++i) {
       ObjectReader q(cyl[i], th.child("no_fly_cylinders") + "[" + std::to_string(i) + "]");
       q.allow_only({"lon_deg", "lat_deg", "radius_m", "floor_m", "ceiling_m"});
-      g.no_fly_cylinders.push_back({q.number("lon_deg"), q.number("lat_deg"),
-                                    q.number("radius_m"), optional_number(q, "floor_m"),
+      g.no_fly_cylinders.push_back({q.number("lon_deg"), q.number("lat_deg"), q.number("radius_m"),
+                                    optional_number(q, "floor_m"),
                                     optional_number(q, "ceiling_m")});
     }
   }
@@ -267,20 +268,20 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
     frame["track_tolerance_m"] = g.raster.track_tolerance_m;
   }
   json out = {{"name", s.name},
-          {"terrain", terrain},
-          {"frame", frame},
-          {"threats", {{"gaussian_peaks", peaks}, {"no_fly_cylinders", cylinders}}},
-          {"start", endpoint(g.start)},
-          {"target", endpoint(g.target)},
-          {"lattice",
-           {{"n", s.lattice.n ? json(*s.lattice.n) : json("auto")},
-            {"h_x_m", g.h_x_m},
-            {"h_y_m", g.h_y_m},
-            {"h_z_m", g.h_z_m},
-            {"lambda_y", s.lattice.lambda_y},
-            {"lambda_z", s.lattice.lambda_z}}},
-          {"constraints", constraints},
-          {"cost", {{"w1", s.cost.w1}, {"w2", s.cost.w2}}}};
+              {"terrain", terrain},
+              {"frame", frame},
+              {"threats", {{"gaussian_peaks", peaks}, {"no_fly_cylinders", cylinders}}},
+              {"start", endpoint(g.start)},
+              {"target", endpoint(g.target)},
+              {"lattice",
+               {{"n", s.lattice.n ? json(*s.lattice.n) : json("auto")},
+                {"h_x_m", g.h_x_m},
+                {"h_y_m", g.h_y_m},
+                {"h_z_m", g.h_z_m},
+                {"lambda_y", s.lattice.lambda_y},
+                {"lambda_z", s.lattice.lambda_z}}},
+              {"constraints", constraints},
+              {"cost", {{"w1", s.cost.w1}, {"w2", s.cost.w2}}}};
   if (g.vehicle) {
     const VehicleSpec& v = *g.vehicle;
     json vehicle = {{"type", to_string(v.type)},
@@ -291,7 +292,6 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
     out["vehicle"] = vehicle;
   }
   return out;
-
 }
 
 }  // namespace uavplan::detail

@@ -61,17 +61,17 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
   json violations = json::array();
   for (const Violation& v : e.violations) violations.push_back(violation_to_json(v));
   json out = {{"feasible", e.feasible},
-          {"cost", finite_or_null(e.cost)},
-          {"raw_cost", finite_or_null(e.raw_cost)},
-          {"length_km", finite_or_null(e.length_km)},
-          {"min_segment_km", finite_or_null(e.min_segment_km)},
-          {"max_turn_deg", finite_or_null(e.max_turn_deg)},
-          {"max_climb_deg", finite_or_null(e.max_climb_deg)},
-          {"min_clearance_km", finite_or_null(e.min_clearance_km)},
-          {"min_altitude_km", finite_or_null(e.min_altitude_km)},
-          {"max_altitude_km", finite_or_null(e.max_altitude_km)},
-          {"samples_checked", e.samples_checked},
-          {"violations", violations}};
+              {"cost", finite_or_null(e.cost)},
+              {"raw_cost", finite_or_null(e.raw_cost)},
+              {"length_km", finite_or_null(e.length_km)},
+              {"min_segment_km", finite_or_null(e.min_segment_km)},
+              {"max_turn_deg", finite_or_null(e.max_turn_deg)},
+              {"max_climb_deg", finite_or_null(e.max_climb_deg)},
+              {"min_clearance_km", finite_or_null(e.min_clearance_km)},
+              {"min_altitude_km", finite_or_null(e.min_altitude_km)},
+              {"max_altitude_km", finite_or_null(e.max_altitude_km)},
+              {"samples_checked", e.samples_checked},
+              {"violations", violations}};
   if (e.certified_rule || e.source_checked) {
     out["clearance_rule"] = e.certified_rule ? "certified" : "sampled";
   }

@@ -23,9 +23,9 @@
 namespace uavplan {
 namespace {
 
-using nlohmann::json;
 using detail::ObjectReader;
 using detail::quote_value;
+using nlohmann::json;
 
 Extent read_extent(const ObjectReader& r) {
   r.allow_only({"x_min", "x_max", "y_min", "y_max"});
@@ -310,7 +310,9 @@ json read_json_impl(Input&& input, const std::string& field, const JsonReadOptio
     if (auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 && pos != what.npos) {
       what = what.substr(pos + 2);
     }
-    throw InputError(field, "", "invalid JSON: " + printable(what, 200) + " (byte " + std::to_string(e.byte) + ")");
+    throw InputError(
+        field, "",
+        "invalid JSON: " + printable(what, 200) + " (byte " + std::to_string(e.byte) + ")");
   }
 }
 

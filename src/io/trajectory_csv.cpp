@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
-#include <string>
 #include <sstream>
+#include <string>
 #include <string_view>
 #include <vector>
 

@@ -20,15 +20,24 @@ namespace uavplan {
 
 const char* to_string(ConstraintKind kind) {
   switch (kind) {
-    case ConstraintKind::endpoint: return "endpoint";
-    case ConstraintKind::min_segment: return "min_segment";
-    case ConstraintKind::max_turn: return "max_turn";
-    case ConstraintKind::max_climb: return "max_climb";
-    case ConstraintKind::clearance: return "clearance";
-    case ConstraintKind::altitude: return "altitude";
-    case ConstraintKind::max_dive: return "max_dive";
-    case ConstraintKind::no_fly: return "no_fly";
-    case ConstraintKind::off_map: return "off_map";
+    case ConstraintKind::endpoint:
+      return "endpoint";
+    case ConstraintKind::min_segment:
+      return "min_segment";
+    case ConstraintKind::max_turn:
+      return "max_turn";
+    case ConstraintKind::max_climb:
+      return "max_climb";
+    case ConstraintKind::clearance:
+      return "clearance";
+    case ConstraintKind::altitude:
+      return "altitude";
+    case ConstraintKind::max_dive:
+      return "max_dive";
+    case ConstraintKind::no_fly:
+      return "no_fly";
+    case ConstraintKind::off_map:
+      return "off_map";
     case ConstraintKind::source_clearance:
       return "source_clearance";
     case ConstraintKind::over_filled:
@@ -132,7 +141,8 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
   const Terrain& terrain = problem.terrain();
   const Extent extent = terrain.extent();
   const double max_turn = deg_to_rad(c.max_turn_deg);
-  const double step = options.sampling_step_km > 0.0 ? options.sampling_step_km : c.sampling_step_km;
+  const double step =
+      options.sampling_step_km > 0.0 ? options.sampling_step_km : c.sampling_step_km;
   const ClimbLimit climb_limit(c);
   const std::vector<NoFlyCylinder>& cylinders = sc.threats.no_fly_cylinders;
   bool feasible = true;
@@ -208,8 +218,8 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
                  fmt(*c.max_dive_deg)});
       } else {
         add({ConstraintKind::max_climb, i, -1, rad_to_deg(climb), c.max_climb_deg,
-             "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) +
-                 " deg > " + fmt(c.max_climb_deg)});
+             "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) + " deg > " +
+                 fmt(c.max_climb_deg)});
       }
     }
     // No-fly cylinders: the exact segment-circle interval, not samples (model/segment.hpp).

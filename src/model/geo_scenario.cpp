@@ -14,8 +14,10 @@ namespace uavplan {
 
 const char* to_string(StageAxis axis) {
   switch (axis) {
-    case StageAxis::s_to_t: return "s_to_t";
-    case StageAxis::east: return "east";
+    case StageAxis::s_to_t:
+      return "s_to_t";
+    case StageAxis::east:
+      return "east";
   }
   return "?";
 }
@@ -32,8 +34,10 @@ const char* to_string(ClearanceCheck check) {
 
 const char* to_string(AltitudeRef ref) {
   switch (ref) {
-    case AltitudeRef::agl: return "agl";
-    case AltitudeRef::amsl: return "amsl";
+    case AltitudeRef::agl:
+      return "agl";
+    case AltitudeRef::amsl:
+      return "amsl";
   }
   return "?";
 }
@@ -63,7 +67,9 @@ namespace {
 void require(bool ok, const std::string& field, double value, const std::string& rule) {
   if (!ok) throw InputError(field, format_number(value), rule);
 }
-void finite(const std::string& f, double v) { require(std::isfinite(v), f, v, "must be a finite number"); }
+void finite(const std::string& f, double v) {
+  require(std::isfinite(v), f, v, "must be a finite number");
+}
 void positive(const std::string& f, double v) {
   finite(f, v);
   require(v > 0.0, f, v, "must be > 0");
@@ -157,9 +163,9 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
   GeoResolution out;
   out.scenario = in;
   Scenario& s = out.scenario;
-  std::shared_ptr<GeoFrame> frame = GeoFrame::through(
-      g.start.lon_deg, g.start.lat_deg, g.target.lon_deg, g.target.lat_deg,
-      g.stage_axis == StageAxis::s_to_t);
+  std::shared_ptr<GeoFrame> frame =
+      GeoFrame::through(g.start.lon_deg, g.start.lat_deg, g.target.lon_deg, g.target.lat_deg,
+                        g.stage_axis == StageAxis::s_to_t);
   double sx, sy, tx, ty;
   frame->to_local_km(g.start.lon_deg, g.start.lat_deg, sx, sy);
   frame->to_local_km(g.target.lon_deg, g.target.lat_deg, tx, ty);
@@ -172,8 +178,8 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
                      "\"s_to_t\" for planes perpendicular to the S-T line");
   }
   const double margin = g.margin_m * 1e-3, half = g.corridor_half_width_m * 1e-3;
-  const Extent region{std::min(sx, tx) - margin, std::max(sx, tx) + margin,
-                      std::min(sy, ty) - half, std::max(sy, ty) + half};
+  const Extent region{std::min(sx, tx) - margin, std::max(sx, tx) + margin, std::min(sy, ty) - half,
+                      std::max(sy, ty) + half};
   // S and T first: off the raster, the user hears which endpoint and how far, not a pixel range.
   check_points_on_raster(g.raster_path, g.raster,
                          {{"start", g.start.lon_deg, g.start.lat_deg},
@@ -227,9 +233,8 @@ GeoResolution resolve_geo_scenario(const Scenario& in) {
     s.threats.no_fly_cylinders.push_back(z);
   }
   // A raster without peaks is used as measured; with peaks, eq. 3 (as for the km layout).
-  out.terrain = s.threats.empty()
-                    ? std::shared_ptr<const Terrain>(raster)
-                    : std::make_shared<ThreatTerrain>(raster, s.threats);
+  out.terrain = s.threats.empty() ? std::shared_ptr<const Terrain>(raster)
+                                  : std::make_shared<ThreatTerrain>(raster, s.threats);
 
   auto endpoint = [&](const GeoEndpoint& e, double x, double y, const std::string& which) {
     Endpoint p{x, y, e.alt_m * 1e-3};

@@ -177,8 +177,8 @@ struct LatticeBuilder {
       if (k == 0 || k == n - 1) {
         const Vec3 e = k == 0 ? problem.start() : problem.target();
         // Off-grid endpoints take the nearest row and level (spec section 4).
-        const int row = std::clamp(static_cast<int>(std::lround(e.y / h_y)), lat.row_min_,
-                                   lat.row_max_);
+        const int row =
+            std::clamp(static_cast<int>(std::lround(e.y / h_y)), lat.row_min_, lat.row_max_);
         pl.nodes = {e};
         pl.rows = {row};
         pl.levels = {static_cast<int>(std::lround(e.z / h_z))};

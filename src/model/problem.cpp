@@ -297,7 +297,8 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
                  options.max_memory_bytes, "lattice tables", lattice_size_keys(geo));
   }
   check_sampling(extent, scenario);
-  check_count(n, length_key(scenario, LengthField::h_x), geo ? input.geo->h_x_m : ls.h_x_km, "planes from S to T");
+  check_count(n, length_key(scenario, LengthField::h_x), geo ? input.geo->h_x_m : ls.h_x_km,
+              "planes from S to T");
   p.n_ = static_cast<int>(n);
   // The decisions per node, (2 l_y + 1)(2 l_z + 1), index the edge tables in int.
   check_count((2.0 * l_y + 1.0) * (2.0 * l_z + 1.0), "lattice.lambda_y", ls.lambda_y,
@@ -309,8 +310,8 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
   // are indexed in int too. Evaluation alone needs neither (a z_max of 1e308 is a valid ceiling).
   if (options.build_lattice) {
     // A row plus a move (edge_target: row + di) stays an int too.
-    check_count(std::max(std::abs(row_lo), std::abs(row_hi)) + l_y, length_key(scenario, LengthField::h_y),
-                geo ? input.geo->h_y_m : ls.h_y_km,
+    check_count(std::max(std::abs(row_lo), std::abs(row_hi)) + l_y,
+                length_key(scenario, LengthField::h_y), geo ? input.geo->h_y_m : ls.h_y_km,
                 "as the row index of the map's edge (plus l_y)");
     const double levels = last_multiple(scenario.constraints.z_max_km, ls.h_z_km) + 1.0;
     check_count(levels, length_key(scenario, LengthField::h_z), geo ? input.geo->h_z_m : ls.h_z_km,
@@ -321,8 +322,8 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
                 "turn table entries per plane (rows x (2 l_y + 1)^2, with lattice.lambda_y)");
     check_count((row_hi - row_lo + 1.0) * levels, length_key(scenario, LengthField::h_y),
                 geo ? input.geo->h_y_m : ls.h_y_km,
-                "nodes per plane (rows x levels, with " + length_key(scenario, LengthField::h_z) + " and " +
-                    length_key(scenario, LengthField::z_max) + ")");
+                "nodes per plane (rows x levels, with " + length_key(scenario, LengthField::h_z) +
+                    " and " + length_key(scenario, LengthField::z_max) + ")");
   }
 
   if (options.build_lattice) {

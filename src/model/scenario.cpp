@@ -132,7 +132,8 @@ void Scenario::validate() const {
     require(e.y_max_km > e.y_min_km, "terrain.extent_km.y_max", e.y_max_km, "must be > y_min");
     check_sine_finite(p, e);
   } else {
-    if (terrain.raster_path.empty()) throw InputError("terrain.path", "", "must name a raster file");
+    if (terrain.raster_path.empty())
+      throw InputError("terrain.path", "", "must name a raster file");
     positive("terrain.xy_to_km", terrain.raster.xy_to_km);
     positive("terrain.z_to_km", terrain.raster.z_to_km);
   }

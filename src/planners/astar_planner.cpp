@@ -30,8 +30,8 @@
 #include <vector>
 
 #include "planners/detail/diagnose.hpp"
-#include "uavplan/core/error.hpp"
 #include "uavplan/core/budget.hpp"
+#include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/boundary.hpp"
 #include "uavplan/model/lattice.hpp"

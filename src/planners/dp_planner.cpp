@@ -1,5 +1,5 @@
-// Exact DP over the lattice (paper eq. 8): f_{k+1}(v, a') = min over (u, a) of f_k(u, a) + v_k(u, v),
-// where a is the row offset of the incoming segment. Carrying a makes the turning angle at u a
+// Exact DP over the lattice (paper eq. 8): f_{k+1}(v, a') = min over (u, a) of f_k(u, a) + v_k(u,
+// v), where a is the row offset of the incoming segment. Carrying a makes the turning angle at u a
 // function of the state and the decision, so the optimum is exact under every constraint. Ties
 // keep the first candidate in node/decision order, so the result is deterministic.
 #include "uavplan/planners/dp_planner.hpp"
@@ -108,17 +108,30 @@ std::string diagnose_unreachable(const Problem& problem, const Lattice& lat, int
       reachable = true;
       for (int d = 0; d < lat.decisions(); ++d) {
         switch (edge_status(k - 1, u, d)) {
-          case EdgeStatus::no_node: ++no_node; break;
-          case EdgeStatus::pruned: ++pruned; break;
-          case EdgeStatus::min_segment: ++min_seg; break;
-          case EdgeStatus::max_climb: ++climb; break;
-          case EdgeStatus::max_dive: ++dive; break;
-          case EdgeStatus::threat: ++threat; break;
-          case EdgeStatus::clearance: ++clearance; break;
+          case EdgeStatus::no_node:
+            ++no_node;
+            break;
+          case EdgeStatus::pruned:
+            ++pruned;
+            break;
+          case EdgeStatus::min_segment:
+            ++min_seg;
+            break;
+          case EdgeStatus::max_climb:
+            ++climb;
+            break;
+          case EdgeStatus::max_dive:
+            ++dive;
+            break;
+          case EdgeStatus::threat:
+            ++threat;
+            break;
+          case EdgeStatus::clearance:
+            ++clearance;
+            break;
           case EdgeStatus::ok: {
             const int row = lat.row(k - 1, u);
-            if (k - 1 > 0 &&
-                !lat.turn_ok(k - 1, u, row - (a - ly), row + lat.decision_di(d))) {
+            if (k - 1 > 0 && !lat.turn_ok(k - 1, u, row - (a - ly), row + lat.decision_di(d))) {
               ++turn;
             }
             break;
@@ -136,7 +149,8 @@ std::string diagnose_unreachable(const Problem& problem, const Lattice& lat, int
       terrain_profile(terrain, p.x, p.y, q.x, q.y, m, ground);
       double worst = Lattice::kInfinity;
       const int s0 = k - 1 == 0 ? 1 : 0, s1 = k == lat.planes() - 1 ? m - 1 : m;
-      for (int s = s0; s <= s1; ++s) worst = std::min(worst, sample_altitude(p.z, q.z, s, m) - ground[s]);
+      for (int s = s0; s <= s1; ++s)
+        worst = std::min(worst, sample_altitude(p.z, q.z, s, m) - ground[s]);
       best_edge_clearance = std::max(best_edge_clearance, worst);
     }
   }
@@ -169,12 +183,12 @@ std::string diagnose_unreachable(const Problem& problem, const Lattice& lat, int
      << " (x = " << problem.plane_x(k) << " km) cannot be reached. ";
   if (!is_target) {
     os << "Nodes of the plane: " << lat.plane_size(k) << "; terrain (below terrain + clearance "
-       << len(c.clearance_km) << "): " << below << "; threats (inside a no-fly cylinder): "
-       << in_zone << ". ";
+       << len(c.clearance_km) << "): " << below
+       << "; threats (inside a no-fly cylinder): " << in_zone << ". ";
   }
   os << "Candidate segments from the reachable nodes of plane " << (k - 1) << ": terrain "
-     << clearance << ", threats " << threat << ", climb " << climb << ", dive " << dive
-     << ", turn " << turn << ", min segment " << min_seg
+     << clearance << ", threats " << threat << ", climb " << climb << ", dive " << dive << ", turn "
+     << turn << ", min segment " << min_seg
      << ", outside the perturbation limits, altitude band or map edge " << no_node
      << ", into nodes from which T is out of reach within the perturbation limits " << pruned
      << ".";

@@ -416,8 +416,8 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
     info["best"] = best;
     stages.push_back(info);
     if (request.progress) {
-      request.progress(static_cast<double>(i) / q, "dpga: stage " + std::to_string(i) + " of " +
-                                                       std::to_string(q) + " done");
+      request.progress(static_cast<double>(i) / q,
+                       "dpga: stage " + std::to_string(i) + " of " + std::to_string(q) + " done");
     }
   }
 

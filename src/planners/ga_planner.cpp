@@ -65,9 +65,9 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
                            ", best cost " + format_fixed(best, 4));
     };
   }
-  const detail::SegmentResult r = detail::run_segment_ga(
-      lat, seg, mask, nullptr, params, derive_seed(request.seed, {0, 0}), request.threads, false,
-      control);
+  const detail::SegmentResult r =
+      detail::run_segment_ga(lat, seg, mask, nullptr, params, derive_seed(request.seed, {0, 0}),
+                             request.threads, false, control);
   result.evaluations = r.evaluations;
   result.history = r.history;
   result.details = {{"population", options_.population},

@@ -12,9 +12,12 @@ namespace uavplan {
 
 const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::solved: return "solved";
-    case PlanStatus::infeasible: return "infeasible";
-    case PlanStatus::budget_exhausted: return "budget_exhausted";
+    case PlanStatus::solved:
+      return "solved";
+    case PlanStatus::infeasible:
+      return "infeasible";
+    case PlanStatus::budget_exhausted:
+      return "budget_exhausted";
   }
   return "?";
 }
@@ -49,15 +52,17 @@ void finalize_result(const Problem& problem, PlanResult& result) {
   }
   if (result.status == PlanStatus::solved && !result.evaluation.feasible) {
     result.status = PlanStatus::infeasible;
-    result.message = "internal error: planner returned a trajectory the evaluator rejects: " +
-                     (result.evaluation.violations.empty()
-                          ? std::string("?")
-                          : result.evaluation.violations.front().message);
+    result.message =
+        "internal error: planner returned a trajectory the evaluator rejects: " +
+        (result.evaluation.violations.empty() ? std::string("?")
+                                              : result.evaluation.violations.front().message);
   }
   if (result.status == PlanStatus::solved && std::isfinite(result.cost) &&
-      std::abs(result.cost - result.evaluation.cost) > 1e-9 * std::max(1.0, std::abs(result.cost))) {
+      std::abs(result.cost - result.evaluation.cost) >
+          1e-9 * std::max(1.0, std::abs(result.cost))) {
     result.message += " (warning: planner cost " + std::to_string(result.cost) +
-                      " differs from evaluator cost " + std::to_string(result.evaluation.cost) + ")";
+                      " differs from evaluator cost " + std::to_string(result.evaluation.cost) +
+                      ")";
   }
 }
 

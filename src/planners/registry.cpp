@@ -59,8 +59,7 @@ const std::vector<PlannerEntry>& planner_registry() {
          reject_unknown(options, "dpga",
                         {"q", "stage_population", "stage_generations", "crossover_probability",
                          "mutation_probability", "tournament_size", "elites", "equal_effort",
-                         "population", "generations", "screening", "max_states",
-                         "max_targets"});
+                         "population", "generations", "screening", "max_states", "max_targets"});
          return std::make_unique<DpgaPlanner>(DpgaOptions::from_json(options));
        }},
   };

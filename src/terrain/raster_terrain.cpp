@@ -58,8 +58,7 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
   if (!virtual_path && !std::filesystem::exists(path)) {
     throw InputError("terrain.path", path, "file does not exist");
   }
-  std::unique_ptr<GDALDataset> ds(
-      static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
   if (!ds) {
     throw InputError("terrain.path", path, "not a raster GDAL can read: " + gdal_errors.reason());
   }

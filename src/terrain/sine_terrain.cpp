@@ -1,9 +1,9 @@
 // Paper eq. 1, term by term in the printed order (the order matters for bit-identical results
 // between every caller).
+#include "uavplan/terrain/sine_terrain.hpp"
+
 #include <algorithm>
 #include <cmath>
-
-#include "uavplan/terrain/sine_terrain.hpp"
 
 namespace uavplan {
 

@@ -1,8 +1,8 @@
 // Paper eq. 2 (Gaussian peaks) and eq. 3 (z = max(z1, z2)).
+#include "uavplan/terrain/threats.hpp"
+
 #include <algorithm>
 #include <cmath>
-
-#include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 

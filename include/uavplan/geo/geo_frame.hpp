@@ -1,13 +1,13 @@
 // The local metric frame of a geo-referenced scenario: a transverse-Mercator projection (WGS 84,
 // through GDAL/PROJ) centred on the midpoint of S and T, optionally rotated about that centre so
 // that the local x axis runs from S to T. Inside the model everything stays in km in this frame;
-// this class is the one place where longitudes, latitudes and metres meet it (docs/real-terrain.md).
+// this class is the one place where longitudes, latitudes and metres meet it
+// (docs/real-terrain.md).
 #pragma once
 
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 class OGRSpatialReference;
 class OGRCoordinateTransformation;

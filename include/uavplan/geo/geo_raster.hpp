@@ -44,19 +44,19 @@ struct GeoRasterOptions {
   // without file or network access (EPSG:32613, WKT, a PROJ string). Empty: none given. A file
   // that declares a different CRS is refused (InputError naming terrain.crs).
   std::string crs;
-  bool allow_remote = false;      // terrain.allow_remote: let GDAL open URLs etc. (raster_source.hpp)
+  bool allow_remote = false;  // terrain.allow_remote: let GDAL open URLs etc. (raster_source.hpp)
 };
 
 struct GeoRasterInfo {
-  std::string opened_path;   // what GDAL opened (a .zip becomes /vsizip/...)
-  std::string driver;        // GDAL driver short name
-  std::string source_crs;    // the source's CRS as a PROJ string
-  bool crs_assumed = false;  // no CRS in the file; lon/lat WGS 84 assumed (ASCII grid rule)
+  std::string opened_path;         // what GDAL opened (a .zip becomes /vsizip/...)
+  std::string driver;              // GDAL driver short name
+  std::string source_crs;          // the source's CRS as a PROJ string
+  bool crs_assumed = false;        // no CRS in the file; lon/lat WGS 84 assumed (ASCII grid rule)
   bool crs_from_scenario = false;  // no CRS in the file; terrain.crs used
   double source_cell_m = 0.0;
-  double cell_m = 0.0;      // the planning grid's step
-  long nodata_filled = 0;   // source cells filled by the policy
-  long nodata_voids = 0;    // connected voids among them
+  double cell_m = 0.0;     // the planning grid's step
+  long nodata_filled = 0;  // source cells filled by the policy
+  long nodata_voids = 0;   // connected voids among them
   long largest_void_cells = 0;
   double track_tolerance_m = 0.0;
   // How far the planning grid's nodes lie above the source surface at the same point (metres):

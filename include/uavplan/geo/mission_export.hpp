@@ -5,10 +5,9 @@
 // solved and feasible unless asked otherwise.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/model/evaluator.hpp"
 

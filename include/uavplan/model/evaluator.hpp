@@ -22,15 +22,25 @@ using Trajectory = std::vector<Vec3>;
 // source check (geo scenarios) is below the source DEM + clearance; over_filled: a leg's ground
 // depends on filled no-data cells while terrain.avoid_filled forbids it.
 enum class ConstraintKind {
-  endpoint, min_segment, max_turn, max_climb, clearance, altitude, max_dive, no_fly, off_map,
-  source_clearance, over_filled };
+  endpoint,
+  min_segment,
+  max_turn,
+  max_climb,
+  clearance,
+  altitude,
+  max_dive,
+  no_fly,
+  off_map,
+  source_clearance,
+  over_filled
+};
 
 const char* to_string(ConstraintKind kind);
 
 struct Violation {
   ConstraintKind kind;
-  int index = -1;      // node index (turn, altitude, endpoint, off_map) or segment index, -1 if global
-  int sample = -1;     // clearance: sample index within the segment
+  int index = -1;   // node index (turn, altitude, endpoint, off_map) or segment index, -1 if global
+  int sample = -1;  // clearance: sample index within the segment
   double value = 0.0;  // measured value (km or degrees)
   double limit = 0.0;  // the bound it breaks
   std::string message;
@@ -85,7 +95,7 @@ struct EvaluateOptions {
   // Horizontal step between clearance samples; 0 = the scenario's (spec section 3). A finer step
   // is a stricter check of the same rule (the refinement validates at 0.01 km with it).
   double sampling_step_km = 0.0;
-  bool certified = false;             // also run the certified clearance check
+  bool certified = false;  // also run the certified clearance check
   CertifyOptions certify;
   // Geo scenarios: also sample every leg against the source raster; step 0 = the scenario's
   // constraints.source_step_m.

@@ -29,7 +29,15 @@ struct Extent;
 // source is out of reach of S, or its target cannot reach T, in l_y rows and l_z levels per
 // plane), so it was not evaluated (LatticeOptions::prune_unreachable).
 enum class EdgeStatus : std::uint8_t {
-  ok, no_node, min_segment, max_climb, clearance, threat, max_dive, pruned };
+  ok,
+  no_node,
+  min_segment,
+  max_climb,
+  clearance,
+  threat,
+  max_dive,
+  pruned
+};
 
 struct LatticeOptions {
   int threads = 1;  // worker threads for the edge tables; the tables do not depend on it
@@ -52,9 +60,9 @@ struct LatticeOptions {
 };
 
 struct LatticeStats {
-  bool tables = true;       // edge tables built (LatticeOptions::tables); else only edges is set
-  long nodes = 0;           // all nodes, S and T included
-  long edges = 0;           // node pairs within the perturbation limits
+  bool tables = true;  // edge tables built (LatticeOptions::tables); else only edges is set
+  long nodes = 0;      // all nodes, S and T included
+  long edges = 0;      // node pairs within the perturbation limits
   long feasible_edges = 0;
   long pruned_edges = 0;     // counted in edges, not evaluated (EdgeStatus::pruned)
   long terrain_samples = 0;  // terrain evaluations made to build the clearance tables
@@ -153,7 +161,7 @@ class Lattice {
     std::vector<int> slot;
     std::vector<double> edge_cost;  // [slot * decisions + d], +inf when not feasible
     std::vector<EdgeStatus> edge_status;
-    std::vector<std::uint8_t> turn;      // [row - row_base][di_in][di_out], interior planes
+    std::vector<std::uint8_t> turn;  // [row - row_base][di_in][di_out], interior planes
     int turn_row_base = 0;
     // Live rows and levels (see live()); an empty range when the plane has no live node.
     int live_row_lo = 0, live_row_hi = -1, live_level_lo = 0, live_level_hi = -1;

@@ -20,7 +20,7 @@ class GeoFrame;
 class SourceRaster;
 
 struct ProblemOptions {
-  int threads = 1;            // threads used to build the lattice tables (results do not depend on it)
+  int threads = 1;  // threads used to build the lattice tables (results do not depend on it)
   bool build_lattice = true;  // false: evaluation only (lattice() must not be called)
   // Also require every lattice edge to pass the certified clearance check (model/certified.hpp)
   // over the whole segment, not only the spec's samples: the lattice optimum is then certified.
@@ -80,9 +80,9 @@ class Problem {
   const Lattice& lattice_geometry() const;
   const Vec3& start() const { return start_; }
   const Vec3& target() const { return target_; }
-  int n() const { return n_; }            // planes, S and T included
-  double plane_x(int k) const;            // spec section 4
-  int l_y() const { return l_y_; }        // perturbation limits in rows / levels per plane
+  int n() const { return n_; }      // planes, S and T included
+  double plane_x(int k) const;      // spec section 4
+  int l_y() const { return l_y_; }  // perturbation limits in rows / levels per plane
   int l_z() const { return l_z_; }
   double lattice_build_seconds() const { return lattice_build_seconds_; }
   // Geo-referenced scenarios only (nullptr otherwise): the local frame the km model lives in,

@@ -7,10 +7,9 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "uavplan/model/evaluator.hpp"
 
@@ -37,12 +36,12 @@ struct PlanResult {
   std::string planner;
   nlohmann::json options;  // the planner's options as used
   PlanStatus status = PlanStatus::infeasible;
-  std::string message;     // reason when not solved; summary otherwise
+  std::string message;  // reason when not solved; summary otherwise
   Trajectory nodes;
-  Evaluation evaluation;   // the evaluator's verdict on nodes
+  Evaluation evaluation;                                   // the evaluator's verdict on nodes
   double cost = std::numeric_limits<double>::quiet_NaN();  // the planner's own figure
   std::uint64_t seed = 0;
-  long evaluations = 0;    // edge/cost evaluations or individuals scored, planner-defined
+  long evaluations = 0;  // edge/cost evaluations or individuals scored, planner-defined
   double wall_seconds = 0.0;
   std::vector<double> history;  // best cost per generation (stochastic planners)
   nlohmann::json details;       // planner-specific figures

@@ -12,8 +12,8 @@
 namespace uavplan {
 
 struct RasterOptions {
-  double xy_to_km = 1.0;  // multiply raster x/y coordinates by this to get km
-  double z_to_km = 1.0;   // multiply raster values by this to get km
+  double xy_to_km = 1.0;      // multiply raster x/y coordinates by this to get km
+  double z_to_km = 1.0;       // multiply raster values by this to get km
   bool allow_remote = false;  // terrain.allow_remote: let GDAL open URLs etc. (raster_source.hpp)
 };
 
@@ -26,8 +26,8 @@ class RasterTerrain final : public Terrain {
   static RasterTerrain load(const std::string& path, const RasterOptions& options,
                             std::uint64_t max_memory_bytes = 0);
   // Grid given directly: heights_km row-major, row 0 at y = y0_km (south), column 0 at x0_km.
-  RasterTerrain(int cols, int rows, double x0_km, double y0_km, double cell_x_km,
-                double cell_y_km, std::vector<double> heights_km, std::string source);
+  RasterTerrain(int cols, int rows, double x0_km, double y0_km, double cell_x_km, double cell_y_km,
+                std::vector<double> heights_km, std::string source);
 
   double height_km(double x_km, double y_km) const override;
   Extent extent() const override;

@@ -2,9 +2,8 @@
 // any CRS. Read as strictly as the km layout; see README, "Geo-referenced scenarios".
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "uavplan/model/scenario.hpp"
 

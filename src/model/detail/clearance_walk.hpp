@@ -23,7 +23,10 @@ class LineClearance {
                 double by, int m, int s_first, int s_last)
       : terrain_(terrain),
         clearance_(clearance_km),
-        ax_(ax), ay_(ay), bx_(bx), by_(by),
+        ax_(ax),
+        ay_(ay),
+        bx_(bx),
+        by_(by),
         m_(m),
         s_first_(s_first),
         s_last_(s_last),

@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <vector>
 #include <stdexcept>
+#include <vector>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/parallel.hpp"
