@@ -13,6 +13,7 @@ UAVPLAN_PACKAGES=(
   libnlopt-cxx-dev     # continuous refinement (SLSQP)
   python3-matplotlib   # figures of `uavplan experiment` / `uavplan plot` (scripts/plots)
   clang libfuzzer-14-dev libomp-dev  # fuzz targets (scripts/fuzz.sh, docs/reliability.md)
+  clang-format python3  # style checks run by ctest (scripts/check_format.sh, function_sizes.py)
 )
 
 uavplan_install_deps() {

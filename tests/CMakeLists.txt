@@ -92,3 +92,12 @@ target_compile_definitions(test_reliability PRIVATE
                            UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                            UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_reliability uavplan_cli)
+
+# Style: the committed .clang-format holds for every C++ file, and no function body (outside the
+# tests) grows past the size limit of scripts/function_sizes.py.
+find_program(UAVPLAN_CLANG_FORMAT NAMES clang-format clang-format-14 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(style.clang_format PROPERTIES ENVIRONMENT "CLANG_FORMAT=${UAVPLAN_CLANG_FORMAT}")
+add_test(NAME style.function_size
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function_sizes.py --max-lines 320)
