@@ -143,7 +143,7 @@ CostWeights read_cost(const ObjectReader& r) {
 
 nlohmann::ordered_json scenario_to_json(const Scenario& s) {
   if (s.geo) return detail::geo_scenario_to_json(s);
-  // Keys in the order of the scenario file reference (README), not alphabetical.
+  // Keys in the order of the scenario file reference (docs/scenarios.md), not alphabetical.
   using json = nlohmann::ordered_json;
   json terrain;
   if (s.terrain.kind == TerrainKind::sine) {

@@ -29,7 +29,7 @@ nlohmann::json read_json(std::istream& in, const std::string& field,
 nlohmann::json read_json(const std::string& text, const std::string& field,
                          const JsonReadOptions& options = {});
 
-// Keys in the order of the README's scenario file reference (ordered_json), so that
+// Keys in the order of the scenario file reference (docs/scenarios.md) (ordered_json), so that
 // `uavplan scenario > my.json` reads like the documentation.
 nlohmann::ordered_json scenario_to_json(const Scenario& scenario);
 // Parses and validates (Scenario::validate). Relative raster paths are resolved against base_dir.

@@ -1,5 +1,5 @@
 // The geo-referenced scenario layout (terrain.kind "geo_raster"): lon/lat, metres, a raster in
-// any CRS. Read as strictly as the km layout; see README, "Geo-referenced scenarios".
+// any CRS. Read as strictly as the km layout; see docs/scenarios.md, "Geo-referenced scenarios".
 #pragma once
 
 #include <nlohmann/json.hpp>
