@@ -183,222 +183,291 @@ std::size_t astar_memory_bytes(int n, long rows, long levels, int l_y) {
   return total >= 1.8e19 ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(total);
 }
 
+namespace {
+
+// One run of the search: the lazily filled line memo, certified-edge verdicts and state columns,
+// and the counters the result reports. Lives for one plan() call.
+class AstarSearch {
+ public:
+  AstarSearch(const Problem& problem, const Lattice& lat, std::vector<std::vector<double>> h)
+      : problem_(problem),
+        lat_(lat),
+        checker_(problem, lat),
+        h_(std::move(h)),
+        n_(lat.planes()),
+        ly_(lat.l_y()),
+        lz_(lat.l_z()),
+        dy_(2 * ly_ + 1),
+        levels_(lat.level_max() + 1),
+        rows_(lat.row_max() - lat.row_min() + 1),
+        none_(lat.level_max() + 1),
+        lines_(n_ - 1),
+        columns_(n_),
+        closed_per_plane_(n_, 0) {
+    for (int k = 0; k + 1 < n_; ++k) lines_[k].resize(static_cast<std::size_t>(rows_) * dy_);
+    for (int k = 0; k < n_; ++k) columns_[k].resize(k == 0 || k == n_ - 1 ? 1 : rows_);
+  }
+
+  // Expands states until T leaves the open list (true), the open list empties (false) or the
+  // time limit strikes (budget_hit() then says so).
+  bool run(const PlanRequest& request, const Stopwatch& watch) {
+    Column& s = column(0, lat_.row(0, 0));
+    s.g[slot(0, 0, ly_)] = 0.0;
+    push({h_[0][0] * kHeuristicShrink, 0.0, 0, static_cast<std::uint32_t>(ly_)});
+    while (!open_.empty()) {
+      if (expansions_ % 1024 == 0 && watch.seconds() > request.time_limit_s) {
+        budget_hit_ = true;
+        return false;
+      }
+      const OpenEntry e = open_.top();
+      open_.pop();
+      const int k = static_cast<int>(e.k);
+      Column& here = column(k, lat_.row(k, static_cast<int>(e.state) / dy_));
+      const std::size_t hs = slot(k, static_cast<int>(e.state) / dy_, e.state % dy_);
+      if (here.closed[hs] || e.g != here.g[hs]) continue;  // stale entry
+      here.closed[hs] = 1;
+      ++expansions_;
+      ++closed_per_plane_[k];
+      report_depth(k, request);
+      if (k == n_ - 1) {
+        goal_state_ = e.state;
+        return true;
+      }
+      expand(e);
+    }
+    return false;
+  }
+
+  // The path to T by back-pointers, and its cost as summed by the search.
+  Trajectory trace_back(double& cost) {
+    Trajectory nodes(n_);
+    std::uint32_t state = goal_state_;
+    for (int k = n_ - 1; k >= 0; --k) {
+      const int u = static_cast<int>(state) / dy_;
+      nodes[k] = lat_.node(k, u);
+      if (k == 0) break;
+      const Column& c = column(k, lat_.row(k, u));
+      if (k == n_ - 1) cost = c.g[slot(k, u, static_cast<int>(state) % dy_)];
+      state = c.parent[slot(k, u, static_cast<int>(state) % dy_)];
+    }
+    return nodes;
+  }
+
+  // Every state reachable from S was expanded (states the bound proves dead end are still
+  // queued, last), so the first plane without one is the DP's, and so is the report.
+  std::string diagnose() {
+    int k = 1;
+    while (k < n_ && closed_per_plane_[k] > 0) ++k;
+    std::vector<double> f_prev(static_cast<std::size_t>(lat_.plane_size(k - 1)) * dy_, kInf);
+    for (int u = 0; u < lat_.plane_size(k - 1); ++u) {
+      Column& c = column(k - 1, lat_.row(k - 1, u));
+      for (int a = 0; a < dy_; ++a) {
+        const std::size_t s = slot(k - 1, u, a);
+        if (c.closed[s]) f_prev[static_cast<std::size_t>(u) * dy_ + a] = c.g[s];
+      }
+    }
+    auto status = [&](int kk, int uu, int d) {
+      if (lat_.edge_target(kk, uu, d) < 0) return EdgeStatus::no_node;
+      if (!lat_.live(kk, uu)) return EdgeStatus::pruned;
+      double cost = 0.0;
+      const int lowest =
+          line(kk, lat_.row(kk, uu), lat_.decision_di(d))[kk == 0 ? 0 : lat_.level(kk, uu)];
+      return checker_.check(kk, uu, d, lowest, cost);
+    };
+    return detail::diagnose_unreachable(problem_, lat_, k, f_prev, dy_, status);
+  }
+
+  bool budget_hit() const { return budget_hit_; }
+  int deepest() const { return deepest_; }
+  long expansions() const { return expansions_; }
+  long edge_checks() const { return edge_checks_; }
+  long samples() const { return samples_; }
+
+  nlohmann::json details(double bound_s) const {
+    return {{"expansions", expansions_},
+            {"open_pushes", pushes_},
+            {"edge_checks", edge_checks_},
+            {"candidate_edges", lat_.candidate_edges()},
+            {"lines_scanned", lines_scanned_},
+            {"lines", static_cast<long>(n_ - 1) * rows_ * dy_},
+            {"terrain_samples", samples_},
+            {"states_allocated", states_allocated_},
+            {"states", static_cast<long>(lat_.stats().nodes) * dy_},
+            {"bound_seconds", bound_s}};
+  }
+
+ private:
+  // Relaxes every lattice edge out of the expanded state e (paper eq. 8's transitions), deciding
+  // an edge only when it would lower its target's cost.
+  void expand(const OpenEntry& e) {
+    const int k = static_cast<int>(e.k);
+    const int u = static_cast<int>(e.state) / dy_;
+    const int a = static_cast<int>(e.state) % dy_;
+    const int row = lat_.row(k, u);
+    const Vec3& p = lat_.node(k, u);
+    const int lev = lat_.level(k, u);
+    const int lu = k == 0 ? 0 : lev;
+    const bool last = k + 1 == n_ - 1;
+    const std::vector<double>& hn = h_[k + 1];
+    const CostWeights& w = problem_.scenario().cost;
+    for (int di = -ly_; di <= ly_; ++di) {
+      const int trow = row + di;
+      if (k > 0 && !lat_.turn_ok(k, u, row - (a - ly_), trow)) continue;
+      if (last ? trow != lat_.row(n_ - 1, 0) : (trow < lat_.row_min() || trow > lat_.row_max())) {
+        continue;
+      }
+      const int lowest = line(k, row, di)[lu];
+      if (lowest == none_) continue;
+      Column& there = column(k + 1, trow);
+      const std::size_t a_off = static_cast<std::size_t>(di + ly_) * (last ? 1 : levels_);
+      for (int dj = std::max(-lz_, lowest - lev); dj <= lz_; ++dj) {
+        const int v = lat_.node_at(k + 1, trow, lev + dj);
+        if (v < 0) continue;
+        const std::size_t ts = a_off + (last ? 0 : lev + dj);
+        if (there.closed[ts]) continue;
+        const double cand = e.g + segment_cost(p, lat_.node(k + 1, v), w);
+        if (!(cand < there.g[ts])) continue;
+        if (!edge_ok(k, u, lat_.decision(di, dj), lowest)) continue;
+        there.g[ts] = cand;
+        there.parent[ts] = e.state;
+        push({cand + hn[v] * kHeuristicShrink, cand, static_cast<std::uint32_t>(k + 1),
+              static_cast<std::uint32_t>(v * dy_ + di + ly_)});
+      }
+    }
+  }
+
+  void push(const OpenEntry& e) {
+    open_.push(e);
+    ++pushes_;
+  }
+
+  void report_depth(int k, const PlanRequest& request) {
+    if (k <= deepest_) return;
+    deepest_ = k;
+    if (request.progress) {
+      request.progress(static_cast<double>(k) / (n_ - 1),
+                       "astar: plane " + std::to_string(k) + " of " + std::to_string(n_ - 1));
+    }
+  }
+
+  // Lowest clear target level per source level of line (k, row, di), computed on first use.
+  const std::vector<int>& line(int k, int row, int di) {
+    std::vector<int>& l =
+        lines_[k][static_cast<std::size_t>(row - lat_.row_min()) * dy_ + di + ly_];
+    if (l.empty()) {
+      samples_ += checker_.lowest_clear_levels(k, row, di, l);
+      ++lines_scanned_;
+    }
+    return l;
+  }
+
+  // Certified edges cost a certificate each; an edge is relaxed once per incoming offset of its
+  // source, so the verdicts are kept.
+  bool edge_ok(int k, int u, int d, int lowest) {
+    double cost = 0.0;
+    if (!lat_.certified_edges()) {
+      ++edge_checks_;
+      return checker_.check(k, u, d, lowest, cost) == EdgeStatus::ok;
+    }
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(k) * rows_ * levels_ + u) * lat_.decisions() + d;
+    auto it = certified_memo_.find(key);
+    if (it != certified_memo_.end()) return it->second;
+    ++edge_checks_;
+    const bool ok = checker_.check(k, u, d, lowest, cost) == EdgeStatus::ok;
+    certified_memo_.emplace(key, ok);
+    return ok;
+  }
+
+  Column& column(int k, int row) {
+    const bool endpoint = k == 0 || k == n_ - 1;
+    std::unique_ptr<Column>& c = columns_[k][endpoint ? 0 : row - lat_.row_min()];
+    if (!c) {
+      c = std::make_unique<Column>();
+      const std::size_t size = static_cast<std::size_t>(endpoint ? 1 : levels_) * dy_;
+      c->g.assign(size, kInf);
+      c->parent.assign(size, 0);
+      c->closed.assign(size, 0);
+      states_allocated_ += static_cast<long>(size);
+    }
+    return *c;
+  }
+
+  std::size_t slot(int k, int u, int a) const {
+    const bool endpoint = k == 0 || k == n_ - 1;
+    const int lu = endpoint ? 0 : lat_.level(k, u);
+    return static_cast<std::size_t>(a) * (endpoint ? 1 : levels_) + lu;
+  }
+
+  const Problem& problem_;
+  const Lattice& lat_;
+  const EdgeChecker checker_;
+  const std::vector<std::vector<double>> h_;
+  const int n_, ly_, lz_, dy_, levels_, rows_, none_;
+  // Memo of lines: [k][(row - row_min) * dy + di + ly], empty until first needed.
+  std::vector<std::vector<std::vector<int>>> lines_;
+  std::unordered_map<std::uint64_t, bool> certified_memo_;
+  std::vector<std::vector<std::unique_ptr<Column>>> columns_;
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open_;
+  std::vector<long> closed_per_plane_;
+  std::uint32_t goal_state_ = 0;
+  int deepest_ = 0;
+  bool budget_hit_ = false;
+  long lines_scanned_ = 0, samples_ = 0, edge_checks_ = 0, states_allocated_ = 0;
+  long expansions_ = 0, pushes_ = 0;
+};
+
+}  // namespace
+
 PlanResult AstarPlanner::plan(const Problem& problem, const PlanRequest& request) const {
   Stopwatch watch;
   PlanResult result = make_result(*this, request);
   const Lattice& lat = problem.lattice_geometry();
   const int n = lat.planes();
-  const int ly = lat.l_y(), lz = lat.l_z();
-  const int dy = 2 * ly + 1;
+  const int dy = 2 * lat.l_y() + 1;
   const int levels = lat.level_max() + 1;
   const int rows = lat.row_max() - lat.row_min() + 1;
-  const int none = lat.level_max() + 1;
-  const CostWeights& w = problem.scenario().cost;
   if (static_cast<double>(rows) * levels * dy >= 4294967295.0) {
     throw InputError("lattice",
                      std::to_string(rows) + " rows x " + std::to_string(levels) + " levels x " +
                          std::to_string(dy) + " row offsets",
                      "more states per plane than the best-first search indexes (2^32)");
   }
-
   // Every state, line memo and the bound, said before any of it is allocated (core/budget.hpp).
   MemoryEstimate need;
-  need.add(1.0, static_cast<double>(astar_memory_bytes(n, rows, levels, ly)));
+  need.add(1.0, static_cast<double>(astar_memory_bytes(n, rows, levels, lat.l_y())));
   check_memory(need, request.max_memory_bytes, "astar: state, line and cost-to-go tables",
                lattice_size_keys(problem.geo_frame() != nullptr));
-  const std::vector<std::vector<double>> h = cost_to_go_bound(problem, lat);
+  std::vector<std::vector<double>> h = cost_to_go_bound(problem, lat);
   const double bound_s = watch.seconds();
 
-  const EdgeChecker checker(problem, lat);
-  // Memo of lines: [k][(row - row_min) * dy + di + ly], empty until first needed.
-  std::vector<std::vector<std::vector<int>>> lines(n - 1);
-  for (int k = 0; k + 1 < n; ++k) lines[k].resize(static_cast<std::size_t>(rows) * dy);
-  long lines_scanned = 0, samples = 0;
-  auto line = [&](int k, int row, int di) -> const std::vector<int>& {
-    std::vector<int>& l = lines[k][static_cast<std::size_t>(row - lat.row_min()) * dy + di + ly];
-    if (l.empty()) {
-      samples += checker.lowest_clear_levels(k, row, di, l);
-      ++lines_scanned;
-    }
-    return l;
-  };
-  // Certified edges cost a certificate each; an edge is relaxed once per incoming offset of its
-  // source, so the verdicts are kept.
-  std::unordered_map<std::uint64_t, bool> certified_memo;
-  long edge_checks = 0;
-  auto edge_ok = [&](int k, int u, int d, int lowest) {
-    double cost = 0.0;
-    if (!lat.certified_edges()) {
-      ++edge_checks;
-      return checker.check(k, u, d, lowest, cost) == EdgeStatus::ok;
-    }
-    const std::uint64_t key =
-        (static_cast<std::uint64_t>(k) * rows * levels + u) * lat.decisions() + d;
-    auto it = certified_memo.find(key);
-    if (it != certified_memo.end()) return it->second;
-    ++edge_checks;
-    const bool ok = checker.check(k, u, d, lowest, cost) == EdgeStatus::ok;
-    certified_memo.emplace(key, ok);
-    return ok;
-  };
-
-  std::vector<std::vector<std::unique_ptr<Column>>> columns(n);
-  for (int k = 0; k < n; ++k) columns[k].resize(k == 0 || k == n - 1 ? 1 : rows);
-  long states_allocated = 0;
-  auto column = [&](int k, int row) -> Column& {
-    const bool endpoint = k == 0 || k == n - 1;
-    std::unique_ptr<Column>& c = columns[k][endpoint ? 0 : row - lat.row_min()];
-    if (!c) {
-      c = std::make_unique<Column>();
-      const std::size_t size = static_cast<std::size_t>(endpoint ? 1 : levels) * dy;
-      c->g.assign(size, kInf);
-      c->parent.assign(size, 0);
-      c->closed.assign(size, 0);
-      states_allocated += static_cast<long>(size);
-    }
-    return *c;
-  };
-  auto slot = [&](int k, int u, int a) {
-    const int lu = (k == 0 || k == n - 1) ? 0 : lat.level(k, u);
-    return static_cast<std::size_t>(a) * ((k == 0 || k == n - 1) ? 1 : levels) + lu;
-  };
-
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open;
-  long expansions = 0, pushes = 0;
-  std::vector<long> closed_per_plane(n, 0);
-  int deepest = 0;
-  {
-    Column& s = column(0, lat.row(0, 0));
-    s.g[slot(0, 0, ly)] = 0.0;
-    open.push({h[0][0] * kHeuristicShrink, 0.0, 0, static_cast<std::uint32_t>(ly)});
-    ++pushes;
-  }
+  AstarSearch search(problem, lat, std::move(h));
+  const bool found = search.run(request, watch);
   auto finish = [&](PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
-    result.evaluations = edge_checks;
+    result.evaluations = search.edge_checks();
     result.wall_seconds = watch.seconds();
-    result.details = {{"expansions", expansions},
-                      {"open_pushes", pushes},
-                      {"edge_checks", edge_checks},
-                      {"candidate_edges", lat.candidate_edges()},
-                      {"lines_scanned", lines_scanned},
-                      {"lines", static_cast<long>(n - 1) * rows * dy},
-                      {"terrain_samples", samples},
-                      {"states_allocated", states_allocated},
-                      {"states", static_cast<long>(lat.stats().nodes) * dy},
-                      {"bound_seconds", bound_s}};
+    result.details = search.details(bound_s);
   };
-
-  bool found = false;
-  std::uint32_t goal_state = 0;
-  while (!open.empty()) {
-    if (expansions % 1024 == 0 && watch.seconds() > request.time_limit_s) {
-      finish(PlanStatus::budget_exhausted,
-             "time limit of " + format_number(request.time_limit_s) + " s reached after " +
-                 std::to_string(expansions) + " expansions (deepest plane " +
-                 std::to_string(deepest) + " of " + std::to_string(n - 1) + ")");
-      return result;
-    }
-    const OpenEntry e = open.top();
-    open.pop();
-    const int k = static_cast<int>(e.k);
-    const int u = static_cast<int>(e.state) / dy;
-    const int a = static_cast<int>(e.state) % dy;
-    const int row = lat.row(k, u);
-    Column& here = column(k, row);
-    const std::size_t hs = slot(k, u, a);
-    if (here.closed[hs] || e.g != here.g[hs]) continue;  // stale entry
-    here.closed[hs] = 1;
-    ++expansions;
-    ++closed_per_plane[k];
-    if (k > deepest) {
-      deepest = k;
-      if (request.progress) {
-        request.progress(static_cast<double>(k) / (n - 1),
-                         "astar: plane " + std::to_string(k) + " of " + std::to_string(n - 1));
-      }
-    }
-    if (k == n - 1) {
-      found = true;
-      goal_state = e.state;
-      break;
-    }
-    const double g = e.g;
-    const Vec3& p = lat.node(k, u);
-    const int lev = lat.level(k, u);
-    const int lu = k == 0 ? 0 : lev;
-    const std::vector<double>& hn = h[k + 1];
-    for (int di = -ly; di <= ly; ++di) {
-      const int trow = row + di;
-      if (k > 0 && !lat.turn_ok(k, u, row - (a - ly), trow)) continue;
-      if (k + 1 == n - 1 ? trow != lat.row(n - 1, 0)
-                         : (trow < lat.row_min() || trow > lat.row_max())) {
-        continue;
-      }
-      const int lowest = line(k, row, di)[lu];
-      if (lowest == none) continue;
-      Column& there = column(k + 1, trow);
-      const std::size_t a_off = static_cast<std::size_t>(di + ly) * (k + 1 == n - 1 ? 1 : levels);
-      const int dj_lo = std::max(-lz, lowest - lev);
-      for (int dj = dj_lo; dj <= lz; ++dj) {
-        const int v = lat.node_at(k + 1, trow, lev + dj);
-        if (v < 0) continue;
-        const std::size_t ts = a_off + (k + 1 == n - 1 ? 0 : lev + dj);
-        if (there.closed[ts]) continue;
-        const double cand = g + segment_cost(p, lat.node(k + 1, v), w);
-        if (!(cand < there.g[ts])) continue;
-        if (!edge_ok(k, u, lat.decision(di, dj), lowest)) continue;
-        there.g[ts] = cand;
-        there.parent[ts] = e.state;
-        open.push({cand + hn[v] * kHeuristicShrink, cand, static_cast<std::uint32_t>(k + 1),
-                   static_cast<std::uint32_t>(v * dy + di + ly)});
-        ++pushes;
-      }
-    }
-  }
-
-  if (!found) {
-    // Every state reachable from S was expanded (states the bound proves dead end are still
-    // queued, last), so the first plane without one is the DP's, and so is the report.
-    int k = 1;
-    while (k < n && closed_per_plane[k] > 0) ++k;
-    std::vector<double> f_prev(static_cast<std::size_t>(lat.plane_size(k - 1)) * dy, kInf);
-    for (int u = 0; u < lat.plane_size(k - 1); ++u) {
-      Column& c = column(k - 1, lat.row(k - 1, u));
-      for (int a = 0; a < dy; ++a) {
-        const std::size_t s = slot(k - 1, u, a);
-        if (c.closed[s]) f_prev[static_cast<std::size_t>(u) * dy + a] = c.g[s];
-      }
-    }
-    auto status = [&](int kk, int uu, int d) {
-      if (lat.edge_target(kk, uu, d) < 0) return EdgeStatus::no_node;
-      if (!lat.live(kk, uu)) return EdgeStatus::pruned;
-      double cost = 0.0;
-      const int lowest =
-          line(kk, lat.row(kk, uu), lat.decision_di(d))[kk == 0 ? 0 : lat.level(kk, uu)];
-      return checker.check(kk, uu, d, lowest, cost);
-    };
-    finish(PlanStatus::infeasible,
-           detail::diagnose_unreachable(problem, lat, k, f_prev, dy, status));
+  if (search.budget_hit()) {
+    finish(PlanStatus::budget_exhausted,
+           "time limit of " + format_number(request.time_limit_s) + " s reached after " +
+               std::to_string(search.expansions()) + " expansions (deepest plane " +
+               std::to_string(search.deepest()) + " of " + std::to_string(n - 1) + ")");
     return result;
   }
-
-  result.nodes.resize(n);
-  std::uint32_t state = goal_state;
-  for (int k = n - 1; k >= 0; --k) {
-    const int u = static_cast<int>(state) / dy;
-    result.nodes[k] = lat.node(k, u);
-    if (k == 0) break;
-    const Column& c = column(k, lat.row(k, u));
-    if (k == n - 1) result.cost = c.g[slot(k, u, static_cast<int>(state) % dy)];
-    state = c.parent[slot(k, u, static_cast<int>(state) % dy)];
+  if (!found) {
+    finish(PlanStatus::infeasible, search.diagnose());
+    return result;
   }
+  result.nodes = search.trace_back(result.cost);
   if (request.progress) request.progress(1.0, "astar: reached T");
   finish(PlanStatus::solved,
-         "exact lattice optimum (best-first: " + std::to_string(expansions) + " states expanded, " +
-             std::to_string(edge_checks) + " of " + std::to_string(lat.candidate_edges()) +
-             " candidate edges checked, " + std::to_string(samples) + " terrain samples)");
+         "exact lattice optimum (best-first: " + std::to_string(search.expansions()) +
+             " states expanded, " + std::to_string(search.edge_checks()) + " of " +
+             std::to_string(lat.candidate_edges()) + " candidate edges checked, " +
+             std::to_string(search.samples()) + " terrain samples)");
   finalize_result(problem, result);
   return result;
 }
