@@ -221,151 +221,156 @@ nlohmann::json refine_result_to_json(const RefineResult& r) {
           {"nodes", nodes}};
 }
 
-RefineResult refine(const Problem& problem, const Trajectory& start, const RefineOptions& options) {
+namespace {
+
+// The margin must leave every angle limit a positive room to fly in, and there must be an
+// interior node to move.
+void check_refine_inputs(const Problem& problem, const Trajectory& start,
+                         const RefineOptions& options) {
   options.validate();
-  {
-    // The margin must leave every angle limit a positive room to fly in.
-    const Constraints& c = problem.scenario().constraints;
-    const std::pair<const char*, double> limits[] = {{"constraints.max_turn_deg", c.max_turn_deg},
-                                                     {"constraints.max_climb_deg", c.max_climb_deg},
-                                                     {"constraints.max_dive_deg", c.dive_deg()}};
-    for (const auto& [key, limit] : limits) {
-      if (!(options.angle_margin_deg < limit)) {
-        throw InputError("refine.angle_margin_deg", format_number(options.angle_margin_deg),
-                         std::string("must be smaller than every angle limit; ") + key + " = " +
-                             format_number(limit));
-      }
+  const Constraints& c = problem.scenario().constraints;
+  const std::pair<const char*, double> limits[] = {{"constraints.max_turn_deg", c.max_turn_deg},
+                                                   {"constraints.max_climb_deg", c.max_climb_deg},
+                                                   {"constraints.max_dive_deg", c.dive_deg()}};
+  for (const auto& [key, limit] : limits) {
+    if (!(options.angle_margin_deg < limit)) {
+      throw InputError("refine.angle_margin_deg", format_number(options.angle_margin_deg),
+                       std::string("must be smaller than every angle limit; ") + key + " = " +
+                           format_number(limit));
     }
   }
   if (start.size() < 3) {
     throw InputError("refine.start", std::to_string(start.size()) + " nodes",
                      "a trajectory needs an interior node to refine");
   }
-  Stopwatch watch;
-  RefineResult out;
-  const Terrain& terrain = problem.terrain();
-  bool ok_gradient = true;
-  {
-    double gx, gy;
-    ok_gradient = terrain.gradient(start[0].x, start[0].y, gx, gy);
+}
+
+// What carries from one round to the next.
+struct Rounds {
+  Trajectory current;  // where the next round starts
+  double step_km;      // the model's sample step
+  double best_cost;    // the best verified cost so far (never above the start's)
+  double curvature;    // eq. 1's curvature margin for the model
+  std::ostringstream message;
+};
+
+// The NLopt solver of one round over the model's variables, bounds and constraints.
+nlopt::opt make_solver(const RefineModel& model, const RefineOptions& options, Search& search,
+                       double remaining_s) {
+  nlopt::opt opt(nlopt_algorithm(options.algorithm), model.variables());
+  if (options.algorithm == RefineAlgorithm::auglag) {
+    nlopt::opt local(nlopt::LD_LBFGS, model.variables());
+    local.set_ftol_rel(options.relative_tolerance);
+    opt.set_local_optimizer(local);
   }
-  const Verdict v0 = verify(problem, start, options.validation_step_km);
-  out.evaluations += 3;
-  out.start_feasible = v0.ok;
-  out.start_certified_verdict = v0.evaluation.certified_verdict;
-  out.start_certified_note = v0.evaluation.certified_note;
-  out.start_cost = v0.evaluation.raw_cost;
-  out.nodes = start;
-  // Never above the start: a start the spec accepts caps the cost even when the certified check
-  // does not pass it (then only a verified point below its cost replaces it).
-  double best_cost = v0.evaluation.feasible ? v0.evaluation.cost : kInf;
-  std::ostringstream msg;
-  if (!ok_gradient) {
-    msg << "terrain has no gradient; not refined";
-  } else {
-    // r_min for eq. 1's curvature term f^2 / r: the start's closest approach to the origin,
-    // halved to leave the nodes room (the certified check has the last word anyway).
-    double r_min = kInf;
-    for (const Vec3& p : start) r_min = std::min(r_min, std::hypot(p.x, p.y));
-    r_min = std::clamp(0.5 * r_min, 1e-3, 1.0);
-    const double curvature = margin_curvature(terrain, r_min);
-    Trajectory current = start;
-    // The first round makes the big move on the coarse points (a QP over half the constraints);
-    // the later ones settle on the fine points from there.
-    double step = std::max(options.coarse_step_km, options.sample_step_km);
-    for (int round = 0; round < options.rounds; ++round) {
-      const double remaining = options.time_limit_s - watch.seconds();
-      if (remaining <= 0.0) break;
-      ++out.rounds;
-      const RefineModel model(problem, current, options.move_x, step, curvature, options.screen_km,
-                              options.angle_margin_deg);
-      nlopt::opt opt(nlopt_algorithm(options.algorithm), model.variables());
-      if (options.algorithm == RefineAlgorithm::auglag) {
-        nlopt::opt local(nlopt::LD_LBFGS, model.variables());
-        local.set_ftol_rel(options.relative_tolerance);
-        opt.set_local_optimizer(local);
-      }
-      std::vector<double> lo, hi, x;
-      model.bounds(lo, hi);
-      model.pack(current, x);
-      for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
-      opt.set_lower_bounds(lo);
-      opt.set_upper_bounds(hi);
-      // Only points strictly better than the best verified one are candidates.
-      Search search{&model, {}, {}, current, best_cost, 0, &watch, options.time_limit_s};
-      opt.set_min_objective(objective_cb, &search);
-      opt.add_inequality_mconstraint(constraints_cb, &search,
-                                     std::vector<double>(model.constraints(), 0.0));
-      opt.set_ftol_rel(options.relative_tolerance);
-      opt.set_xtol_rel(1e-12);
-      opt.set_maxeval(options.max_evaluations);
-      opt.set_maxtime(remaining);
-      double f = 0.0;
-      nlopt::result r = nlopt::FAILURE;
-      try {
-        r = opt.optimize(x, f);
-      } catch (const nlopt::roundoff_limited&) {
-        r = nlopt::ROUNDOFF_LIMITED;
-      } catch (const std::runtime_error&) {
-        r = nlopt::FAILURE;
-      }
-      const Trajectory last = search.last;
-      out.iterations += opt.get_numevals();
-      out.evaluations += search.evaluations;
-      // Accept the cheapest candidate that passes every check and beats the best so far.
-      const double before = best_cost;
-      bool accepted = false;
-      const Trajectory* rejected = nullptr;
-      for (auto it = search.candidates.rbegin(); it != search.candidates.rend(); ++it) {
-        if (!(it->cost < best_cost)) break;
-        const Verdict v = verify(problem, it->nodes, options.validation_step_km);
-        out.evaluations += 3;
-        if (v.ok && v.evaluation.cost < best_cost) {
-          best_cost = v.evaluation.cost;
-          out.nodes = it->nodes;
-          accepted = true;
-          break;
-        }
-        if (!rejected) rejected = &it->nodes;
-        ++out.rejected;
-      }
-      msg << (round ? "; " : "") << "round " << round + 1 << " (sample step " << format_number(step)
-          << " km, " << model.constraints() << " constraints): " << result_name(r) << ", "
-          << opt.get_numevals() << " evaluations, "
-          << (accepted ? "verified cost " + format_number(best_cost)
-                       : std::string("no verified improvement"));
-      if (accepted) {
-        // The next round re-screens and re-places the points on the new segment lengths; stop
-        // once a round gains (relatively) nothing.
-        const bool coarse = step > options.sample_step_km;
-        step = std::min(step, options.sample_step_km);
-        if (!coarse && std::isfinite(before) && before - best_cost <= 1e-7 * std::abs(best_cost)) {
-          break;
-        }
-        current = out.nodes;
-        continue;
-      }
-      if (search.candidates.empty() && r != nlopt::MAXEVAL_REACHED) {
-        // The solver converged without finding a better point that satisfies the model; more
-        // rounds would repeat it unless points were screened out (then re-screen at its end).
-        const RefineModel full(problem, last, options.move_x, step, curvature, RefineModel::kInf,
-                               options.angle_margin_deg);
-        std::vector<double> c(full.constraints());
-        if (full.constraints(last, c.data(), nullptr) <= RefineModel::kAccept) break;
-      }
-      if (rejected) {
-        // Candidates satisfied the screened model but failed verification: either a screened-
-        // out point (the full model says so) or a dip between the points (raster kinks, eq. 1
-        // near the origin), which denser points remove.
-        const RefineModel full(problem, *rejected, options.move_x, step, curvature,
-                               RefineModel::kInf, options.angle_margin_deg);
-        std::vector<double> c(full.constraints());
-        if (full.constraints(*rejected, c.data(), nullptr) <= RefineModel::kAccept) step *= 0.5;
-      }
-      current = last;
+  std::vector<double> lo, hi;
+  model.bounds(lo, hi);
+  opt.set_lower_bounds(lo);
+  opt.set_upper_bounds(hi);
+  opt.set_min_objective(objective_cb, &search);
+  opt.add_inequality_mconstraint(constraints_cb, &search,
+                                 std::vector<double>(model.constraints(), 0.0));
+  opt.set_ftol_rel(options.relative_tolerance);
+  opt.set_xtol_rel(1e-12);
+  opt.set_maxeval(options.max_evaluations);
+  opt.set_maxtime(remaining_s);
+  return opt;
+}
+
+// Accepts the cheapest candidate that passes every check and beats the best so far; returns
+// whether one did, and points `rejected` at the first that failed verification.
+bool accept_candidate(const Problem& problem, const RefineOptions& options, const Search& search,
+                      Rounds& st, RefineResult& out, const Trajectory*& rejected) {
+  for (auto it = search.candidates.rbegin(); it != search.candidates.rend(); ++it) {
+    if (!(it->cost < st.best_cost)) break;
+    const Verdict v = verify(problem, it->nodes, options.validation_step_km);
+    out.evaluations += 3;
+    if (v.ok && v.evaluation.cost < st.best_cost) {
+      st.best_cost = v.evaluation.cost;
+      out.nodes = it->nodes;
+      return true;
     }
+    if (!rejected) rejected = &it->nodes;
+    ++out.rejected;
   }
-  // The reported evaluation: the spec's check with the certified minimum to full tolerance.
+  return false;
+}
+
+// Whether `t` satisfies the full (unscreened) model at the round's step.
+bool full_model_holds(const Problem& problem, const Trajectory& t, const RefineOptions& options,
+                      const Rounds& st) {
+  const RefineModel full(problem, t, options.move_x, st.step_km, st.curvature, RefineModel::kInf,
+                         options.angle_margin_deg);
+  std::vector<double> c(full.constraints());
+  return full.constraints(t, c.data(), nullptr) <= RefineModel::kAccept;
+}
+
+// One round: solve the model around st.current, verify the candidates, decide the next step.
+// Returns false when more rounds would gain nothing.
+bool refine_round(const Problem& problem, const RefineOptions& options, const Stopwatch& watch,
+                  int round, Rounds& st, RefineResult& out) {
+  const double remaining = options.time_limit_s - watch.seconds();
+  if (remaining <= 0.0) return false;
+  ++out.rounds;
+  const RefineModel model(problem, st.current, options.move_x, st.step_km, st.curvature,
+                          options.screen_km, options.angle_margin_deg);
+  // Only points strictly better than the best verified one are candidates.
+  Search search{&model, {}, {}, st.current, st.best_cost, 0, &watch, options.time_limit_s};
+  nlopt::opt opt = make_solver(model, options, search, remaining);
+  std::vector<double> lo, hi, x;
+  model.bounds(lo, hi);
+  model.pack(st.current, x);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
+  double f = 0.0;
+  nlopt::result r = nlopt::FAILURE;
+  try {
+    r = opt.optimize(x, f);
+  } catch (const nlopt::roundoff_limited&) {
+    r = nlopt::ROUNDOFF_LIMITED;
+  } catch (const std::runtime_error&) {
+    r = nlopt::FAILURE;
+  }
+  const Trajectory last = search.last;
+  out.iterations += opt.get_numevals();
+  out.evaluations += search.evaluations;
+  const double before = st.best_cost;
+  const Trajectory* rejected = nullptr;
+  const bool accepted = accept_candidate(problem, options, search, st, out, rejected);
+  st.message << (round ? "; " : "") << "round " << round + 1 << " (sample step "
+             << format_number(st.step_km) << " km, " << model.constraints()
+             << " constraints): " << result_name(r) << ", " << opt.get_numevals()
+             << " evaluations, "
+             << (accepted ? "verified cost " + format_number(st.best_cost)
+                          : std::string("no verified improvement"));
+  if (accepted) {
+    // The next round re-screens and re-places the points on the new segment lengths; stop
+    // once a round gains (relatively) nothing.
+    const bool coarse = st.step_km > options.sample_step_km;
+    st.step_km = std::min(st.step_km, options.sample_step_km);
+    if (!coarse && std::isfinite(before) &&
+        before - st.best_cost <= 1e-7 * std::abs(st.best_cost)) {
+      return false;
+    }
+    st.current = out.nodes;
+    return true;
+  }
+  // The solver converged without finding a better point that satisfies the model; more rounds
+  // would repeat it unless points were screened out (then re-screen at its end).
+  if (search.candidates.empty() && r != nlopt::MAXEVAL_REACHED &&
+      full_model_holds(problem, last, options, st)) {
+    return false;
+  }
+  // Candidates satisfied the screened model but failed verification: either a screened-out
+  // point (the full model says so) or a dip between the points (raster kinks, eq. 1 near the
+  // origin), which denser points remove.
+  if (rejected && full_model_holds(problem, *rejected, options, st)) st.step_km *= 0.5;
+  st.current = last;
+  return true;
+}
+
+// The reported evaluation: the spec's check with the certified minimum to full tolerance, the
+// fine-step re-check, and the figures derived from them.
+void finish_refinement(const Problem& problem, const RefineOptions& options, RefineResult& out) {
   EvaluateOptions final_options;
   final_options.certified = true;
   out.evaluation = evaluate(problem, out.nodes, final_options);
@@ -379,8 +384,47 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
       out.start_feasible && out.start_cost != 0.0 ? 100.0 * out.improvement / out.start_cost : 0.0;
   out.certified_verdict = out.evaluation.certified_verdict;
   out.certified_min_margin_km = out.evaluation.certified_min_margin_km;
+}
+
+}  // namespace
+
+RefineResult refine(const Problem& problem, const Trajectory& start, const RefineOptions& options) {
+  check_refine_inputs(problem, start, options);
+  Stopwatch watch;
+  RefineResult out;
+  const Terrain& terrain = problem.terrain();
+  double gx, gy;
+  const bool ok_gradient = terrain.gradient(start[0].x, start[0].y, gx, gy);
+  const Verdict v0 = verify(problem, start, options.validation_step_km);
+  out.evaluations += 3;
+  out.start_feasible = v0.ok;
+  out.start_certified_verdict = v0.evaluation.certified_verdict;
+  out.start_certified_note = v0.evaluation.certified_note;
+  out.start_cost = v0.evaluation.raw_cost;
+  out.nodes = start;
+  Rounds st;
+  // Never above the start: a start the spec accepts caps the cost even when the certified check
+  // does not pass it (then only a verified point below its cost replaces it).
+  st.best_cost = v0.evaluation.feasible ? v0.evaluation.cost : kInf;
+  if (!ok_gradient) {
+    st.message << "terrain has no gradient; not refined";
+  } else {
+    // r_min for eq. 1's curvature term f^2 / r: the start's closest approach to the origin,
+    // halved to leave the nodes room (the certified check has the last word anyway).
+    double r_min = kInf;
+    for (const Vec3& p : start) r_min = std::min(r_min, std::hypot(p.x, p.y));
+    st.curvature = margin_curvature(terrain, std::clamp(0.5 * r_min, 1e-3, 1.0));
+    st.current = start;
+    // The first round makes the big move on the coarse points (a QP over half the constraints);
+    // the later ones settle on the fine points from there.
+    st.step_km = std::max(options.coarse_step_km, options.sample_step_km);
+    for (int round = 0; round < options.rounds; ++round) {
+      if (!refine_round(problem, options, watch, round, st, out)) break;
+    }
+  }
+  finish_refinement(problem, options, out);
   out.wall_seconds = watch.seconds();
-  out.message = msg.str();
+  out.message = st.message.str();
   return out;
 }
 
