@@ -83,15 +83,11 @@ bool is_geo_scenario_json(const nlohmann::json& j) {
   return k != t->end() && *k == "geo_raster";
 }
 
-Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base_dir) {
-  const ObjectReader root(j, "");
-  root.allow_only({"name", "terrain", "frame", "threats", "start", "target", "lattice",
-                   "constraints", "cost", "vehicle"},
-                  " for a geo scenario (terrain.kind \"geo_raster\")");
-  Scenario s;
-  GeoSpec g;
-  s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
+namespace {
 
+// terrain: the raster (made absolute against the scenario's folder), its no-data policy,
+// planning-grid step and CRS.
+void read_geo_terrain(const ObjectReader& root, const std::string& base_dir, GeoSpec& g) {
   const ObjectReader t = root.object("terrain");
   t.allow_only({"kind", "path", "nodata", "cell_m", "crs", "avoid_filled", "allow_remote"},
                " for kind \"geo_raster\"");
@@ -129,7 +125,10 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
                        "must name a CRS (e.g. \"EPSG:32613\"), or be left out");
     }
   }
+}
 
+// frame: the stage axis, corridor and margins.
+void read_geo_frame(const ObjectReader& root, GeoSpec& g) {
   const ObjectReader f = root.object("frame");
   f.allow_only({"stage_axis", "corridor_half_width_m", "margin_m", "track_tolerance_m"});
   const std::string axis = f.string("stage_axis");
@@ -143,7 +142,10 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
   g.corridor_half_width_m = f.number("corridor_half_width_m");
   g.margin_m = f.number("margin_m");
   if (const auto tol = optional_number(f, "track_tolerance_m")) g.raster.track_tolerance_m = *tol;
+}
 
+// threats: peaks and no-fly cylinders by lon/lat and metres.
+void read_geo_threats(const ObjectReader& root, GeoSpec& g) {
   const ObjectReader th = root.object("threats");
   th.allow_only({"gaussian_peaks", "no_fly_cylinders"});
   if (th.find("gaussian_peaks") != nullptr) {
@@ -165,18 +167,10 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
                                     optional_number(q, "ceiling_m")});
     }
   }
-  g.start = read_endpoint(root.object("start"));
-  g.target = read_endpoint(root.object("target"));
+}
 
-  const ObjectReader l = root.object("lattice");
-  l.allow_only({"n", "h_x_m", "h_y_m", "h_z_m", "lambda_y", "lambda_z"});
-  s.lattice.n = read_plane_count(l);
-  g.h_x_m = l.number("h_x_m");
-  g.h_y_m = l.number("h_y_m");
-  g.h_z_m = l.number("h_z_m");
-  s.lattice.lambda_y = l.number("lambda_y");
-  s.lattice.lambda_z = l.number("lambda_z");
-
+// constraints: limits in metres and degrees, and the clearance rule.
+void read_geo_constraints(const ObjectReader& root, Scenario& s, GeoSpec& g) {
   const ObjectReader c = root.object("constraints");
   c.allow_only({"min_segment_m", "max_turn_deg", "max_climb_deg", "max_dive_deg", "clearance_m",
                 "z_max_m", "sampling_step_m", "clearance_check", "source_step_m"});
@@ -199,7 +193,35 @@ Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base
     }
   }
   if (const auto step = optional_number(c, "source_step_m")) g.source_step_m = *step;
+}
 
+}  // namespace
+
+Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base_dir) {
+  const ObjectReader root(j, "");
+  root.allow_only({"name", "terrain", "frame", "threats", "start", "target", "lattice",
+                   "constraints", "cost", "vehicle"},
+                  " for a geo scenario (terrain.kind \"geo_raster\")");
+  Scenario s;
+  GeoSpec g;
+  s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
+
+  read_geo_terrain(root, base_dir, g);
+  read_geo_frame(root, g);
+  read_geo_threats(root, g);
+  g.start = read_endpoint(root.object("start"));
+  g.target = read_endpoint(root.object("target"));
+
+  const ObjectReader l = root.object("lattice");
+  l.allow_only({"n", "h_x_m", "h_y_m", "h_z_m", "lambda_y", "lambda_z"});
+  s.lattice.n = read_plane_count(l);
+  g.h_x_m = l.number("h_x_m");
+  g.h_y_m = l.number("h_y_m");
+  g.h_z_m = l.number("h_z_m");
+  s.lattice.lambda_y = l.number("lambda_y");
+  s.lattice.lambda_z = l.number("lambda_z");
+
+  read_geo_constraints(root, s, g);
   const ObjectReader w = root.object("cost");
   w.allow_only({"w1", "w2"});
   s.cost = {w.number("w1"), w.number("w2")};
