@@ -218,6 +218,67 @@ Problem Problem::build(const Scenario& input, std::shared_ptr<const Terrain> ter
   return build_over(input, std::move(terrain), options);
 }
 
+namespace {
+
+// The lattice's counts from the scenario (spec section 4), each checked in double before it
+// becomes an int.
+struct LatticeSizes {
+  double n, dx, l_y, l_z, row_lo, row_hi;
+};
+
+LatticeSizes lattice_sizes(const Scenario& scenario, const Extent& extent) {
+  const LatticeSpec& ls = scenario.lattice;
+  const double span = scenario.target.x_km - scenario.start.x_km;
+  LatticeSizes z;
+  // Sizes in double first: a tiny step must give a message, not an overflowing cast.
+  z.n = ls.n ? *ls.n : std::round(span / ls.h_x_km) + 1.0;
+  if (z.n < 3) {
+    throw InputError(
+        length_key(scenario, LengthField::h_x), user_length_number(scenario, ls.h_x_km),
+        "gives n = " + format_number(z.n) + " planes over the " + user_length(scenario, span) +
+            " from S to T; need at least 3 (set a smaller step or lattice.n)");
+  }
+  z.dx = span / (z.n - 1);
+  // Spec section 4: lambda is per h_x of forward travel, so manoeuvres survive a change of n.
+  z.l_y = std::max(1.0, std::round(ls.lambda_y * z.dx / ls.h_x_km));
+  z.l_z = std::max(1.0, std::round(ls.lambda_z * z.dx / ls.h_x_km));
+  z.row_lo = first_multiple(extent.y_min_km, ls.h_y_km);
+  z.row_hi = last_multiple(extent.y_max_km, ls.h_y_km);
+  if (z.row_lo > z.row_hi) {
+    throw InputError(length_key(scenario, LengthField::h_y),
+                     user_length_number(scenario, ls.h_y_km),
+                     "no multiple of it lies inside the map's y range [" +
+                         user_length(scenario, extent.y_min_km) + ", " +
+                         user_length(scenario, extent.y_max_km) + "]");
+  }
+  return z;
+}
+
+// Rows and levels are ints in the lattice (absolute row i: y = i h_y); the nodes of a plane are
+// indexed in int too. Evaluation alone needs neither (a z_max of 1e308 is a valid ceiling).
+void check_lattice_counts(const Scenario& scenario, const Scenario& input, const LatticeSizes& z) {
+  const LatticeSpec& ls = scenario.lattice;
+  const bool geo = input.geo.has_value();
+  const double h_y_user = geo ? input.geo->h_y_m : ls.h_y_km;
+  // A row plus a move (edge_target: row + di) stays an int too.
+  check_count(std::max(std::abs(z.row_lo), std::abs(z.row_hi)) + z.l_y,
+              length_key(scenario, LengthField::h_y), h_y_user,
+              "as the row index of the map's edge (plus l_y)");
+  const double levels = last_multiple(scenario.constraints.z_max_km, ls.h_z_km) + 1.0;
+  check_count(levels, length_key(scenario, LengthField::h_z), geo ? input.geo->h_z_m : ls.h_z_km,
+              "altitude levels up to " + length_key(scenario, LengthField::z_max));
+  // The turn table of a plane is indexed in int: rows x (2 l_y + 1)^2 entries.
+  check_count((z.row_hi - z.row_lo + 1.0) * (2.0 * z.l_y + 1.0) * (2.0 * z.l_y + 1.0),
+              length_key(scenario, LengthField::h_y), h_y_user,
+              "turn table entries per plane (rows x (2 l_y + 1)^2, with lattice.lambda_y)");
+  check_count((z.row_hi - z.row_lo + 1.0) * levels, length_key(scenario, LengthField::h_y),
+              h_y_user,
+              "nodes per plane (rows x levels, with " + length_key(scenario, LengthField::h_z) +
+                  " and " + length_key(scenario, LengthField::z_max) + ")");
+}
+
+}  // namespace
+
 Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain> user_terrain,
                             const ProblemOptions& options) {
   if (user_terrain && input.geo) {
@@ -260,28 +321,8 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
 
   const LatticeSpec& ls = scenario.lattice;
   const bool geo = input.geo.has_value();
-  const double span = scenario.target.x_km - scenario.start.x_km;
-  // Sizes in double first: a tiny step must give a message, not an overflowing cast.
-  const double n = ls.n ? *ls.n : std::round(span / ls.h_x_km) + 1.0;
-  if (n < 3) {
-    throw InputError(
-        length_key(scenario, LengthField::h_x), user_length_number(scenario, ls.h_x_km),
-        "gives n = " + format_number(n) + " planes over the " + user_length(scenario, span) +
-            " from S to T; need at least 3 (set a smaller step or lattice.n)");
-  }
-  const double dx = span / (n - 1);
-  // Spec section 4: lambda is per h_x of forward travel, so manoeuvres survive a change of n.
-  const double l_y = std::max(1.0, std::round(ls.lambda_y * dx / ls.h_x_km));
-  const double l_z = std::max(1.0, std::round(ls.lambda_z * dx / ls.h_x_km));
-  const double row_lo = first_multiple(extent.y_min_km, ls.h_y_km);
-  const double row_hi = last_multiple(extent.y_max_km, ls.h_y_km);
-  if (row_lo > row_hi) {
-    throw InputError(length_key(scenario, LengthField::h_y),
-                     user_length_number(scenario, ls.h_y_km),
-                     "no multiple of it lies inside the map's y range [" +
-                         user_length(scenario, extent.y_min_km) + ", " +
-                         user_length(scenario, extent.y_max_km) + "]");
-  }
+  const LatticeSizes z = lattice_sizes(scenario, extent);
+  const double n = z.n, dx = z.dx, l_y = z.l_y, l_z = z.l_z;
   LatticeOptions lo;
   lo.threads = options.threads;
   lo.certified_edges = options.certified_edges || scenario.constraints.certified_clearance;
@@ -306,25 +347,7 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
   p.l_y_ = static_cast<int>(l_y);
   p.l_z_ = static_cast<int>(l_z);
   p.lattice_caps_ = find_lattice_caps(scenario, dx, p.l_y_, p.l_z_);
-  // Rows and levels are ints in the lattice (absolute row i: y = i h_y); the nodes of a plane
-  // are indexed in int too. Evaluation alone needs neither (a z_max of 1e308 is a valid ceiling).
-  if (options.build_lattice) {
-    // A row plus a move (edge_target: row + di) stays an int too.
-    check_count(std::max(std::abs(row_lo), std::abs(row_hi)) + l_y,
-                length_key(scenario, LengthField::h_y), geo ? input.geo->h_y_m : ls.h_y_km,
-                "as the row index of the map's edge (plus l_y)");
-    const double levels = last_multiple(scenario.constraints.z_max_km, ls.h_z_km) + 1.0;
-    check_count(levels, length_key(scenario, LengthField::h_z), geo ? input.geo->h_z_m : ls.h_z_km,
-                "altitude levels up to " + length_key(scenario, LengthField::z_max));
-    // The turn table of a plane is indexed in int: rows x (2 l_y + 1)^2 entries.
-    check_count((row_hi - row_lo + 1.0) * (2.0 * l_y + 1.0) * (2.0 * l_y + 1.0),
-                length_key(scenario, LengthField::h_y), geo ? input.geo->h_y_m : ls.h_y_km,
-                "turn table entries per plane (rows x (2 l_y + 1)^2, with lattice.lambda_y)");
-    check_count((row_hi - row_lo + 1.0) * levels, length_key(scenario, LengthField::h_y),
-                geo ? input.geo->h_y_m : ls.h_y_km,
-                "nodes per plane (rows x levels, with " + length_key(scenario, LengthField::h_z) +
-                    " and " + length_key(scenario, LengthField::z_max) + ")");
-  }
+  if (options.build_lattice) check_lattice_counts(scenario, input, z);
 
   if (options.build_lattice) {
     Stopwatch watch;
