@@ -3,7 +3,8 @@
 // differences, and the guarantee that matters: from the DP optimum, from a DPGA result and from a
 // deliberately poor feasible start (a GA at a tiny budget), the refined trajectory is never more
 // expensive and passes the sampled check at the scenario's step and at 0.01 km and the certified
-// check. No wall-time asserts; the paper-preset cost bar of issue 6 (<= 218.27) is checked.
+// check. No wall-time asserts; the paper-preset cost bar is checked (<= 218.27, the best of
+// pagmo2's CMA-ES).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -200,7 +201,7 @@ TEST(Refine, FromTheDpOptimumMeetsTheIssueBar) {
   expect_safe_and_not_worse(dp_optimum(), r);
   EXPECT_TRUE(r.start_feasible);
   EXPECT_NEAR(r.start_cost, 235.3961052632, 1e-9);
-  // Issue 6: at most the best of pagmo2's CMA-ES (218.27), here with certified clearance.
+  // At most the best of pagmo2's CMA-ES (218.27), here with certified clearance.
   EXPECT_LE(r.refined_cost, 218.27) << r.message;
   EXPECT_GT(r.improvement, 0.0);
   EXPECT_NEAR(r.improvement_percent, 100.0 * r.improvement / r.start_cost, 1e-12);
