@@ -64,7 +64,9 @@ set_source_files_properties(src/experiment/plot.cpp PROPERTIES COMPILE_DEFINITIO
 # -fno-math-errno changes no result; it lets libm calls skip the errno wrapper.
 target_compile_options(uavplan PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 
-add_executable(uavplan_cli apps/main.cpp)
+add_executable(uavplan_cli apps/main.cpp apps/cli_options.cpp apps/scenario_cmd.cpp
+  apps/plan_cmd.cpp apps/eval_cmd.cpp apps/planners_cmd.cpp apps/experiment_cmd.cpp
+  apps/plot_cmd.cpp apps/export_cmd.cpp)
 set_target_properties(uavplan_cli PROPERTIES OUTPUT_NAME uavplan)
 target_link_libraries(uavplan_cli PRIVATE uavplan CLI11::CLI11)
 target_compile_options(uavplan_cli PRIVATE -Wall -Wextra)

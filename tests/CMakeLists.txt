@@ -20,6 +20,8 @@ uavplan_add_test(test_dp)
 uavplan_add_test(test_lattice_reference)
 uavplan_add_test(test_cli)
 uavplan_add_test(test_lattice)
+# The plan and evaluation reports the CLI prints, and the one error-to-exit-code mapping.
+uavplan_add_test(test_report)
 
 target_compile_definitions(test_cli PRIVATE UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_cli uavplan_cli)

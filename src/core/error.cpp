@@ -1,8 +1,11 @@
-// Number formatting shared by error messages and tables.
+// Number formatting shared by error messages and tables, and the one mapping from an error to
+// the command line's exit code and message.
 #include "uavplan/core/error.hpp"
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <new>
 #include <sstream>
 
 namespace uavplan {
@@ -40,6 +43,30 @@ std::string format_fixed(double v, int digits) {
   out.precision(digits);
   out << v;
   return out.str();
+}
+
+ErrorExit exit_for(std::exception_ptr error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    return {ExitCode::bad_input, std::string("error: ") + e.what()};
+  } catch (const ToolError& e) {
+    return {ExitCode::tool, std::string("error: ") + e.what()};
+  } catch (const IoError& e) {
+    return {ExitCode::io, std::string("error: ") + e.what()};
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A directory that cannot be created or a file the system refuses after the input was
+    // accepted: the output failed, the input was fine.
+    return {ExitCode::io, std::string("error: ") + e.what()};
+  } catch (const std::bad_alloc&) {
+    return {ExitCode::bad_input,
+            "error: out of memory: the input needs more memory than is available; lower the "
+            "lattice or population sizes, or set a --max-memory the machine can hold"};
+  } catch (const std::exception& e) {
+    return {ExitCode::internal, std::string("internal error: ") + e.what()};
+  } catch (...) {
+    return {ExitCode::internal, "internal error: an exception that is not a std::exception"};
+  }
 }
 
 }  // namespace uavplan

@@ -260,8 +260,19 @@ std::vector<std::string> plot_result_file(const std::string& result_json,
   if (tr.nodes.empty()) {
     throw InputError(result_json + ": nodes", "[]", "the result has no trajectory to plot");
   }
-  const std::string stem = fs::path(result_json).stem().string();
-  std::vector<std::string> figures = plot_trajectories(env, problem, {tr}, out_dir, stem);
+  return plot_trajectory_and_terrain(env, problem, tr, out_dir,
+                                     fs::path(result_json).stem().string());
+}
+
+std::vector<std::string> plot_trajectory_and_terrain(const PlotEnvironment& env,
+                                                     const Problem& problem,
+                                                     const NamedTrajectory& trajectory,
+                                                     const std::string& out_dir,
+                                                     const std::string& stem) {
+  if (trajectory.nodes.empty()) {
+    throw InputError("nodes", "[]", "the trajectory to plot has no nodes");
+  }
+  std::vector<std::string> figures = plot_trajectories(env, problem, {trajectory}, out_dir, stem);
   const std::string terrain_data = (fs::path(out_dir) / (stem + "_terrain_data.json")).string();
   write_json_file(terrain_data, terrain_grid_json(problem));
   const std::string base = (fs::path(out_dir) / (stem + "_terrain")).string();

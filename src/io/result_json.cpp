@@ -100,6 +100,14 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
   return out;
 }
 
+nlohmann::json evaluation_file_json(const Evaluation& e, const std::string& path,
+                                    const std::string& format,
+                                    const std::vector<std::string>& notes) {
+  json j = evaluation_to_json(e);
+  j["input"] = {{"path", path}, {"format", format}, {"notes", notes}};
+  return j;
+}
+
 nlohmann::json result_to_json(const Problem& problem, const PlanResult& result,
                               const RefineResult* refined) {
   const Trajectory& reported = refined != nullptr ? refined->nodes : result.nodes;

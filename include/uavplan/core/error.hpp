@@ -1,17 +1,38 @@
-// Errors that reach the user. InputError is bad input (file, option, scenario): it names the
-// field, the offending value and the rule, and the command line maps it to exit code 2.
+// Errors that reach the user, one hierarchy with one exit code per kind: InputError (bad input:
+// file, option, scenario; it names the field, the offending value and the rule), IoError (an
+// output could not be written), ToolError (a needed external tool is missing or failed).
+// Anything else that escapes is a bug. exit_for() is the one place that maps them to the command
+// line's exit codes, so a library caller and the command line classify an error alike.
 #pragma once
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
 namespace uavplan {
 
-class InputError : public std::runtime_error {
+// The command line's exit codes; part of its interface (README, "Exit codes"). 128 + N (an
+// experiment stopped by signal N) is computed where the signal is known.
+enum class ExitCode : int {
+  ok = 0,
+  no_solution = 1,  // a valid run with no feasible answer (a result, with its reason)
+  bad_input = 2,    // InputError, a usage error, or an input too large for the memory
+  internal = 3,     // a bug
+  tool = 4,         // ToolError
+  io = 5,           // IoError, or the file system refusing a write
+};
+
+// Base of the errors a user can act on; what() is the whole message.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class InputError : public Error {
  public:
   InputError(std::string field, std::string value, std::string rule)
-      : std::runtime_error(field + ": " + (value.empty() ? "" : value + ": ") + rule),
+      : Error(field + ": " + (value.empty() ? "" : value + ": ") + rule),
         field_(std::move(field)),
         value_(std::move(value)),
         rule_(std::move(rule)) {}
@@ -28,10 +49,29 @@ class InputError : public std::runtime_error {
 // An output could not be written (disk full, I/O error, rename refused) after the input was
 // accepted: neither bad input nor a bug. The command line maps it to its own exit code (5); the
 // file it was writing is left as it was before (io/atomic_file.hpp).
-class IoError : public std::runtime_error {
+class IoError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
+
+// A needed external tool (python3 with matplotlib, the plot scripts) is missing or failed. Not
+// bad input and not a bug: exit code 4.
+class ToolError : public Error {
+ public:
+  using Error::Error;
+};
+
+// What the command line does with an exception that reached it: the exit code and the one line
+// for stderr ("error: ..." for the user's kinds, "internal error: ..." for a bug).
+struct ErrorExit {
+  ExitCode code = ExitCode::internal;
+  std::string message;
+};
+// Classifies `error` (not null): InputError and std::bad_alloc (every input-sized allocation is
+// estimated first, so one that still fails is an input too large for this machine) -> bad_input;
+// IoError and std::filesystem::filesystem_error -> io; ToolError -> tool; anything else ->
+// internal.
+ErrorExit exit_for(std::exception_ptr error);
 
 // Text from a file or a file name made safe to echo in a message: bytes outside printable
 // ASCII become \xNN, and text longer than max_chars is cut with "... (N bytes)", so that a

@@ -8,18 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "uavplan/core/error.hpp"
 #include "uavplan/model/evaluator.hpp"
 
 namespace uavplan {
 
 class Problem;
-
-// A needed external tool (python3 with matplotlib, the plot scripts) is missing or failed. Not
-// bad input and not a bug: the command line maps it to its own exit code (4).
-class ToolError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct PlotEnvironment {
   std::string python;       // interpreter that imports matplotlib
@@ -56,6 +50,16 @@ nlohmann::json trajectory_plot_json(const Problem& problem,
 std::vector<std::string> plot_trajectories(const PlotEnvironment& env, const Problem& problem,
                                            const std::vector<NamedTrajectory>& trajectories,
                                            const std::string& out_dir, const std::string& stem);
+
+// The Figure 7 panels of one trajectory (out_dir/<stem>.png/.svg) and the terrain, Figure 1
+// (out_dir/<stem>_terrain.png/.svg), from the problem in memory: what `uavplan plan --plot` draws
+// without reading its result back. InputError when the trajectory has no nodes. Returns the
+// figure paths.
+std::vector<std::string> plot_trajectory_and_terrain(const PlotEnvironment& env,
+                                                     const Problem& problem,
+                                                     const NamedTrajectory& trajectory,
+                                                     const std::string& out_dir,
+                                                     const std::string& stem);
 
 // `uavplan plot`: reads a result JSON written by `uavplan plan --out`, rebuilds its scenario's
 // terrain and draws the Figure 7 panels and the terrain (Figure 1) into out_dir. InputError for

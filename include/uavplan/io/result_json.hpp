@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "uavplan/model/evaluator.hpp"
 #include "uavplan/model/problem.hpp"
@@ -13,6 +14,11 @@
 namespace uavplan {
 
 nlohmann::json evaluation_to_json(const Evaluation& e);
+// `uavplan eval --json`: the evaluation plus what was judged ("input": path, format, notes), so
+// that a script re-checking a mission sees a skipped take-off item too.
+nlohmann::json evaluation_file_json(const Evaluation& e, const std::string& path,
+                                    const std::string& format,
+                                    const std::vector<std::string>& notes);
 // With refined (plan --refine), the trajectory a result reports is the refined one: top-level
 // "nodes", "cost", "evaluation" (and "geo.nodes") describe it, "reported_trajectory" is
 // "refined", the planner's own path is kept under "lattice_path" ({nodes, cost, evaluation}) and

@@ -1,0 +1,274 @@
+// The plan and evaluation reports (io/report.hpp): the text the command line prints, built from
+// the problem, the result and the evaluator's re-check. Column sets and digits are part of the
+// interface (scripts and the README's examples read them), so they change only on purpose.
+#include "uavplan/io/report.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "uavplan/core/error.hpp"
+#include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/model/lattice.hpp"
+
+namespace uavplan {
+
+std::string text_table(const std::vector<std::string>& header,
+                       const std::vector<std::vector<std::string>>& rows,
+                       const std::string& align) {
+  std::vector<std::size_t> width(header.size());
+  for (std::size_t c = 0; c < header.size(); ++c) width[c] = header[c].size();
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) {
+      width[c] = std::max(width[c], row[c].size());
+    }
+  }
+  std::string out;
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string text;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::size_t w = c < width.size() ? width[c] : cells[c].size();
+      const std::string pad(w - cells[c].size(), ' ');
+      if (c > 0) text += "  ";
+      text += c < align.size() && align[c] == 'r' ? pad + cells[c] : cells[c] + pad;
+    }
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    out += text + '\n';
+  };
+  line(header);
+  for (const auto& row : rows) line(row);
+  return out;
+}
+
+namespace {
+
+// Geo scenarios: what the evaluator's source check measured (metres, over the source DEM itself)
+// and what of the trajectory rests on filled no-data cells. label_width aligns with the caller.
+std::string source_check(const Evaluation& e, const std::string& label, std::size_t label_width) {
+  if (!e.source_checked) return "";
+  auto pad = [&](const std::string& l) { return l + std::string(label_width - l.size(), ' '); };
+  std::ostringstream out;
+  out << pad(label + "source") << "min clearance "
+      << format_fixed(e.source_min_clearance_km * 1e3, 2) << " m over the source DEM (every "
+      << format_number(e.source_step_km * 1e3) << " m, " << e.source_samples
+      << " samples); clearance rule "
+      << (e.certified_rule ? "certified (whole segments)" : "sampled (spec section 3)") << '\n'
+      << pad(label + "nodata") << e.filled_legs << " legs, " << e.filled_samples
+      << " samples over filled no-data cells";
+  if (e.filled_legs > 0) {
+    out << "; largest void crossed " << e.largest_void_cells << " cells (~"
+        << format_fixed(e.largest_void_m2, 0) << " m^2)";
+  }
+  out << '\n';
+  return out.str();
+}
+
+// The scenario, frame, lattice, seed and budget lines at the head of a plan report.
+std::string plan_header(const PlanReport& r) {
+  const Problem& problem = r.problem;
+  const Lattice& lat = problem.lattice_geometry();
+  const LatticeStats& st = lat.stats();
+  std::ostringstream out;
+  out << "scenario  " << problem.scenario().name << " (" << problem.terrain().describe() << ")\n"
+      << (problem.geo_frame() ? "frame     " + problem.geo_frame()->describe() + "\n"
+                              : std::string())
+      << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
+      << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, ";
+  if (lat.has_tables()) {
+    out << st.feasible_edges << " feasible edges of " << st.edges << " (" << st.pruned_edges
+        << " off every S-T path, not evaluated); built in "
+        << format_fixed(problem.lattice_build_seconds(), 3) << " s on " << r.threads
+        << (r.threads == 1 ? " thread\n" : " threads\n");
+  } else {
+    out << lat.candidate_edges() << " candidate edges, decided on demand (no edge "
+        << "tables); geometry built in " << format_fixed(problem.lattice_build_seconds(), 3)
+        << " s\n";
+  }
+  out << "seed      " << r.result.seed << "\nbudget    " << r.result.evaluations << " evaluations; "
+      << r.result.message << "\n\n";
+  return out.str();
+}
+
+// One row per trajectory; "reported" marks the one the result file's top level, --csv and
+// export carry.
+std::string plan_table(const PlanReport& r) {
+  const PlanResult& result = r.result;
+  // With no trajectory the evaluator's zeros are not measurements; show them as absent.
+  const bool have = !result.nodes.empty();
+  auto metric = [have](double v, int digits) { return have ? format_fixed(v, digits) : "-"; };
+  auto row = [&](const std::string& trajectory, const Evaluation& e, std::size_t nodes,
+                 double seconds) -> std::vector<std::string> {
+    return {result.planner,
+            trajectory,
+            to_string(result.status),
+            e.feasible ? "yes" : "no",
+            metric(e.cost, 4),
+            metric(e.length_km, 3),
+            metric(e.max_turn_deg, 2),
+            metric(e.max_climb_deg, 2),
+            metric(e.min_clearance_km, 3),
+            std::to_string(nodes),
+            format_fixed(seconds, 3)};
+  };
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back(row(r.refined ? "lattice_path" : "lattice_path (reported)", result.evaluation,
+                     result.nodes.size(), result.wall_seconds));
+  if (r.refined) {
+    rows.push_back(row("refined (reported)", r.refined->evaluation, r.refined->nodes.size(),
+                       r.refined->wall_seconds));
+  }
+  return text_table({"planner", "trajectory", "status", "feasible", "cost", "length_km",
+                     "max_turn_deg", "max_climb_deg", "min_clearance_km", "nodes", "time_s"},
+                    rows, "llllrrrrrrr");
+}
+
+std::string refine_lines(const RefineResult& r) {
+  std::ostringstream out;
+  out << "\nrefined   cost " << format_fixed(r.start_cost, 4) << " -> "
+      << format_fixed(r.refined_cost, 4) << " (" << format_fixed(r.improvement_percent, 2)
+      << " % lower), feasible " << (r.evaluation.feasible ? "yes" : "no") << " (sampled), "
+      << (r.fine_sampled_feasible ? "yes" : "no") << " (0.01 km), certified "
+      << to_string(r.certified_verdict)
+      << " (min margin >= " << format_fixed(r.certified_min_margin_km, 6) << " km); "
+      << r.iterations << " iterations, " << format_fixed(r.wall_seconds, 3) << " s\n";
+  if (!r.evaluation.certified_note.empty()) {
+    out << "          " << r.evaluation.certified_note << '\n';
+  }
+  out << source_check(r.evaluation, "r.", 10);
+  return out.str();
+}
+
+}  // namespace
+
+std::string brief_report(const PlanReport& r) {
+  const bool refined = r.refined != nullptr;
+  const Evaluation& e = refined ? r.refined->evaluation : r.result.evaluation;
+  const std::size_t nodes = refined ? r.refined->nodes.size() : r.result.nodes.size();
+  const bool have = nodes > 0;
+  std::ostringstream out;
+  out << r.result.planner << (refined ? " + refine" : "") << ": " << to_string(r.result.status)
+      << ", " << (e.feasible ? "feasible" : "infeasible") << ", cost "
+      << (have ? format_fixed(e.cost, 4) : "-") << ", " << nodes << " nodes, "
+      << r.result.evaluations << " evaluations, "
+      << format_fixed(r.result.wall_seconds + (refined ? r.refined->wall_seconds : 0.0), 3) << " s";
+  return out.str();
+}
+
+std::string full_report(const PlanReport& r) {
+  std::string out = plan_header(r) + plan_table(r);
+  if (!r.result.nodes.empty()) {
+    const std::string check = source_check(r.result.evaluation, "", 10);
+    out += "\n" + check;
+  }
+  if (r.refined) out += refine_lines(*r.refined);
+  if (!r.figures.empty()) {
+    out += "\nfigures  ";
+    for (std::size_t i = 0; i < r.figures.size(); ++i) out += (i ? ", " : "") + r.figures[i];
+    out += '\n';
+  }
+  return out;
+}
+
+namespace {
+
+bool has_off_map(const Evaluation& e) {
+  for (const Violation& v : e.violations) {
+    if (v.kind == ConstraintKind::off_map) return true;
+  }
+  return false;
+}
+
+std::string point_text(const Vec3& p) {
+  return "(" + format_number(p.x) + ", " + format_number(p.y) + ", " + format_number(p.z) + ")";
+}
+
+// The metric lines of an evaluation. With a node off the map the evaluator stops before the
+// segments: the segment metrics were not measured, and printing its zeros would read as
+// measurements.
+std::string eval_metrics(const Evaluation& e) {
+  const bool off_map = has_off_map(e);
+  auto metric = [off_map](double v, int digits) {
+    return off_map ? std::string("n/a (a node is off the map)") : format_fixed(v, digits);
+  };
+  std::ostringstream out;
+  out << "feasible          " << (e.feasible ? "yes" : "no") << '\n'
+      << "cost              " << format_fixed(e.cost, 4)
+      << (e.feasible ? ""
+                     : " (eq. 4 sum ignoring the violations: " + format_fixed(e.raw_cost, 4) + ")")
+      << '\n'
+      << "length_km         " << metric(e.length_km, 3) << '\n'
+      << "min_segment_km    " << metric(e.min_segment_km, 3) << '\n'
+      << "max_turn_deg      " << metric(e.max_turn_deg, 2) << '\n'
+      << "max_climb_deg     " << metric(e.max_climb_deg, 2) << '\n'
+      << "min_clearance_km  " << metric(e.min_clearance_km, 3) << '\n'
+      << "altitude_km       " << format_fixed(e.min_altitude_km, 3) << " .. "
+      << format_fixed(e.max_altitude_km, 3) << '\n'
+      << "samples_checked   " << e.samples_checked << '\n'
+      << "violations        " << e.violations.size() << '\n';
+  return out.str();
+}
+
+// Lower bound over every point of every segment (model/certified.hpp); the verdict above it
+// stays the spec's sampled one.
+std::string certified_lines(const Evaluation& e) {
+  if (!e.certified_checked) return "";
+  std::ostringstream out;
+  out << "certified         " << to_string(e.certified_verdict)
+      << ": min margin >= " << format_number(e.certified_min_margin_km) << " km (attained "
+      << format_number(e.certified_attained_margin_km) << " km on segment "
+      << e.certified_worst_segment << " at t = " << format_fixed(e.certified_worst_t, 6) << "; "
+      << e.certified_evaluations << " terrain evaluations)\n";
+  if (!e.certified_note.empty()) out << "certified_note    " << e.certified_note << '\n';
+  return out.str();
+}
+
+std::string violation_table(const Evaluation& e) {
+  if (e.violations.empty()) return "";
+  std::vector<std::vector<std::string>> rows;
+  for (const Violation& v : e.violations) {
+    rows.push_back({to_string(v.kind), std::to_string(v.index),
+                    v.sample >= 0 ? std::to_string(v.sample) : "-", format_number(v.value),
+                    format_number(v.limit), v.message});
+  }
+  return "\n" +
+         text_table({"kind", "index", "sample", "value", "limit", "message"}, rows, "lrrrrl");
+}
+
+}  // namespace
+
+std::string brief_report(const EvalReport& r) {
+  const Evaluation& e = r.evaluation;
+  std::string out = (e.feasible ? "feasible, cost " : "infeasible, eq. 4 sum ") +
+                    format_fixed(e.feasible ? e.cost : e.raw_cost, 4) + ", " +
+                    std::to_string(r.nodes) + " nodes, " + std::to_string(e.violations.size()) +
+                    " violations";
+  if (!e.violations.empty()) {
+    // Each kind once, in the order the evaluator found them.
+    std::vector<std::string> kinds;
+    for (const Violation& v : e.violations) {
+      if (std::find(kinds.begin(), kinds.end(), to_string(v.kind)) == kinds.end()) {
+        kinds.emplace_back(to_string(v.kind));
+      }
+    }
+    std::string list;
+    for (const std::string& k : kinds) list += (list.empty() ? "" : ", ") + k;
+    out += " (" + list + ")";
+  }
+  return out;
+}
+
+std::string full_report(const EvalReport& r) {
+  const Problem& problem = r.problem;
+  std::ostringstream out;
+  out << "scenario          " << problem.scenario().name << " (" << problem.terrain().describe()
+      << ")\n"
+      << "endpoints         S = " << point_text(problem.start())
+      << ", T = " << point_text(problem.target()) << '\n'
+      << "trajectory        " << printable(r.source, 200) << " (" << r.format << "), " << r.nodes
+      << " nodes\n";
+  for (const std::string& note : r.notes) out << "note              " << note << '\n';
+  out << eval_metrics(r.evaluation) << source_check(r.evaluation, "", 18)
+      << certified_lines(r.evaluation) << violation_table(r.evaluation);
+  return out.str();
+}
+
+}  // namespace uavplan
