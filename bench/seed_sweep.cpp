@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "uavplan/core/timer.hpp"
+#include "uavplan/experiment/runner.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/registry.hpp"
 
@@ -116,15 +117,15 @@ int main(int argc, char** argv) {
   std::printf("%-42s %9s %10s %10s %11s %12s %8s %s\n", "planner", "optimum", "mean gap%",
               "worst gap%", "median ms", "mean evals", "GA runs", "bugs");
   for (const Config& c : configs) {
-    auto planner = make_planner(c.algo, c.options);
+    // The experiments' runner: the same planner construction and request as their runs.
+    PlanRunner runner(threads);
     int hits = 0, bugs = 0;
     double gap_sum = 0.0, gap_max = 0.0, evals = 0.0, runs = 0.0;
     std::vector<double> times;
     for (int s = 1; s <= seeds; ++s) {
-      PlanRequest req;
-      req.seed = static_cast<std::uint64_t>(s);
-      req.threads = threads;
-      const PlanResult r = planner->plan(problem, req);
+      const RunRecord rec = runner.run({&problem, "seeds", {c.algo, c.options, c.label}, s - 1},
+                                       static_cast<std::uint64_t>(s));
+      const PlanResult& r = rec.result;
       times.push_back(r.wall_seconds);
       evals += static_cast<double>(r.evaluations);
       if (r.details.contains("ga_runs")) runs += r.details["ga_runs"].get<double>();

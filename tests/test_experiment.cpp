@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -19,6 +20,8 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/experiment/experiment.hpp"
 #include "uavplan/experiment/plot.hpp"
+#include "uavplan/experiment/runner.hpp"
+#include "uavplan/planners/registry.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -383,4 +386,82 @@ TEST(ScalingVerdict, CrossingSentenceIsSetAgainstTheMeasurements) {
   const std::string parallel = crossing_sentence(0.8, -20, 1.2, -15, 1e3, 1e4, 0, 5);
   EXPECT_NE(parallel.find("do not cross"), std::string::npos) << parallel;
   EXPECT_EQ(crossing_sentence(NAN, 0, 1, 0, 1, 2, 0, 1), "");
+}
+
+namespace {
+
+uavplan::RunRecord record(const std::string& variant, const std::string& planner, double cost,
+                          bool solved) {
+  uavplan::RunRecord r;
+  r.experiment = "e";
+  r.variant = variant;
+  r.config = {planner, json::object(), planner};
+  r.result.status = solved ? uavplan::PlanStatus::solved : uavplan::PlanStatus::infeasible;
+  r.result.evaluation.feasible = solved;
+  r.result.evaluation.cost = cost;
+  r.result.wall_seconds = 0.5;
+  r.result.evaluations = 10;
+  r.lattice_s = 1.0;
+  return r;
+}
+
+}  // namespace
+
+// The typed group summary: the figures the report tables read, gaps against the DP optimum of
+// the same variant, and NaN (null in summary.json) for what was not measured.
+TEST(RunTable, GroupSummaryIsTypedAndGapsFollowTheDpOptimum) {
+  using namespace uavplan::detail;
+  RunTable table;
+  table.add(record("v", "dp", 100.0, true));
+  table.add(record("v", "ga", 100.0, true));
+  table.add(record("v", "ga", 110.0, true));
+  table.add(record("v", "ga", 0.0, false));
+  table.add(record("w", "ga", 50.0, true));  // another variant: no DP, no gap
+  table.assign_gaps("e");
+  const uavplan::RunConfig ga{"ga", json::object(), "ga"};
+  const GroupSummary g = group_summary(table.select("e", "v", ga));
+  EXPECT_EQ(g.runs, 3);
+  EXPECT_EQ(g.solved, 2);
+  EXPECT_EQ(g.best, 100.0);
+  EXPECT_EQ(g.worst, 110.0);
+  EXPECT_NEAR(g.gap_worst_pct, 10.0, 1e-12);
+  ASSERT_TRUE(g.optimal_runs.has_value());
+  EXPECT_EQ(*g.optimal_runs, 1);
+  EXPECT_FALSE(g.all_optimal());
+  EXPECT_NEAR(g.p_optimal, 1.0 / 3.0, 1e-12);
+  EXPECT_LT(g.p_optimal_low, g.p_optimal);
+  EXPECT_GT(g.p_optimal_high, g.p_optimal);
+  EXPECT_EQ(g.median_total_s, 1.5);
+  const GroupSummary w = group_summary(table.select("e", "w", ga));
+  EXPECT_FALSE(w.optimal_runs.has_value());
+  EXPECT_TRUE(std::isnan(w.p_optimal));
+  const json j = to_json(w);
+  EXPECT_TRUE(j.at("optimal_runs").is_null());
+  EXPECT_TRUE(j.at("gap_median_pct").is_null());
+  EXPECT_EQ(j.at("planner"), "ga");
+  // An empty group has no configuration keys.
+  EXPECT_FALSE(to_json(group_summary({})).contains("planner"));
+  // runs.csv: a header and one line per record.
+  const std::string csv = table.csv_text();
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+}
+
+// The runner plans exactly as the planner does when called directly with the same seed.
+TEST(PlanRunner, SameSeedSameResultAsThePlannerItself) {
+  uavplan::Scenario s = uavplan::Scenario::paper();
+  s.lattice.n = 6;
+  const uavplan::Problem problem = uavplan::Problem::build(s);
+  uavplan::PlanRunner runner(1);
+  const uavplan::RunRecord rec = runner.run({&problem, "v", {"ga", json::object(), "GA"}, 3}, 7);
+  uavplan::PlanRequest req;
+  req.seed = 7;
+  req.threads = 1;
+  const uavplan::PlanResult direct = uavplan::make_planner("ga")->plan(problem, req);
+  EXPECT_EQ(rec.seed, 7u);
+  EXPECT_EQ(rec.run, 3);
+  EXPECT_EQ(rec.n, 6);
+  EXPECT_EQ(rec.result.cost, direct.cost);
+  EXPECT_EQ(rec.result.evaluations, direct.evaluations);
+  EXPECT_EQ(rec.result.nodes.size(), direct.nodes.size());
+  EXPECT_EQ(rec.lattice_s, problem.lattice_build_seconds());
 }

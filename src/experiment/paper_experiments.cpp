@@ -20,10 +20,10 @@ using nlohmann::json;
 
 namespace {
 
-const Config kDp{"dp", json::object(), "DP"};
-const Config kGa{"ga", json::object(), "GA"};
+const RunConfig kDp{"dp", json::object(), "DP"};
+const RunConfig kGa{"ga", json::object(), "GA"};
 
-Config dpga(int q, bool equal_effort) {
+RunConfig dpga(int q, bool equal_effort) {
   json o = {{"q", q}};
   if (equal_effort) o["equal_effort"] = true;
   return {"dpga", o,
@@ -34,15 +34,10 @@ double ratio(double a, double b) {
   return std::isfinite(a) && std::isfinite(b) && b > 0 ? a / b : kNaN;
 }
 
-double num(const json& j, const char* key) {
-  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
-}
-
-std::string with_ci(const json& g) {
-  const double p = num(g, "p_optimal");
+std::string with_ci(const GroupSummary& g) {
+  const double p = g.p_optimal;
   if (!std::isfinite(p)) return "-";
-  return fmt(p, 2) + " [" + fmt(num(g, "p_optimal_low"), 2) + ", " +
-         fmt(num(g, "p_optimal_high"), 2) + "]";
+  return fmt(p, 2) + " [" + fmt(g.p_optimal_low, 2) + ", " + fmt(g.p_optimal_high, 2) + "]";
 }
 
 // The run whose cost is the median of the solved runs (lowest run index among equals): the
@@ -92,12 +87,12 @@ void table2(Context& ctx) {
     }
     held += static_cast<double>(entries.back().problem->lattice().stats().memory_bytes);
   }
-  const std::vector<Config> configs = {kDp, kGa};
+  const std::vector<RunConfig> configs = {kDp, kGa};
   ctx.begin("table2", static_cast<long>(runs) * entries.size() * configs.size());
-  std::vector<Job> jobs;
+  std::vector<RunJob> jobs;
   for (int run = 0; run < runs; ++run) {
     for (const Entry& e : entries) {
-      for (const Config& c : configs) jobs.push_back({e.problem.get(), e.variant, c, run});
+      for (const RunConfig& c : configs) jobs.push_back({e.problem.get(), e.variant, c, run});
     }
   }
   ctx.run_jobs(jobs);
@@ -108,14 +103,13 @@ void table2(Context& ctx) {
   std::string notes;
   double dp10 = kNaN, dp20 = kNaN, dp10_total = kNaN, dp20_total = kNaN;
   for (const Entry& e : entries) {
-    const json dp = group_summary(ctx.select(e.variant, kDp));
-    const json ga = group_summary(ctx.select(e.variant, kGa));
+    const GroupSummary dp = group_summary(ctx.select(e.variant, kDp));
+    const GroupSummary ga = group_summary(ctx.select(e.variant, kGa));
     const LatticeStats& st = e.problem->lattice().stats();
     // Time ratios only where both solved: a planner that fails at once is not "faster".
-    const bool both = num(dp, "solved") > 0 && num(ga, "solved") > 0;
-    const double r_search = both ? ratio(num(ga, "median_s"), num(dp, "median_s")) : kNaN;
-    const double r_total =
-        both ? ratio(num(ga, "median_total_s"), num(dp, "median_total_s")) : kNaN;
+    const bool both = dp.solved > 0 && ga.solved > 0;
+    const double r_search = both ? ratio(ga.median_s, dp.median_s) : kNaN;
+    const double r_total = both ? ratio(ga.median_total_s, dp.median_total_s) : kNaN;
     rows.push_back({{"n", e.n},
                     {"l_y", e.problem->l_y()},
                     {"l_z", e.problem->l_z()},
@@ -123,22 +117,20 @@ void table2(Context& ctx) {
                     {"edges", st.edges},
                     {"feasible_edges", st.feasible_edges},
                     {"lattice_s", e.problem->lattice_build_seconds()},
-                    {"dp", dp},
-                    {"ga", ga},
+                    {"dp", to_json(dp)},
+                    {"ga", to_json(ga)},
                     {"ga_over_dp_time_search", finite_or_null(r_search)},
                     {"ga_over_dp_time_total", finite_or_null(r_total)}});
-    if (e.n == 10) dp10 = num(dp, "median_s"), dp10_total = num(dp, "median_total_s");
-    if (e.n == 20) dp20 = num(dp, "median_s"), dp20_total = num(dp, "median_total_s");
-    const bool solved = std::isfinite(num(dp, "best"));
-    ours.push_back({std::to_string(e.n), std::to_string(e.problem->l_y()),
-                    solved ? fmt(num(dp, "best"), 4) : "infeasible",
-                    fmt(num(dp, "median_s"), 4) + " / " + fmt(num(dp, "median_total_s"), 4),
-                    fmt(num(ga, "best"), 4) + " / " + fmt(num(ga, "median"), 4) + " / " +
-                        fmt(num(ga, "worst"), 4),
-                    pct(num(ga, "gap_best_pct")) + " / " + pct(num(ga, "gap_median_pct")) + " / " +
-                        pct(num(ga, "gap_worst_pct")),
-                    with_ci(ga),
-                    fmt(num(ga, "median_s"), 4) + " / " + fmt(num(ga, "median_total_s"), 4)});
+    if (e.n == 10) dp10 = dp.median_s, dp10_total = dp.median_total_s;
+    if (e.n == 20) dp20 = dp.median_s, dp20_total = dp.median_total_s;
+    const bool solved = std::isfinite(dp.best);
+    ours.push_back(
+        {std::to_string(e.n), std::to_string(e.problem->l_y()),
+         solved ? fmt(dp.best, 4) : "infeasible",
+         fmt(dp.median_s, 4) + " / " + fmt(dp.median_total_s, 4),
+         fmt(ga.best, 4) + " / " + fmt(ga.median, 4) + " / " + fmt(ga.worst, 4),
+         pct(ga.gap_best_pct) + " / " + pct(ga.gap_median_pct) + " / " + pct(ga.gap_worst_pct),
+         with_ci(ga), fmt(ga.median_s, 4) + " / " + fmt(ga.median_total_s, 4)});
     std::string paper_gaps = "-", paper_ratio = "-";
     if (e.n == 10) {
       paper_gaps = pct(100 * (PaperNumbers::ga_value_n10[0] / PaperNumbers::dp_value_n10 - 1)) +
@@ -153,10 +145,10 @@ void table2(Context& ctx) {
       paper_ratio = fmt(PaperNumbers::ga_time_n20[0] / PaperNumbers::dp_time_n20[0], 2) + ", " +
                     fmt(PaperNumbers::ga_time_n20[1] / PaperNumbers::dp_time_n20[1], 2);
     }
-    cmp.push_back({std::to_string(e.n), paper_gaps,
-                   pct(num(ga, "gap_median_pct")) + " [" + pct(num(ga, "gap_best_pct")) + ", " +
-                       pct(num(ga, "gap_worst_pct")) + "]",
-                   paper_ratio, fmt(r_search, 2), fmt(r_total, 2)});
+    cmp.push_back(
+        {std::to_string(e.n), paper_gaps,
+         pct(ga.gap_median_pct) + " [" + pct(ga.gap_best_pct) + ", " + pct(ga.gap_worst_pct) + "]",
+         paper_ratio, fmt(r_search, 2), fmt(r_total, 2)});
     if (!solved) {
       notes += "* n = " + std::to_string(e.n) + ": no feasible trajectory on this lattice. DP: " +
                first_message(ctx.select(e.variant, kDp)) + "\n";
@@ -232,19 +224,19 @@ void stages(Context& ctx) {
   };
   const std::vector<Budget> budgets = {{"fixed", "fixed per-stage budget", false},
                                        {"eq18", "eq. 18 equal-effort budget", true}};
-  std::vector<Config> configs = {kDp};
+  std::vector<RunConfig> configs = {kDp};
   for (const Budget& b : budgets) {
     for (int q : qs) configs.push_back(dpga(q, b.equal_effort));
   }
   ctx.begin("stages", static_cast<long>(runs) * configs.size());
-  std::vector<Job> jobs;
+  std::vector<RunJob> jobs;
   for (int run = 0; run < runs; ++run) {
-    for (const Config& c : configs) jobs.push_back({problem.get(), variant, c, run});
+    for (const RunConfig& c : configs) jobs.push_back({problem.get(), variant, c, run});
   }
   ctx.run_jobs(jobs);
   ctx.assign_gaps();
 
-  const json dp = group_summary(ctx.select(variant, kDp));
+  const GroupSummary dp = group_summary(ctx.select(variant, kDp));
   json jb = json::array();
   std::vector<std::vector<std::string>> rows;
   std::string findings;
@@ -253,31 +245,30 @@ void stages(Context& ctx) {
     std::vector<double> p_by_q, t_by_q;
     for (int q : qs) {
       const std::vector<const RunRecord*> rs = ctx.select(variant, dpga(q, b.equal_effort));
-      const json g = group_summary(rs);
+      const GroupSummary g = group_summary(rs);
       const json d = !rs.empty() && rs.front()->result.details.is_object()
                          ? rs.front()->result.details
                          : json::object();
       const int m1 = d.value("stage_population", 0);
       const int n1 = d.value("stage_generations", 0);
       points.push_back({{"q", q},
-                        {"p_optimal", g["p_optimal"]},
-                        {"p_low", g["p_optimal_low"]},
-                        {"p_high", g["p_optimal_high"]},
-                        {"gap_mean_pct", g["gap_mean_pct"]},
-                        {"gap_worst_pct", g["gap_worst_pct"]},
-                        {"median_s", g["median_s"]},
-                        {"mean_s", g["mean_s"]},
-                        {"median_total_s", g["median_total_s"]},
+                        {"p_optimal", finite_or_null(g.p_optimal)},
+                        {"p_low", finite_or_null(g.p_optimal_low)},
+                        {"p_high", finite_or_null(g.p_optimal_high)},
+                        {"gap_mean_pct", finite_or_null(g.gap_mean_pct)},
+                        {"gap_worst_pct", finite_or_null(g.gap_worst_pct)},
+                        {"median_s", finite_or_null(g.median_s)},
+                        {"mean_s", finite_or_null(g.mean_s)},
+                        {"median_total_s", finite_or_null(g.median_total_s)},
                         {"stage_population", m1},
                         {"stage_generations", n1},
-                        {"median_evaluations", g["median_evaluations"]},
-                        {"summary", g}});
-      p_by_q.push_back(num(g, "p_optimal"));
-      t_by_q.push_back(num(g, "median_s"));
+                        {"median_evaluations", finite_or_null(g.median_evaluations)},
+                        {"summary", to_json(g)}});
+      p_by_q.push_back(g.p_optimal);
+      t_by_q.push_back(g.median_s);
       rows.push_back({b.label, std::to_string(q), std::to_string(m1) + " x " + std::to_string(n1),
-                      with_ci(g), pct(num(g, "gap_mean_pct")), pct(num(g, "gap_worst_pct")),
-                      fmt(num(g, "median_s"), 4), fmt(num(g, "mean_s"), 4),
-                      fmt(ratio(num(g, "median_s"), num(dp, "median_s")), 1)});
+                      with_ci(g), pct(g.gap_mean_pct), pct(g.gap_worst_pct), fmt(g.median_s, 4),
+                      fmt(g.mean_s, 4), fmt(ratio(g.median_s, dp.median_s), 1)});
     }
     jb.push_back({{"key", b.key}, {"label", b.label}, {"points", points}});
     // The paper's two claims over q = 1..5, checked on our numbers.
@@ -306,7 +297,11 @@ void stages(Context& ctx) {
         ".\n";
   }
   json& sum = ctx.summary("stages");
-  sum = {{"runs", runs}, {"n", n}, {"qs", qs}, {"dp", dp}, {"dp_median_s", dp["median_s"]},
+  sum = {{"runs", runs},
+         {"n", n},
+         {"qs", qs},
+         {"dp", to_json(dp)},
+         {"dp_median_s", finite_or_null(dp.median_s)},
          {"budgets", jb}};
   const std::string data = ctx.data_path("stages_summary.json");
   write_json_file(data, sum);
@@ -323,7 +318,7 @@ void stages(Context& ctx) {
         " seeded runs per q and budget. Budgets: *fixed* = the same GA (population x "
         "generations) in every stage; *eq. 18* = M1 x N1 = M N / q^2 with the GA's M = 100, "
         "N = 200. DP optimum " +
-        fmt(num(dp, "best"), 4) + ", DP search time " + fmt(num(dp, "median_s"), 4) +
+        fmt(dp.best, 4) + ", DP search time " + fmt(dp.median_s, 4) +
         " s (median). Times exclude the shared lattice build (" +
         fmt(problem->lattice_build_seconds(), 4) + " s).\n\n";
   if (!dropped.empty()) md += "q = " + dropped + " dropped: more stages than n - 1.\n\n";
@@ -347,17 +342,17 @@ void table4(Context& ctx) {
   std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
   ctx.require_table4_q(*problem);
   const int q = o.table4_q;
-  const std::vector<Config> configs = {kDp, kGa, dpga(q, false), dpga(q, true)};
+  const std::vector<RunConfig> configs = {kDp, kGa, dpga(q, false), dpga(q, true)};
   ctx.begin("table4", static_cast<long>(runs) * configs.size());
-  std::vector<Job> jobs;
+  std::vector<RunJob> jobs;
   for (int run = 0; run < runs; ++run) {
-    for (const Config& c : configs) jobs.push_back({problem.get(), variant, c, run});
+    for (const RunConfig& c : configs) jobs.push_back({problem.get(), variant, c, run});
   }
   ctx.run_jobs(jobs);
   ctx.assign_gaps();
 
-  const json dp = group_summary(ctx.select(variant, kDp));
-  const double dp_s = num(dp, "median_s"), dp_total = num(dp, "median_total_s");
+  const GroupSummary dp = group_summary(ctx.select(variant, kDp));
+  const double dp_s = dp.median_s, dp_total = dp.median_total_s;
   struct PaperRow {
     double value, time;
   };
@@ -366,24 +361,25 @@ void table4(Context& ctx) {
                             {PaperNumbers::t4_dpga_value, PaperNumbers::t4_dpga_time},
                             {kNaN, kNaN}};
   json groups = json::array();
+  std::vector<GroupSummary> summaries;
   std::vector<std::vector<std::string>> rows;
   std::vector<NamedTrajectory> trajectories;
   json conv = json::array();
   for (std::size_t i = 0; i < configs.size(); ++i) {
     const std::vector<const RunRecord*> rs = ctx.select(variant, configs[i]);
-    const json g = group_summary(rs);
-    groups.push_back(g);
+    const GroupSummary g = group_summary(rs);
+    groups.push_back(to_json(g));
+    summaries.push_back(g);
     const PaperRow& p = paper[i];
-    rows.push_back({configs[i].label, std::isfinite(p.value) ? fmt(p.value, 2) : "-",
-                    std::isfinite(p.value) ? pct(100 * (p.value / paper[0].value - 1)) : "-",
-                    std::isfinite(p.time) ? fmt(p.time, 2) : "-",
-                    std::isfinite(p.time) ? fmt(p.time / paper[0].time, 2) : "-",
-                    fmt(num(g, "best"), 4) + " / " + fmt(num(g, "median"), 4),
-                    pct(num(g, "gap_median_pct")) + " [" + pct(num(g, "gap_best_pct")) + ", " +
-                        pct(num(g, "gap_worst_pct")) + "]",
-                    with_ci(g), fmt(num(g, "median_s"), 4), fmt(ratio(num(g, "median_s"), dp_s), 2),
-                    fmt(num(g, "median_total_s"), 4),
-                    fmt(ratio(num(g, "median_total_s"), dp_total), 2)});
+    rows.push_back(
+        {configs[i].label, std::isfinite(p.value) ? fmt(p.value, 2) : "-",
+         std::isfinite(p.value) ? pct(100 * (p.value / paper[0].value - 1)) : "-",
+         std::isfinite(p.time) ? fmt(p.time, 2) : "-",
+         std::isfinite(p.time) ? fmt(p.time / paper[0].time, 2) : "-",
+         fmt(g.best, 4) + " / " + fmt(g.median, 4),
+         pct(g.gap_median_pct) + " [" + pct(g.gap_best_pct) + ", " + pct(g.gap_worst_pct) + "]",
+         with_ci(g), fmt(g.median_s, 4), fmt(ratio(g.median_s, dp_s), 2), fmt(g.median_total_s, 4),
+         fmt(ratio(g.median_total_s, dp_total), 2)});
     if (const RunRecord* m = median_run(rs)) {
       const std::string tag =
           configs[i].planner + (configs[i].options.value("equal_effort", false) ? "_eq18" : "");
@@ -426,13 +422,13 @@ void table4(Context& ctx) {
     ctx.plot("trajectories.py", {traj, ctx.figure_base("fig7_trajectories")},
              {ctx.figure_base("fig7_trajectories")});
     const std::string cdata = ctx.data_path("convergence.json");
-    write_json_file(cdata, json{{"series", conv}, {"dp_optimum", dp["best"]}});
+    write_json_file(cdata, json{{"series", conv}, {"dp_optimum", finite_or_null(dp.best)}});
     ctx.plot("convergence.py", {cdata, ctx.figure_base("convergence")},
              {ctx.figure_base("convergence")});
   }
 
-  const json& ga = groups[1];
-  const json& dpga_fixed = groups[2];
+  const GroupSummary& ga = summaries[1];
+  const GroupSummary& dpga_fixed = summaries[2];
   std::string md =
       "## Table 4 and Figure 7 (Experiment 3): DP, GA and DPGA (q = " + std::to_string(q) + ")\n\n";
   md += "n = " + std::to_string(problem->n()) + ", " + std::to_string(runs) +
@@ -446,16 +442,16 @@ void table4(Context& ctx) {
   md +=
       "\n* Paper: DPGA is 0.35 % above the DP at 0.32x its time, the GA 6.35 % above at "
       "0.34x. Ours: DPGA (fixed budget) median gap " +
-      pct(num(dpga_fixed, "gap_median_pct")) + " at " +
-      fmt(ratio(num(dpga_fixed, "median_s"), dp_s), 1) + "x the DP's search time; GA median gap " +
-      pct(num(ga, "gap_median_pct")) + " at " + fmt(ratio(num(ga, "median_s"), dp_s), 1) + "x.\n";
-  const bool dpga_better_than_ga = num(dpga_fixed, "gap_median_pct") <= num(ga, "gap_median_pct");
+      pct(dpga_fixed.gap_median_pct) + " at " + fmt(ratio(dpga_fixed.median_s, dp_s), 1) +
+      "x the DP's search time; GA median gap " + pct(ga.gap_median_pct) + " at " +
+      fmt(ratio(ga.median_s, dp_s), 1) + "x.\n";
+  const bool dpga_better_than_ga = dpga_fixed.gap_median_pct <= ga.gap_median_pct;
   md += std::string("* DPGA versus GA: ") +
         (dpga_better_than_ga ? "DPGA's median gap is no larger than the GA's, as in the paper."
                              : "DPGA's median gap is larger than the GA's, unlike the paper.") +
         "\n";
-  const bool faster_search = num(dpga_fixed, "median_s") < dp_s;
-  const bool faster_total = num(dpga_fixed, "median_total_s") < dp_total;
+  const bool faster_search = dpga_fixed.median_s < dp_s;
+  const bool faster_total = dpga_fixed.median_total_s < dp_total;
   md += std::string("* DPGA versus DP (the paper's central claim, DPGA faster): ") +
         (faster_search ? "holds in search time" : "does not hold in search time") + ", " +
         (faster_total ? "holds" : "does not hold") +
