@@ -94,7 +94,7 @@ void add_scenario_options(CLI::App* cmd, ScenarioSource& src) {
                      ->type_name("NAME")
                      ->capture_default_str();
   auto* file = cmd->add_option("--scenario", src.file,
-                               "Scenario JSON file (see README, \"Scenario file reference\"); "
+                               "Scenario JSON file (see docs/scenarios.md); "
                                "relative raster paths are resolved against its directory")
                    ->type_name("FILE");
   preset->excludes(file);
