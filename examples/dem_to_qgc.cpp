@@ -8,7 +8,7 @@
 #include <string>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/geo/mission_export.hpp"
+#include "uavplan/io/mission_export.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/problem.hpp"

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/geo/mission_export.hpp"
 #include "uavplan/io/atomic_file.hpp"
+#include "uavplan/io/mission_export.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/lattice.hpp"
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/geo/mission_export.hpp"
+#include "uavplan/io/mission_export.hpp"
 #include "uavplan/io/result_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

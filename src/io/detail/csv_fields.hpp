@@ -1,5 +1,5 @@
 // The CSV line grammar shared by the trajectory reader (trajectory_csv.cpp) and the mission
-// reader (geo/mission_import.cpp): fields split at commas and trimmed, numbers parsed with
+// reader (io/mission_import.cpp): fields split at commas and trimmed, numbers parsed with
 // from_chars (locale-independent, whole field, finite), so that both read a file the same way.
 #pragma once
 

@@ -4,7 +4,7 @@
 // Heading is the initial great-circle bearing of the leg leaving a node; leg length is the
 // model's 3-D segment length (the local frame is conformal and its scale error over a few tens
 // of km is below 1e-5).
-#include "uavplan/geo/mission_export.hpp"
+#include "uavplan/io/mission_export.hpp"
 
 #include <ogrsf_frmts.h>
 
@@ -13,8 +13,8 @@
 #include <mutex>
 #include <sstream>
 
-#include "geo/detail/mavlink.hpp"
 #include "io/detail/geo_scenario_json.hpp"
+#include "io/detail/mavlink.hpp"
 #include "terrain/detail/gdal_errors.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"

@@ -6,7 +6,7 @@
 // navigation commands are skipped, and anything that changes the flown path (loiters, landings,
 // jumps, repositions, terrain-following frames, complex items) is refused with its place in the
 // file, rather than judged as something it is not.
-#include "uavplan/geo/mission_import.hpp"
+#include "uavplan/io/mission_import.hpp"
 
 #include <cpl_error.h>
 #include <gdal_priv.h>
@@ -21,8 +21,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "geo/detail/mavlink.hpp"
 #include "io/detail/csv_fields.hpp"
+#include "io/detail/mavlink.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/input_file.hpp"
 #include "uavplan/geo/geo_frame.hpp"
