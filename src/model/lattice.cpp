@@ -18,8 +18,9 @@
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/boundary.hpp"
 #include "uavplan/model/certified.hpp"
-#include "uavplan/model/problem.hpp"
+#include "uavplan/model/scenario.hpp"
 #include "uavplan/model/segment.hpp"
+#include "uavplan/terrain/terrain.hpp"
 
 namespace uavplan {
 
@@ -66,17 +67,17 @@ long Lattice::candidate_edges() const {
   return total;
 }
 
-EdgeChecker::EdgeChecker(const Problem& problem, const Lattice& lattice)
-    : problem_(problem),
+EdgeChecker::EdgeChecker(const LatticeSite& site, const Lattice& lattice)
+    : site_(site),
       lat_(lattice),
-      climb_(problem.scenario().constraints),
-      separate_dive_(problem.scenario().constraints.max_dive_deg.has_value()) {}
+      climb_(site.scenario.constraints),
+      separate_dive_(site.scenario.constraints.max_dive_deg.has_value()) {}
 
 long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& lowest) const {
   const Lattice& lat = lat_;
   const Lattice::Plane& pl = lat.planes_[k];
   const Lattice::Plane& next = lat.planes_[k + 1];
-  const Constraints& c = problem_.scenario().constraints;
+  const Constraints& c = site_.scenario.constraints;
   const bool first = k == 0;
   const bool last = k + 1 == lat.planes() - 1;
   const int levels_here = first ? 1 : lat.level_max_ + 1;
@@ -93,7 +94,7 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
   const Vec3& b0 = next.nodes[v0];
   const int m = sample_intervals(horizontal_distance(a0, b0), c.sampling_step_km);
   // The trajectory's own endpoints are governed by the placement rule, not sampled.
-  detail::LineClearance line(problem_.terrain(), c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
+  detail::LineClearance line(site_.terrain, c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
                              first ? 1 : 0, last ? m - 1 : m);
   // Clearance is monotone in both altitudes (every sample altitude is non-decreasing in za and
   // zb, also in floating point), so the lowest clear target level never rises with the source
@@ -126,7 +127,7 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
 EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) const {
   const Lattice& lat = lat_;
   const Lattice::Plane& next = lat.planes_[k + 1];
-  const Constraints& c = problem_.scenario().constraints;
+  const Constraints& c = site_.scenario.constraints;
   const int trow = lat.row(k, u) + lat.decision_di(d);
   const int tlev = lat.level(k, u) + lat.decision_dj(d);
   if (!lat.live(k, u) || trow < next.live_row_lo || trow > next.live_row_hi ||
@@ -139,24 +140,24 @@ EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) con
   if (!climb_.allows(a, b)) {
     return separate_dive_ && b.z < a.z ? EdgeStatus::max_dive : EdgeStatus::max_climb;
   }
-  const std::vector<NoFlyCylinder>& cylinders = problem_.scenario().threats.no_fly_cylinders;
+  const std::vector<NoFlyCylinder>& cylinders = site_.scenario.threats.no_fly_cylinders;
   if (!cylinders.empty() && first_cylinder_hit(a, b, cylinders) >= 0) return EdgeStatus::threat;
   if (tlev < lowest) return EdgeStatus::clearance;
   if (lat.certified_edges_) {
     CertifyOptions certify;
     certify.verdict_only = true;  // only the sign matters for an edge
     // Against clearance less the rounding allowance, as the evaluator's certified check.
-    if (certify_segment(problem_.terrain(), a, b, c.clearance_km - kClearanceRoundingKm, certify)
+    if (certify_segment(site_.terrain, a, b, c.clearance_km - kClearanceRoundingKm, certify)
             .verdict != CertifiedVerdict::clear) {
       return EdgeStatus::clearance;
     }
   }
-  cost = segment_cost(a, b, problem_.scenario().cost);
+  cost = segment_cost(a, b, site_.scenario.cost);
   return EdgeStatus::ok;
 }
 
 struct LatticeBuilder {
-  const Problem& problem;
+  const LatticeSite& site;
   Lattice& lat;
   double h_y, h_z;
   double y_lo, y_hi, z_hi;  // the map's y range and z_max: rows and levels are snapped into them
@@ -168,14 +169,14 @@ struct LatticeBuilder {
   double level_z(int j) const { return snap_into(j * h_z, 0.0, z_hi); }
 
   void make_nodes() {
-    const int n = problem.n();
-    const Scenario& sc = problem.scenario();
-    const Terrain& terrain = problem.terrain();
+    const int n = site.n;
+    const Scenario& sc = site.scenario;
+    const Terrain& terrain = site.terrain;
     lat.planes_.resize(n);
     for (int k = 0; k < n; ++k) {
       Lattice::Plane& pl = lat.planes_[k];
       if (k == 0 || k == n - 1) {
-        const Vec3 e = k == 0 ? problem.start() : problem.target();
+        const Vec3 e = k == 0 ? site.start : site.target;
         // Off-grid endpoints take the nearest row and level (spec section 4).
         const int row =
             std::clamp(static_cast<int>(std::lround(e.y / h_y)), lat.row_min_, lat.row_max_);
@@ -185,7 +186,7 @@ struct LatticeBuilder {
         pl.clear = {1};
         continue;
       }
-      const double x = problem.plane_x(k);
+      const double x = site.plane_x(k);
       // Reserved so that the arrays hold exactly what estimate_lattice_memory counts.
       const std::size_t count =
           static_cast<std::size_t>(lat.row_max_ - lat.row_min_ + 1) * (lat.level_max_ + 1);
@@ -213,7 +214,7 @@ struct LatticeBuilder {
   // S-T path of the lattice (constraints aside) exactly when it is within those steps of both
   // endpoints. Without pruning every node is live.
   void set_live_ranges() {
-    const int n = problem.n();
+    const int n = site.n;
     const Lattice::Plane& s = lat.planes_[0];
     const Lattice::Plane& t = lat.planes_[n - 1];
     for (int k = 0; k < n; ++k) {
@@ -250,8 +251,8 @@ struct LatticeBuilder {
 
   // Edge and turn tables of plane k (edges to plane k + 1, turns at plane k).
   PlaneCounts build_plane(int k) {
-    const int n = problem.n();
-    const Constraints& c = problem.scenario().constraints;
+    const int n = site.n;
+    const Constraints& c = site.scenario.constraints;
     const double max_turn = deg_to_rad(c.max_turn_deg);
     const int ly = lat.l_y_, lz = lat.l_z_;
     const int dcount = lat.decisions();
@@ -265,16 +266,16 @@ struct LatticeBuilder {
       pl.turn_row_base = lat.row_min_;
       const int rows = lat.row_max_ - lat.row_min_ + 1;
       pl.turn.assign(static_cast<std::size_t>(rows) * dy * dy, 0);
-      const double x = problem.plane_x(k);
+      const double x = site.plane_x(k);
       for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
         const Vec3 cur{x, row_y(r), 0.0};
         for (int a = -ly; a <= ly; ++a) {
           const int prow = r - a;
-          const Vec3 pp = (k == 1) ? prev.nodes[0] : Vec3{problem.plane_x(k - 1), row_y(prow), 0.0};
+          const Vec3 pp = (k == 1) ? prev.nodes[0] : Vec3{site.plane_x(k - 1), row_y(prow), 0.0};
           for (int b = -ly; b <= ly; ++b) {
             const int nrow = r + b;
             const Vec3 np =
-                (k + 1 == n - 1) ? next.nodes[0] : Vec3{problem.plane_x(k + 1), row_y(nrow), 0.0};
+                (k + 1 == n - 1) ? next.nodes[0] : Vec3{site.plane_x(k + 1), row_y(nrow), 0.0};
             const bool ok = turn_angle_rad(pp, cur, np) <= max_turn;
             pl.turn[((r - lat.row_min_) * dy + (a + ly)) * dy + (b + ly)] = ok ? 1 : 0;
           }
@@ -302,7 +303,7 @@ struct LatticeBuilder {
     // Nodes of plane k are grouped by row ("columns" of equal x, y); all share one line per di.
     const int levels_here = k == 0 ? 1 : lat.level_max_ + 1;
     const int columns = static_cast<int>(pl.nodes.size()) / levels_here;
-    const EdgeChecker checker(problem, lat);
+    const EdgeChecker checker(site, lat);
     std::vector<int> lowest;
     for (int col = 0; col < columns; ++col) {
       const int u0 = col * levels_here;
@@ -407,20 +408,19 @@ MemoryEstimate estimate_lattice_memory(const LatticeShape& s, const LatticeOptio
   return e;
 }
 
-std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
+std::shared_ptr<const Lattice> Lattice::build(const LatticeSite& site,
                                               const LatticeOptions& options) {
   Stopwatch watch;
-  const Scenario& sc = problem.scenario();
-  const Extent ext = problem.terrain().extent();
-  check_memory(
-      estimate_lattice_memory(make_lattice_shape(sc, ext, problem.start(), problem.target(),
-                                                 problem.n(), problem.l_y(), problem.l_z()),
-                              options),
-      options.max_memory_bytes, "lattice tables", lattice_size_keys(sc.geo.has_value()));
+  const Scenario& sc = site.scenario;
+  const Extent ext = site.terrain.extent();
+  check_memory(estimate_lattice_memory(
+                   make_lattice_shape(sc, ext, site.start, site.target, site.n, site.l_y, site.l_z),
+                   options),
+               options.max_memory_bytes, "lattice tables", lattice_size_keys(sc.geo.has_value()));
   auto lat = std::make_shared<Lattice>();
   const double h_y = sc.lattice.h_y_km, h_z = sc.lattice.h_z_km;
-  lat->l_y_ = problem.l_y();
-  lat->l_z_ = problem.l_z();
+  lat->l_y_ = site.l_y;
+  lat->l_z_ = site.l_z;
   for (int d = 0; d < lat->decisions(); ++d) {
     lat->decision_di_.push_back(d / (2 * lat->l_z_ + 1) - lat->l_y_);
     lat->decision_dj_.push_back(d % (2 * lat->l_z_ + 1) - lat->l_z_);
@@ -431,7 +431,7 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
 
   lat->has_tables_ = options.tables;
   lat->certified_edges_ = options.certified_edges;
-  LatticeBuilder b{problem,
+  LatticeBuilder b{site,
                    *lat,
                    h_y,
                    h_z,
@@ -440,7 +440,7 @@ std::shared_ptr<const Lattice> Lattice::build(const Problem& problem,
                    sc.constraints.z_max_km,
                    options.prune_unreachable};
   b.make_nodes();
-  const int n = problem.n();
+  const int n = site.n;
   std::vector<LatticeBuilder::PlaneCounts> counts(n);
   const int workers = std::clamp(options.threads, 1, n);
   // Planes finish in any order on several threads; the report is serialised and counts them.

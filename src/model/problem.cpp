@@ -55,9 +55,10 @@ const Lattice& Problem::lattice() const {
   return lat;
 }
 
-double Problem::plane_x(int k) const {
-  if (k == n_ - 1) return target_.x;
-  return start_.x + k * (target_.x - start_.x) / (n_ - 1);
+double Problem::plane_x(int k) const { return lattice_plane_x(start_, target_, n_, k); }
+
+LatticeSite Problem::lattice_site() const {
+  return {scenario_, *terrain_, start_, target_, n_, l_y_, l_z_};
 }
 
 namespace {
@@ -329,8 +330,8 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
   if (options.build_lattice) {
     Stopwatch watch;
     // A bad_alloc the estimate did not foresee (memory taken by others) names what failed.
-    p.lattice_ =
-        allocating("lattice tables", lattice_size_keys(geo), [&] { return Lattice::build(p, lo); });
+    p.lattice_ = allocating("lattice tables", lattice_size_keys(geo),
+                            [&] { return Lattice::build(p.lattice_site(), lo); });
     p.lattice_build_seconds_ = watch.seconds();
   }
   return p;

@@ -1,5 +1,6 @@
 // The paper preset (Tables 1 and 3, plus spec section 2 for what the paper omits) and the
-// per-field rules of a scenario. Field names in errors are the JSON paths of io/scenario_json.
+// per-field rules of a scenario, km and geo. Field names in errors are the JSON paths of
+// io/scenario_json.
 #include "uavplan/model/scenario.hpp"
 
 #include <algorithm>
@@ -83,6 +84,14 @@ void angle(const std::string& field, double v) {
   require(v > 0.0 && v < 180.0, field, v, "must lie in the open interval (0, 180) degrees");
 }
 
+void lon_lat(const std::string& prefix, double lon, double lat) {
+  finite(prefix + "lon_deg", lon);
+  require(lon >= -180.0 && lon <= 180.0, prefix + "lon_deg", lon, "must lie in [-180, 180]");
+  finite(prefix + "lat_deg", lat);
+  // The transverse Mercator frame is undefined at the poles.
+  require(lat > -89.0 && lat < 89.0, prefix + "lat_deg", lat, "must lie in (-89, 89)");
+}
+
 // Eq. 1 must be finite everywhere in the map: each term is bounded by its coefficient, and its
 // argument (x + a, d r, f r with r = sqrt(x^2 + y^2) up to the farthest corner) must not
 // overflow, or sin and cos of it are NaN and S and T would be placed at NaN.
@@ -104,6 +113,73 @@ void check_sine_finite(const SineTerrainParams& p, const Extent& e) {
       1.0 + std::abs(p.b) + std::abs(p.c) + std::abs(p.e) + std::abs(p.f) + std::abs(p.g);
   require(std::isfinite(bound), "terrain.b", p.b,
           "the sum of the coefficients |b| + |c| + |e| + |f| + |g| overflows; " + rule);
+}
+
+// Per-field rules of a geo scenario: the geo fields, in metres and degrees, and the unit-free
+// ones (angles, lambda, n, cost), each named by its JSON path.
+void validate_geo_scenario(const Scenario& s) {
+  const GeoSpec& g = *s.geo;
+  if (g.raster_path.empty()) throw InputError("terrain.path", "", "must name a raster file");
+  if (g.raster.cell_m) positive("terrain.cell_m", *g.raster.cell_m);
+  if (g.raster.nodata == NodataPolicy::fill_value) finite("terrain.nodata", g.raster.fill_value_m);
+  positive("frame.corridor_half_width_m", g.corridor_half_width_m);
+  non_negative("frame.track_tolerance_m", g.raster.track_tolerance_m);
+  positive("constraints.source_step_m", g.source_step_m);
+  non_negative("frame.margin_m", g.margin_m);
+  for (const char* which : {"start", "target"}) {
+    const GeoEndpoint& e = std::string(which) == "start" ? g.start : g.target;
+    const std::string f = std::string(which) + ".";
+    lon_lat(f, e.lon_deg, e.lat_deg);
+    finite(f + "alt_m", e.alt_m);
+    if (e.ref == AltitudeRef::agl) non_negative(f + "alt_m", e.alt_m);
+  }
+  for (std::size_t i = 0; i < g.gaussian_peaks.size(); ++i) {
+    const GeoPeak& p = g.gaussian_peaks[i];
+    const std::string f = "threats.gaussian_peaks[" + std::to_string(i) + "].";
+    finite(f + "h_m", p.h_m);
+    lon_lat(f, p.lon_deg, p.lat_deg);
+    positive(f + "x1_m", p.x1_m);
+    positive(f + "y1_m", p.y1_m);
+  }
+  for (std::size_t i = 0; i < g.no_fly_cylinders.size(); ++i) {
+    const GeoCylinder& c = g.no_fly_cylinders[i];
+    const std::string f = "threats.no_fly_cylinders[" + std::to_string(i) + "].";
+    lon_lat(f, c.lon_deg, c.lat_deg);
+    positive(f + "radius_m", c.radius_m);
+    if (c.floor_m) finite(f + "floor_m", *c.floor_m);
+    if (c.ceiling_m) finite(f + "ceiling_m", *c.ceiling_m);
+    if (c.floor_m && c.ceiling_m) {
+      require(*c.ceiling_m > *c.floor_m, f + "ceiling_m", *c.ceiling_m, "must be > floor_m");
+    }
+  }
+  if (s.lattice.n) {
+    require(*s.lattice.n >= 3, "lattice.n", *s.lattice.n,
+            "must be >= 3 (S, T and at least one interior plane)");
+  }
+  positive("lattice.h_x_m", g.h_x_m);
+  positive("lattice.h_y_m", g.h_y_m);
+  positive("lattice.h_z_m", g.h_z_m);
+  positive("lattice.lambda_y", s.lattice.lambda_y);
+  positive("lattice.lambda_z", s.lattice.lambda_z);
+  non_negative("constraints.min_segment_m", g.min_segment_m);
+  angle("constraints.max_turn_deg", s.constraints.max_turn_deg);
+  angle("constraints.max_climb_deg", s.constraints.max_climb_deg);
+  if (s.constraints.max_dive_deg) angle("constraints.max_dive_deg", *s.constraints.max_dive_deg);
+  non_negative("constraints.clearance_m", g.clearance_m);
+  positive("constraints.z_max_m", g.z_max_m);
+  positive("constraints.sampling_step_m", g.sampling_step_m);
+  non_negative("cost.w1", s.cost.w1);
+  non_negative("cost.w2", s.cost.w2);
+  if (g.vehicle) {
+    positive("vehicle.cruise_speed_mps", g.vehicle->cruise_speed_mps);
+    if (g.vehicle->hover_speed_mps) {
+      positive("vehicle.hover_speed_mps", *g.vehicle->hover_speed_mps);
+      if (g.vehicle->type != VehicleType::multirotor) {
+        throw InputError("vehicle.hover_speed_mps", format_number(*g.vehicle->hover_speed_mps),
+                         "applies to a multirotor only (vehicle.type is \"fixed_wing\")");
+      }
+    }
+  }
 }
 
 }  // namespace

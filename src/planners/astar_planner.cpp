@@ -209,7 +209,7 @@ PlanResult AstarPlanner::plan(const Problem& problem, const PlanRequest& request
   const std::vector<std::vector<double>> h = cost_to_go_bound(problem, lat);
   const double bound_s = watch.seconds();
 
-  const EdgeChecker checker(problem, lat);
+  const EdgeChecker checker(problem.lattice_site(), lat);
   // Memo of lines: [k][(row - row_min) * dy + di + ly], empty until first needed.
   std::vector<std::vector<std::vector<int>>> lines(n - 1);
   for (int k = 0; k + 1 < n; ++k) lines[k].resize(static_cast<std::size_t>(rows) * dy);

@@ -89,9 +89,4 @@ const char* to_string(VehicleType type);
 const char* to_string(Firmware firmware);
 const char* to_string(ClearanceCheck check);
 
-struct Scenario;
-// Per-field rules of a geo scenario (the geo fields and the unit-free ones: angles, lambda, n,
-// cost); InputError naming the field by its JSON path. Called by Scenario::validate.
-void validate_geo_scenario(const Scenario& s);
-
 }  // namespace uavplan

@@ -18,9 +18,31 @@
 
 namespace uavplan {
 
-class Problem;
 struct Scenario;
 struct Extent;
+class Terrain;
+
+// x of plane k (spec section 4): n planes evenly spaced from S to T, the last exactly at T.
+inline double lattice_plane_x(const Vec3& start, const Vec3& target, int n, int k) {
+  if (k == n - 1) return target.x;
+  return start.x + k * (target.x - start.x) / (n - 1);
+}
+
+// What a lattice is built over, as Problem::build made it (Problem::lattice_site()): the
+// resolved km scenario, the terrain with its threats folded in, S and T placed, the plane count
+// and the perturbation limits in rows / levels per plane. The lattice reads nothing else of the
+// problem, so the problem, which owns its lattice, depends on the lattice and not the reverse.
+// Holds references: valid while the scenario and terrain it names live.
+struct LatticeSite {
+  const Scenario& scenario;
+  const Terrain& terrain;
+  Vec3 start;
+  Vec3 target;
+  int n = 0;
+  int l_y = 1;
+  int l_z = 1;
+  double plane_x(int k) const { return lattice_plane_x(start, target, n, k); }
+};
 
 // Why an edge is absent; kept per edge so that "no feasible trajectory" can say why.
 // max_climb covers dives too unless constraints.max_dive_deg is given; then a descending edge
@@ -96,7 +118,7 @@ class Lattice {
  public:
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-  static std::shared_ptr<const Lattice> build(const Problem& problem,
+  static std::shared_ptr<const Lattice> build(const LatticeSite& site,
                                               const LatticeOptions& options = {});
 
   int planes() const { return static_cast<int>(planes_.size()); }
@@ -187,7 +209,7 @@ class Lattice {
 // whose terrain samples every altitude pair over it shares.
 class EdgeChecker {
  public:
-  EdgeChecker(const Problem& problem, const Lattice& lattice);
+  EdgeChecker(const LatticeSite& site, const Lattice& lattice);
 
   // Lowest clear target level per source level of the line from column `row` of plane k to row
   // row + di of plane k + 1: lowest[lu] for the lu-th node of the column (lu = level on an
@@ -202,7 +224,7 @@ class EdgeChecker {
   EdgeStatus check(int k, int u, int d, int lowest, double& cost) const;
 
  private:
-  const Problem& problem_;
+  LatticeSite site_;
   const Lattice& lat_;
   ClimbLimit climb_;
   bool separate_dive_;

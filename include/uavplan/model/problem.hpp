@@ -16,6 +16,7 @@
 namespace uavplan {
 
 class Lattice;
+struct LatticeSite;
 class GeoFrame;
 class SourceRaster;
 
@@ -78,6 +79,9 @@ class Problem {
   const Lattice& lattice() const;
   // The lattice, with or without tables: its geometry, turn tables and stats are always there.
   const Lattice& lattice_geometry() const;
+  // What the lattice is built over (model/lattice.hpp): scenario, terrain, S, T, n, l_y, l_z.
+  // EdgeChecker takes it to decide edges on demand; valid while this Problem lives.
+  LatticeSite lattice_site() const;
   const Vec3& start() const { return start_; }
   const Vec3& target() const { return target_; }
   int n() const { return n_; }      // planes, S and T included
