@@ -53,7 +53,9 @@ target_include_directories(uavplan
 target_link_libraries(uavplan PUBLIC nlohmann_json::nlohmann_json)
 target_link_libraries(uavplan PRIVATE GDAL::GDAL Threads::Threads OpenMP::OpenMP_CXX
                                       ${UAVPLAN_NLOPT_TARGET})
-target_compile_definitions(uavplan PRIVATE UAVPLAN_VERSION="${PROJECT_VERSION}")
+# The version on version.cpp alone, so that a version change rebuilds one object.
+set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "UAVPLAN_VERSION=\"${PROJECT_VERSION}\"")
 # Where the experiment figures find scripts/plots (src/experiment/plot.cpp) when no path beside
 # the program has them: the installed copy (a program outside the install prefix linking the
 # installed library), then the source tree (a build tree that is not inside it). Both are only

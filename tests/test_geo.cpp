@@ -14,6 +14,7 @@
 #include "test_util.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/io/geo_frame_json.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/problem.hpp"
@@ -124,7 +125,7 @@ TEST(GeoFrameTest, RoundTripAndIndependentInverse) {
   f->to_local_km(-105.50, 40.15, x, y);
   f->to_geo(x, y, lon, lat);
   EXPECT_LT(geo_test::metres_apart(lon, lat, -105.50, 40.15), 1e-6);
-  geo_test::IndependentFrame ind(f->to_json());
+  geo_test::IndependentFrame ind(geo_frame_to_json(*f));
   ind.to_lonlat(x, y, lon, lat);
   EXPECT_LT(geo_test::metres_apart(lon, lat, -105.50, 40.15), 1e-3);
   double sx, sy, tx, ty;

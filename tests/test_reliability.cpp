@@ -24,6 +24,7 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/input_file.hpp"
 #include "uavplan/io/atomic_file.hpp"
+#include "uavplan/io/result_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"

@@ -24,6 +24,7 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/geo_raster.hpp"
+#include "uavplan/io/geo_frame_json.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/evaluator.hpp"
@@ -368,7 +369,7 @@ TEST(NarrowRidge, WarpedCopyCutsThroughItEnvelopeDoesNot) {
   const Problem flat = Problem::build(scenario_from_json(j), ProblemOptions{1, false});
   const auto* grid = dynamic_cast<const RasterTerrain*>(&flat.terrain());
   ASSERT_NE(grid, nullptr);
-  const json frame_json = flat.geo_frame()->to_json();
+  const json frame_json = geo_frame_to_json(*flat.geo_frame());
   const geo_test::IndependentFrame frame(frame_json);
   // The ridge halfway between two node columns near the middle of S-T (local x = 0).
   const double x_mid_km =
@@ -468,7 +469,7 @@ TEST(Envelope, PlanningGridIsAboveTheSourceEverywhere) {
         geo_scenario(data_file("srtmgl3_boulder_co.asc"), -105.53, 40.12, -105.49, 40.15, 3800);
     if (cell_m > 0) j["terrain"]["cell_m"] = cell_m;
     const Problem problem = Problem::build(scenario_from_json(j), ProblemOptions{1, false});
-    const json frame_json = problem.geo_frame()->to_json();
+    const json frame_json = geo_frame_to_json(*problem.geo_frame());
     const geo_test::IndependentFrame frame(frame_json);
     const Extent e = problem.terrain().extent();
     std::mt19937_64 rng(5);

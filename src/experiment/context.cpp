@@ -14,6 +14,7 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/parallel.hpp"
 #include "uavplan/core/random.hpp"
+#include "uavplan/core/version.hpp"
 #include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"

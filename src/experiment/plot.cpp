@@ -14,6 +14,7 @@
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/io/atomic_file.hpp"
+#include "uavplan/io/result_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 #include "uavplan/model/problem.hpp"

@@ -74,36 +74,6 @@ std::unique_ptr<GeoFrame> GeoFrame::through(double lon_a, double lat_a, double l
   return std::make_unique<GeoFrame>(lon0, lat0, rot, fe, fn);
 }
 
-std::unique_ptr<GeoFrame> GeoFrame::from_json(const nlohmann::json& j, const std::string& field) {
-  auto num = [&](const char* key) {
-    if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
-      throw InputError(field + "." + key, "", "required number missing");
-    }
-    return j[key].get<double>();
-  };
-  auto frame = std::make_unique<GeoFrame>(num("lon0_deg"), num("lat0_deg"), num("rotation_deg"),
-                                          num("false_easting_m"), num("false_northing_m"));
-  if (j.contains("proj") && j["proj"].is_string() && j["proj"] != frame->proj()) {
-    throw InputError(field + ".proj", j["proj"].get<std::string>(),
-                     "does not match the frame centre (expected " + frame->proj() + ")");
-  }
-  return frame;
-}
-
-nlohmann::json GeoFrame::to_json() const {
-  return {{"kind", "local transverse Mercator, WGS 84"},
-          {"proj", proj_},
-          {"lon0_deg", lon0_},
-          {"lat0_deg", lat0_},
-          {"rotation_deg", rotation_deg_},
-          {"false_easting_m", false_easting_m_},
-          {"false_northing_m", false_northing_m_},
-          {"units", "km (x, y, z); z above mean sea level"},
-          {"axes",
-           "x = rotation_deg counter-clockwise from projected east, y = 90 deg further; "
-           "E = x cos(r) - y sin(r), N = x sin(r) + y cos(r)"}};
-}
-
 void GeoFrame::to_local_km(double lon, double lat, double& x_km, double& y_km) const {
   double e = lon, n = lat;
   if (!to_projected_->Transform(1, &e, &n)) {

@@ -21,7 +21,8 @@
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/geo_raster.hpp"
 #include "uavplan/io/atomic_file.hpp"
-#include "uavplan/io/result_json.hpp"
+#include "uavplan/io/geo_frame_json.hpp"
+#include "uavplan/io/result_file.hpp"
 #include "uavplan/model/problem.hpp"
 
 namespace uavplan {
@@ -125,7 +126,7 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
                     {"agl_m", p.z * 1e3 - ground},
                     {"planning_ground_m", planning}});
   }
-  return {{"frame", frame.to_json()},
+  return {{"frame", geo_frame_to_json(frame)},
           {"raster",
            {{"opened", r.opened_path},
             {"driver", r.driver},
@@ -152,7 +153,7 @@ std::vector<MissionNode> mission_nodes(const json& result, const std::string& so
                      "a result of a geo scenario (terrain.kind \"geo_raster\")");
   }
   const json& geo = result["geo"];
-  const auto frame = GeoFrame::from_json(geo.value("frame", json()), source + ": geo.frame");
+  const auto frame = geo_frame_from_json(geo.value("frame", json()), source + ": geo.frame");
   if (!result.contains("nodes") || !result["nodes"].is_array() || result["nodes"].empty()) {
     throw InputError(source, "", "result has no trajectory to export");
   }

@@ -4,6 +4,8 @@
 // file or a plot script traceback. Plausibility rules (documented in docs/reliability.md) refuse
 // numbers that are valid JSON but no trajectory: 1e308, a node 10,000 km from the S-T box, a
 // node kilometres underground.
+#include "uavplan/io/result_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,7 +14,6 @@
 #include "io/detail/json_reader.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
-#include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"
 
 namespace uavplan {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/version.hpp"
 #include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/mission_export.hpp"
 #include "uavplan/io/scenario_json.hpp"
@@ -49,14 +50,6 @@ json lattice_stats_to_json(const LatticeStats& s) {
 
 }  // namespace
 
-// Set from CMake's project version when the build defines it; the fallback keeps a build that
-// does not still labelled.
-#ifdef UAVPLAN_VERSION
-const char* uavplan_version() { return UAVPLAN_VERSION; }
-#else
-const char* uavplan_version() { return "0.1.0"; }
-#endif
-
 nlohmann::json evaluation_to_json(const Evaluation& e) {
   json violations = json::array();
   for (const Violation& v : e.violations) violations.push_back(violation_to_json(v));
@@ -98,6 +91,27 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
                         {"note", e.certified_note}};
   }
   return out;
+}
+
+nlohmann::json refine_result_to_json(const RefineResult& r) {
+  return {{"start_feasible", r.start_feasible},
+          {"start_cost", finite_or_null(r.start_cost)},
+          {"start_certified_verdict", to_string(r.start_certified_verdict)},
+          {"start_certified_note", r.start_certified_note},
+          {"refined_cost", finite_or_null(r.refined_cost)},
+          {"improvement", finite_or_null(r.improvement)},
+          {"improvement_percent", finite_or_null(r.improvement_percent)},
+          {"iterations", r.iterations},
+          {"evaluations", r.evaluations},
+          {"rounds", r.rounds},
+          {"rejected_candidates", r.rejected},
+          {"wall_seconds", r.wall_seconds},
+          {"fine_sampled_feasible", r.fine_sampled_feasible},
+          {"certified_verdict", to_string(r.certified_verdict)},
+          {"certified_min_margin_km", finite_or_null(r.certified_min_margin_km)},
+          {"message", r.message},
+          {"evaluation", evaluation_to_json(r.evaluation)},
+          {"nodes", points(r.nodes)}};
 }
 
 nlohmann::json result_to_json(const Problem& problem, const PlanResult& result,

@@ -16,7 +16,6 @@
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
-#include "uavplan/io/result_json.hpp"
 #include "uavplan/model/certified.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
@@ -196,30 +195,6 @@ const char* result_name(nlopt::result r) {
 }
 
 }  // namespace
-
-nlohmann::json refine_result_to_json(const RefineResult& r) {
-  nlohmann::json nodes = nlohmann::json::array();
-  for (const Vec3& p : r.nodes) nodes.push_back({p.x, p.y, p.z});
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  return {{"start_feasible", r.start_feasible},
-          {"start_cost", num(r.start_cost)},
-          {"start_certified_verdict", to_string(r.start_certified_verdict)},
-          {"start_certified_note", r.start_certified_note},
-          {"refined_cost", num(r.refined_cost)},
-          {"improvement", num(r.improvement)},
-          {"improvement_percent", num(r.improvement_percent)},
-          {"iterations", r.iterations},
-          {"evaluations", r.evaluations},
-          {"rounds", r.rounds},
-          {"rejected_candidates", r.rejected},
-          {"wall_seconds", r.wall_seconds},
-          {"fine_sampled_feasible", r.fine_sampled_feasible},
-          {"certified_verdict", to_string(r.certified_verdict)},
-          {"certified_min_margin_km", num(r.certified_min_margin_km)},
-          {"message", r.message},
-          {"evaluation", evaluation_to_json(r.evaluation)},
-          {"nodes", nodes}};
-}
 
 RefineResult refine(const Problem& problem, const Trajectory& start, const RefineOptions& options) {
   options.validate();

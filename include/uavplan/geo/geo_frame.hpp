@@ -6,7 +6,6 @@
 #pragma once
 
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 class OGRSpatialReference;
@@ -30,10 +29,6 @@ class GeoFrame {
   // align_x, rotated so that local x runs from a to b (their local y is then 0).
   static std::unique_ptr<GeoFrame> through(double lon_a, double lat_a, double lon_b, double lat_b,
                                            bool align_x);
-  // Inverse of to_json; InputError (field = `field`) when a key is missing or wrong.
-  static std::unique_ptr<GeoFrame> from_json(const nlohmann::json& j, const std::string& field);
-  nlohmann::json to_json() const;
-
   // lon/lat (degrees, WGS 84) -> local x, y in km, and back.
   void to_local_km(double lon_deg, double lat_deg, double& x_km, double& y_km) const;
   void to_geo(double x_km, double y_km, double& lon_deg, double& lat_deg) const;
@@ -43,6 +38,8 @@ class GeoFrame {
   double lon0_deg() const { return lon0_; }
   double lat0_deg() const { return lat0_; }
   double rotation_deg() const { return rotation_deg_; }
+  double false_easting_m() const { return false_easting_m_; }    // PROJ +x_0
+  double false_northing_m() const { return false_northing_m_; }  // PROJ +y_0
   // The PROJ string of the unrotated projection, e.g. "+proj=tmerc +lat_0=40.15 +lon_0=-105.5 ...".
   const std::string& proj() const { return proj_; }
   // One line for humans: the PROJ string and the rotation.

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "uavplan/model/evaluator.hpp"
@@ -78,8 +77,5 @@ struct RefineResult {
 // unless a verified point is found from it.
 RefineResult refine(const Problem& problem, const Trajectory& start,
                     const RefineOptions& options = {});
-
-// The "refinement" object of a plan result file.
-nlohmann::json refine_result_to_json(const RefineResult& result);
 
 }  // namespace uavplan
