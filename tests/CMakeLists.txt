@@ -92,3 +92,13 @@ target_compile_definitions(test_reliability PRIVATE
                            UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                            UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
 add_dependencies(test_reliability uavplan_cli)
+# The include layers (docs/architecture.md): no include against core <- terrain <- geo <- model
+# <- planners <- refine <- io <- experiment <- apps, no private header in a public one, no include
+# cycle between components; and the check's self-test (bad trees fail with file, line, layers).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_include_layers.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME include_layers_self_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_include_layers.py
+                 --self-test)

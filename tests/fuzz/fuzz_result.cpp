@@ -10,7 +10,6 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/io/mission_export.hpp"
 #include "uavplan/io/result_file.hpp"
-#include "uavplan/io/result_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const nlohmann::json j = nlohmann::json::parse(data, data + size, nullptr, false);
