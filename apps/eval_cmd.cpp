@@ -5,8 +5,8 @@
 #include <optional>
 
 #include "cli.hpp"
-#include "uavplan/geo/mission_import.hpp"
 #include "uavplan/io/atomic_file.hpp"
+#include "uavplan/io/mission_import.hpp"
 #include "uavplan/io/report.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/trajectory_csv.hpp"

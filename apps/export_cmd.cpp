@@ -4,8 +4,9 @@
 #include <memory>
 
 #include "cli.hpp"
-#include "uavplan/geo/mission_export.hpp"
 #include "uavplan/io/atomic_file.hpp"
+#include "uavplan/io/mission_export.hpp"
+#include "uavplan/io/result_file.hpp"
 #include "uavplan/io/result_json.hpp"
 
 namespace uavplan::cli {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "uavplan/core/version.hpp"
 #include "uavplan/io/result_json.hpp"
 
 namespace {

@@ -98,8 +98,18 @@ add_dependencies(test_reliability uavplan_cli)
 # Style: the committed .clang-format holds for every C++ file, and no function body (outside the
 # tests) grows past the size limit of scripts/function_sizes.py.
 find_program(UAVPLAN_CLANG_FORMAT NAMES clang-format clang-format-14 REQUIRED)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 set_tests_properties(style.clang_format PROPERTIES ENVIRONMENT "CLANG_FORMAT=${UAVPLAN_CLANG_FORMAT}")
 add_test(NAME style.function_size
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function_sizes.py --max-lines 320)
+
+# The include layers (docs/architecture.md): no include against core <- terrain <- geo <- model
+# <- planners <- refine <- io <- experiment <- apps, no private header in a public one, no include
+# cycle between components; and the check's self-test (bad trees fail with file, line, layers).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_include_layers.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME include_layers_self_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_include_layers.py
+                 --self-test)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/version.hpp"
 #include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/scenario_json.hpp"

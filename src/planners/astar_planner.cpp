@@ -192,7 +192,7 @@ class AstarSearch {
   AstarSearch(const Problem& problem, const Lattice& lat, std::vector<std::vector<double>> h)
       : problem_(problem),
         lat_(lat),
-        checker_(problem, lat),
+        checker_(problem.lattice_site(), lat),
         h_(std::move(h)),
         n_(lat.planes()),
         ly_(lat.l_y()),
