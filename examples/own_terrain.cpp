@@ -1,7 +1,9 @@
 // Example: planning over a terrain of your own. Any subclass of uavplan::Terrain (height, extent,
 // a slope bound) goes into Problem::build in place of the scenario's terrain; here a valley
-// between two ridges, written in closed form. Two planners plan over it and the evaluator
-// re-checks each trajectory. Exit 0 when both solved.
+// between two ridges, written in closed form, which also declares a curvature bound so that the
+// clearance can be certified along every whole segment, not only at the samples. Two planners
+// plan over it under the certified rule and the evaluator re-checks each trajectory. Exit 0 when
+// both solved.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -25,6 +27,13 @@ class WindingValley final : public uavplan::Terrain {
   double slope_bound() const override {
     return kHigh * std::exp(-0.5) / kWidth * std::sqrt(1.0 + (kAmp / kLen) * (kAmp / kLen));
   }
+  // Along a horizontal line z'' = phi''(d) d'^2 + phi'(d) d'' with phi(d) = H (1 - e^(-d^2 / (2
+  // w^2))): |phi''| <= H / w^2, |phi'| <= H e^(-1/2) / w, d'^2 <= 1 + (A / L)^2, |d''| <= A / L^2.
+  // The certified clearance check uses it to prove whole segments clear (model/certified.hpp).
+  double curvature_bound(double) const override {
+    return kHigh / (kWidth * kWidth) * (1.0 + (kAmp / kLen) * (kAmp / kLen)) +
+           kHigh * std::exp(-0.5) / kWidth * kAmp / (kLen * kLen);
+  }
   std::string describe() const override { return "winding valley (examples/own_terrain.cpp)"; }
 
  private:
@@ -42,14 +51,18 @@ int main() {
   scenario.target = {98.0, 50.0, 0.0};
   scenario.lattice.n = 13;
   scenario.lattice.h_y_km = 2.5;  // rows 2.5 km apart, so the valley can be followed
+  // Every segment proven clear over its whole length (with the curvature bound above), not only
+  // at the spec's samples.
+  scenario.constraints.certified_clearance = true;
   const Problem problem = Problem::build(scenario, std::make_shared<WindingValley>());
   std::printf("terrain  %s\n", problem.terrain().describe().c_str());
 
   int unsolved = 0;
   for (const char* name : {"dp", "dpga"}) {
     const PlanResult r = make_planner(name)->plan(problem, PlanRequest{});
-    std::printf("%-5s %s, cost %.4f, min clearance %.3f km, evaluator: %s\n", name,
-                to_string(r.status), r.evaluation.cost, r.evaluation.min_clearance_km,
+    std::printf("%-5s %s, cost %.4f, min clearance %.3f km, evaluator (certified rule: %s): %s\n",
+                name, to_string(r.status), r.evaluation.cost, r.evaluation.min_clearance_km,
+                r.evaluation.certified_rule ? "on" : "off",
                 r.evaluation.feasible ? "feasible" : "infeasible");
     for (const Vec3& p : r.nodes) std::printf("  (%5.1f, %5.1f, %4.1f)", p.x, p.y, p.z);
     std::printf("\n");

@@ -222,8 +222,8 @@ TEST(CurvatureBound, HoldsOnThePaperTerrain) {
   const Problem p = Problem::build(Scenario::paper(), po);
   const auto* threat = dynamic_cast<const ThreatTerrain*>(&p.terrain());
   ASSERT_NE(threat, nullptr);
-  const double h_sine = line_curvature_bound(threat->base(), 1.0);
-  const double h_peaks = peaks_curvature_bound(threat->threats());
+  const double h_sine = threat->base().curvature_bound(1.0);
+  const double h_peaks = threat->peaks().curvature_bound(1.0);
   Rng rng(11);
   const double h = 1e-3;
   double seen_sine = 0.0, seen_peaks = 0.0;

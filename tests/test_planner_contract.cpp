@@ -3,9 +3,9 @@
 // accepts at the reported cost, never below the exact DP optimum; the same seed gives the same
 // result with 1 and 2 threads; a time limit it cannot meet ends in budget_exhausted with a
 // reason (and, if it returns a trajectory, a feasible one); a scenario with no feasible path is
-// "infeasible" with a reason, not a crash; an unknown option is an InputError naming it;
-// progress is reported in [0, 1], non-decreasing, ending at 1, and changes nothing. A new
-// planner added to the registry is tested here without editing this file.
+// "infeasible" with the model's reason (the DP's), not a crash; an unknown option is an InputError
+// naming it; progress is reported in [0, 1], non-decreasing, ending at 1, and changes nothing. A
+// new planner added to the registry is tested here without editing this file.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +14,7 @@
 
 #include "test_util.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/model/diagnosis.hpp"
 #include "uavplan/model/evaluator.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/dp_planner.hpp"
@@ -121,11 +122,17 @@ TEST_P(PlannerContract, UnmeetableTimeLimitIsBudgetExhaustedWithAReason) {
   }
 }
 
-TEST_P(PlannerContract, NoFeasiblePathIsInfeasibleWithAReason) {
+TEST_P(PlannerContract, NoFeasiblePathIsInfeasibleWithTheModelsReason) {
   const PlanResult r = planner()->plan(walled(), plan_request(1, 1));
   EXPECT_EQ(r.status, PlanStatus::infeasible);
   EXPECT_EQ(r.message.rfind("no feasible trajectory", 0), 0u) << r.message;
   EXPECT_TRUE(r.nodes.empty() || !r.evaluation.feasible);
+  // Every planner gives the model's precise reason (model/diagnosis.hpp), the DP's own: the
+  // plane the wall closes and what closes it.
+  const std::string reason = diagnose_infeasible(walled());
+  EXPECT_NE(reason.find("cannot be reached"), std::string::npos) << reason;
+  EXPECT_EQ(r.message, reason);
+  EXPECT_EQ(DpPlanner().plan(walled(), {}).message, reason);
 }
 
 TEST_P(PlannerContract, UnknownOptionIsAnInputErrorNamingIt) {

@@ -78,7 +78,7 @@ void check_gradients(const RefineModel& m, const Trajectory& point) {
 }
 
 TEST(RefineModel, GradientsMatchFiniteDifferences) {
-  const double curvature = margin_curvature(paper().terrain(), 1.0);
+  const double curvature = paper().terrain().piece_curvature_bound(1.0);
   // At the DP optimum and at a perturbed point (off the lattice, no symmetric cancellation).
   Trajectory off = dp_optimum();
   for (std::size_t k = 1; k + 1 < off.size(); ++k) {
@@ -112,7 +112,7 @@ TEST(RefineModel, DiveAndCylinderRowsHaveExactGradients) {
   ProblemOptions po;
   po.build_lattice = false;
   const Problem p = Problem::build(s, po);
-  const double curvature = margin_curvature(p.terrain(), 1.0);
+  const double curvature = p.terrain().piece_curvature_bound(1.0);
   const RefineModel plain(paper(), dp, false, 0.1, curvature);
   const RefineModel m(p, dp, false, 0.1, curvature);
   // Every segment passes `around` around (19 rows); segment 12 passes over `over` and under

@@ -3,7 +3,10 @@
 // planned over (the flat optimum crosses the hill and is rejected); an unknown slope bound (+inf)
 // falls back to evaluating every clearance sample and gives the same optimum; the scenario's
 // peaks are folded in (the paper's sine terrain passed in by hand gives the preset's result
-// exactly); bad terrains and geo scenarios are InputError naming the field.
+// exactly); a user terrain that declares the certification capabilities (curvature bound, exact
+// minimum along a segment) gets the same certified results as the built-in class it mimics, and
+// one that declares none still gets a correct, looser certificate; bad terrains and geo
+// scenarios are InputError naming the field.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,11 +16,15 @@
 
 #include "test_util.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/core/random.hpp"
+#include "uavplan/model/certified.hpp"
 #include "uavplan/model/evaluator.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/dp_planner.hpp"
 #include "uavplan/planners/registry.hpp"
+#include "uavplan/terrain/raster_terrain.hpp"
+#include "uavplan/terrain/sine_terrain.hpp"
 
 namespace {
 
@@ -133,6 +140,117 @@ TEST(UserTerrain, ScenarioPeaksAreFoldedInOverIt) {
   // Without peaks the caller's terrain is used as it is, not wrapped.
   const auto t = hill();
   EXPECT_EQ(Problem::build(bare_paper(), t).terrain_ptr(), t);
+}
+
+// The paper's eq. 1 written again as a user would, outside the library's classes: the height,
+// gradient, slope bound and curvature bound in closed form (docs/refinement.md §2), with
+// `declares` choosing whether the curvature capability is declared at all.
+class MySine final : public Terrain {
+ public:
+  explicit MySine(bool declares) : declares_(declares) {}
+  double height_km(double x, double y) const override {
+    const double r = std::sqrt(x * x + y * y);
+    const double cos_y = std::cos(y);
+    return std::sin(x + 5.0) + 0.2 * std::sin(x) + 0.1 * std::cos(0.3 * r) + 1.0 * cos_y +
+           0.1 * std::sin(0.1 * r) + 0.1 * cos_y;
+  }
+  Extent extent() const override { return {0.0, 100.0, 0.0, 100.0}; }
+  double slope_bound() const override {
+    const double a = std::sqrt(std::max(0.0, 1.0 + 0.2 * 0.2 + 2.0 * 0.2 * std::cos(5.0)));
+    return std::hypot(a, 1.0 + 0.1) + (std::abs(0.1 * 0.3) + 0.1 * 0.1);
+  }
+  double curvature_bound(double r_min_km) const override {
+    if (!declares_) return kInf;
+    const double f2 = 0.1 * 0.1;
+    const double radial = r_min_km > 0.0 ? std::max(std::abs(0.1) * f2, f2 / r_min_km) : kInf;
+    return std::max(1.0 + std::abs(0.2), std::abs(1.0) + std::abs(0.1)) +
+           std::abs(0.1) * 0.3 * 0.3 + radial;
+  }
+  std::string describe() const override { return "eq. 1 written by a user"; }
+
+ private:
+  bool declares_;
+};
+
+// A raster of the library's own, wrapped by a user class that forwards height, extent, slope
+// bound and (when `declares`) the exact minimum along a segment.
+class MyGrid final : public Terrain {
+ public:
+  MyGrid(std::shared_ptr<const RasterTerrain> grid, bool declares)
+      : grid_(std::move(grid)), declares_(declares) {}
+  double height_km(double x, double y) const override { return grid_->height_km(x, y); }
+  Extent extent() const override { return grid_->extent(); }
+  double slope_bound() const override { return grid_->slope_bound(); }
+  bool exact_min_margin(const Vec3& a, const Vec3& b, double clearance_km,
+                        SegmentMinimum& out) const override {
+    return declares_ && grid_->exact_min_margin(a, b, clearance_km, out);
+  }
+  std::string describe() const override { return "a user's grid"; }
+
+ private:
+  std::shared_ptr<const RasterTerrain> grid_;
+  bool declares_;
+};
+
+void expect_same_certificate(const TrajectoryCertificate& a, const TrajectoryCertificate& b) {
+  EXPECT_EQ(a.verdict, b.verdict);
+  EXPECT_EQ(a.lower_km, b.lower_km);
+  EXPECT_EQ(a.upper_km, b.upper_km);
+  EXPECT_EQ(a.worst_segment, b.worst_segment);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+}
+
+TEST(UserTerrain, DeclaredCurvatureGivesTheBuiltInCertifiedResult) {
+  // The paper scenario (peaks folded in over the user's eq. 1) under the certified clearance
+  // rule: the lattice keeps only edges proven clear, the DP plans over them.
+  Scenario s = Scenario::paper();
+  s.lattice.n = 10;
+  s.constraints.certified_clearance = true;
+  const SineTerrain builtin(s.terrain.sine, s.terrain.extent);
+  const MySine mine(true);
+  ASSERT_EQ(mine.slope_bound(), builtin.slope_bound());
+  ASSERT_EQ(mine.curvature_bound(0.7), builtin.curvature_bound(0.7));
+  const Problem preset = Problem::build(s);
+  const Problem own = Problem::build(s, std::make_shared<MySine>(true));
+  EXPECT_EQ(own.lattice().stats().feasible_edges, preset.lattice().stats().feasible_edges);
+  const PlanResult a = DpPlanner().plan(preset, {});
+  const PlanResult b = DpPlanner().plan(own, {});
+  ASSERT_EQ(a.status, PlanStatus::solved) << a.message;
+  ASSERT_EQ(b.status, PlanStatus::solved) << b.message;
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_TRUE(b.evaluation.certified_rule);
+  const double need = s.constraints.clearance_km;
+  expect_same_certificate(certify_trajectory(own.terrain(), b.nodes, need),
+                          certify_trajectory(preset.terrain(), a.nodes, need));
+  // Declaring nothing is still correct (never "clear" where the built-in says otherwise) but
+  // costs more terrain evaluations: only the Lipschitz bound prunes the branch and bound.
+  const Problem bare = Problem::build(s, std::make_shared<MySine>(false), {});
+  const TrajectoryCertificate loose = certify_trajectory(bare.terrain(), a.nodes, need);
+  const TrajectoryCertificate tight = certify_trajectory(preset.terrain(), a.nodes, need);
+  EXPECT_EQ(tight.verdict, CertifiedVerdict::clear);
+  EXPECT_NE(loose.verdict, CertifiedVerdict::violated);
+  EXPECT_GT(loose.evaluations, tight.evaluations);
+  EXPECT_LE(loose.lower_km, tight.upper_km);
+}
+
+TEST(UserTerrain, DeclaredExactMinimumGivesTheRasterCertificate) {
+  Rng rng(5);
+  const int cols = 41, rows = 41;
+  std::vector<double> z(cols * rows);
+  for (double& v : z) v = 0.3 + 1.5 * rng.uniform();
+  const auto grid =
+      std::make_shared<RasterTerrain>(cols, rows, 0.0, 0.0, 2.5, 2.5, z, "random grid");
+  const Trajectory path = {
+      {2.0, 3.0, 2.6}, {31.0, 47.0, 2.9}, {77.0, 20.0, 2.2}, {99.0, 91.0, 3.0}};
+  const TrajectoryCertificate builtin = certify_trajectory(*grid, path, 0.1);
+  expect_same_certificate(certify_trajectory(MyGrid(grid, true), path, 0.1), builtin);
+  // Without the capability the raster is certified as any Lipschitz surface: never a wrong
+  // verdict, and the attained minimum no lower than the exact one.
+  const TrajectoryCertificate generic = certify_trajectory(MyGrid(grid, false), path, 0.1);
+  EXPECT_TRUE(generic.verdict == builtin.verdict || generic.verdict == CertifiedVerdict::undecided);
+  EXPECT_GE(generic.upper_km, builtin.upper_km - 1e-12);
+  EXPECT_GT(generic.evaluations, builtin.evaluations);
+  EXPECT_LE(generic.lower_km, builtin.upper_km);
 }
 
 // A terrain whose extent and slope bound are set by the test.

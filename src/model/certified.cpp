@@ -1,10 +1,11 @@
 // Certified clearance along a segment, branch by branch. The margin is
 // g(t) = za + (zb - za) t - clearance - z(a + (b - a) t), t in [0, 1]; with eq. 3,
 // z = max(z1, z2), so g = min(g1, g2) and g >= 0 iff each branch's g_j >= 0: every branch is
-// certified on its own and the results are combined. A raster branch is exact (piecewise
-// quadratic per cell); a smooth branch goes through a best-first branch and bound whose piece
-// bound is the better of a curvature bound (|g''| <= H D^2) and a Lipschitz bound
-// (|g'| <= L D + |dz|); docs/refinement.md derives both.
+// certified on its own and the results are combined (Terrain::max_of). A branch that finds its
+// minimum exactly (Terrain::exact_min_margin: a bilinear raster, piecewise quadratic per cell) is
+// taken as it is; any other goes through a best-first branch and bound whose piece bound is the
+// better of a curvature bound (|g''| <= H D^2, Terrain::curvature_bound) and a Lipschitz bound
+// (|g'| <= L D + |dz|, Terrain::slope_bound); docs/refinement.md derives both.
 #include "uavplan/model/certified.hpp"
 
 #include <algorithm>
@@ -13,9 +14,6 @@
 #include <queue>
 
 #include "uavplan/core/error.hpp"
-#include "uavplan/terrain/raster_terrain.hpp"
-#include "uavplan/terrain/sine_terrain.hpp"
-#include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 
@@ -54,27 +52,6 @@ double origin_distance(double x0, double y0, double x1, double y1) {
   double t = len2 > 0.0 ? -(x0 * dx + y0 * dy) / len2 : 0.0;
   t = std::clamp(t, 0.0, 1.0);
   return std::hypot(x0 + t * dx, y0 + t * dy);
-}
-
-double sine_curvature(const SineTerrainParams& p, double r_min) {
-  // docs/refinement.md §2: |A'' ux^2 + C'' uy^2| <= max(1 + |b|, |e| + |g|) and the Hessian of
-  // B(r) has eigenvalues B'' and B'/r with |B''| <= |c| d^2 + |f|^3, |B'/r| <= |c| d^2 + f^2/r.
-  const double ac = std::max(1.0 + std::abs(p.b), std::abs(p.e) + std::abs(p.g));
-  const double f2 = p.f * p.f;
-  const double radial =
-      f2 == 0.0 ? 0.0 : (r_min > 0.0 ? std::max(std::abs(p.f) * f2, f2 / r_min) : kInf);
-  return ac + std::abs(p.c) * p.d * p.d + radial;
-}
-
-double peaks_curvature(const Threats& threats) {
-  // One term h exp(-q): D^2 = h e^{-rho^2} (q'^2 - 2 kappa^2), 0 <= q'^2 <= 4 rho^2 kappa^2, so
-  // |D^2| <= |h| kappa^2 max_rho e^{-rho^2} max(2, 4 rho^2 - 2) = 2 |h| / min(x1, y1)^2.
-  double h = 0.0;
-  for (const GaussianPeak& p : threats.gaussian_peaks) {
-    const double m = std::min(p.x1_km, p.y1_km);
-    h += 2.0 * std::abs(p.h_km) / (m * m);
-  }
-  return h;
 }
 
 struct Line {
@@ -163,68 +140,6 @@ SegmentCertificate certify_smooth(const SmoothBranch& br, const Line& line,
   return out;
 }
 
-SegmentCertificate certify_raster(const RasterTerrain& r, const Line& line) {
-  // In cell (c, r) with local coordinates tx = fx - c, ty = fy - r, both linear in t along the
-  // line, z = z00 + A tx + B ty + E tx ty (A = z10 - z00, B = z01 - z00, E = z00 - z10 - z01 +
-  // z11): a quadratic in t between consecutive cell-edge crossings. Its minimum on a piece is at
-  // an end or at the vertex, where g'(t) = 0.
-  SegmentCertificate out;
-  const double cx = r.cell_x_km(), cy = r.cell_y_km();
-  const double fx0 = (line.ax - r.x0_km()) / cx, fy0 = (line.ay - r.y0_km()) / cy;
-  const double kx = (line.bx - line.ax) / cx, ky = (line.by - line.ay) / cy;
-  const double dz = line.bz - line.az;
-  const int cols = r.cols(), rows = r.rows();
-  std::vector<double> ts = {0.0, 1.0};
-  auto crossings = [&](double f0, double k, int n) {
-    if (k == 0.0) return;
-    const double f1 = f0 + k;
-    const int lo = std::max(0, static_cast<int>(std::ceil(std::min(f0, f1))));
-    const int hi = std::min(n - 1, static_cast<int>(std::floor(std::max(f0, f1))));
-    for (int i = lo; i <= hi; ++i) {
-      const double t = (i - f0) / k;
-      if (t > 0.0 && t < 1.0) ts.push_back(t);
-    }
-  };
-  crossings(fx0, kx, cols);
-  crossings(fy0, ky, rows);
-  std::sort(ts.begin(), ts.end());
-  ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
-  auto g = [&](double t) {
-    ++out.evaluations;
-    return line.z(t) - line.clearance - r.height_km(line.x(t), line.y(t));
-  };
-  auto consider = [&](double t, double v) { keep_lowest(out, t, v); };
-  consider(ts[0], g(ts[0]));
-  for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
-    const double t0 = ts[i], t1 = ts[i + 1];
-    const double g1 = g(t1);
-    consider(t1, g1);
-    const double tm = 0.5 * (t0 + t1);
-    // The cell height_km uses on this piece's interior (clamped at the grid's border, where the
-    // surface is constant across the border).
-    const double fxm = fx0 + kx * tm, fym = fy0 + ky * tm;
-    const int c = std::clamp(static_cast<int>(std::floor(fxm)), 0, cols - 2);
-    const int rr = std::clamp(static_cast<int>(std::floor(fym)), 0, rows - 2);
-    const bool x_in = fxm >= 0.0 && fxm <= cols - 1;
-    const bool y_in = fym >= 0.0 && fym <= rows - 1;
-    const double px = x_in ? fx0 - c : std::clamp(fxm, 0.0, cols - 1.0) - c;
-    const double py = y_in ? fy0 - rr : std::clamp(fym, 0.0, rows - 1.0) - rr;
-    const double ex = x_in ? kx : 0.0, ey = y_in ? ky : 0.0;
-    const double z00 = r.value(c, rr), z10 = r.value(c + 1, rr);
-    const double z01 = r.value(c, rr + 1), z11 = r.value(c + 1, rr + 1);
-    const double a = z10 - z00, b = z01 - z00, e = z00 - z10 - z01 + z11;
-    // tx = px + ex t, ty = py + ey t; g'' = -2 E ex ey; vertex where g' = 0.
-    const double curv = -2.0 * e * ex * ey;
-    if (curv > 0.0) {
-      const double slope0 = dz - (a * ex + b * ey + e * (ex * py + ey * px));
-      const double tv = slope0 / (2.0 * e * ex * ey);
-      if (tv > t0 && tv < t1) consider(tv, g(tv));
-    }
-  }
-  out.lower_km = out.upper_km - kRounding;
-  return out;
-}
-
 SegmentCertificate combine(const SegmentCertificate& p, const SegmentCertificate& q) {
   SegmentCertificate out = p.upper_km <= q.upper_km ? p : q;
   out.lower_km = std::min(p.lower_km, q.lower_km);
@@ -234,32 +149,31 @@ SegmentCertificate combine(const SegmentCertificate& p, const SegmentCertificate
 
 SegmentCertificate certify_terrain(const Terrain& terrain, const Line& line,
                                    const CertifyOptions& opt) {
-  if (const auto* threat = dynamic_cast<const ThreatTerrain*>(&terrain)) {
-    const SegmentCertificate base = certify_terrain(threat->base(), line, opt);
-    if (threat->threats().empty()) return base;
-    SmoothBranch peaks;
-    peaks.height = [threat](double x, double y) { return threat->peaks_height_km(x, y); };
-    const double h = peaks_curvature(threat->threats());
-    peaks.curvature = [h](double, double, double, double) { return h; };
-    double lip = 0.0;
-    for (const GaussianPeak& p : threat->threats().gaussian_peaks) lip += p.slope_bound();
-    peaks.lipschitz = lip;
-    return combine(base, certify_smooth(peaks, line, opt));
+  // Eq. 3: g >= 0 iff each branch's g_j >= 0, so each branch is certified on its own.
+  const Terrain::MaxOf branches = terrain.max_of();
+  if (branches.base != nullptr) {
+    const SegmentCertificate base = certify_terrain(*branches.base, line, opt);
+    if (branches.overlay == nullptr) return base;
+    return combine(base, certify_terrain(*branches.overlay, line, opt));
   }
-  if (const auto* raster = dynamic_cast<const RasterTerrain*>(&terrain)) {
-    return certify_raster(*raster, line);
+  SegmentMinimum exact;
+  if (terrain.exact_min_margin({line.ax, line.ay, line.az}, {line.bx, line.by, line.bz},
+                               line.clearance, exact)) {
+    SegmentCertificate out;
+    out.upper_km = exact.margin_km;
+    out.t_min = exact.t;
+    out.evaluations = exact.evaluations;
+    out.lower_km = out.upper_km - kRounding;
+    return out;
   }
   SmoothBranch br;
   br.height = [&terrain](double x, double y) { return terrain.height_km(x, y); };
   br.lipschitz = terrain.slope_bound();
-  if (const auto* sine = dynamic_cast<const SineTerrain*>(&terrain)) {
-    const SineTerrainParams p = sine->params();
-    br.curvature = [p](double x0, double y0, double x1, double y1) {
-      return sine_curvature(p, origin_distance(x0, y0, x1, y1));
-    };
-  } else {
-    br.curvature = [](double, double, double, double) { return kInf; };
-  }
+  // The curvature over a piece: the terrain's bound at the piece's closest approach to the
+  // origin (eq. 1's cone point; a terrain without one returns the same bound everywhere).
+  br.curvature = [&terrain](double x0, double y0, double x1, double y1) {
+    return terrain.curvature_bound(origin_distance(x0, y0, x1, y1));
+  };
   if (!std::isfinite(br.lipschitz)) {
     // No bound at all: only the attained points are known.
     SegmentCertificate out;
@@ -312,19 +226,6 @@ TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajector
                 : undecided ? CertifiedVerdict::undecided
                             : CertifiedVerdict::clear;
   return out;
-}
-
-double peaks_curvature_bound(const Threats& threats) { return peaks_curvature(threats); }
-
-double line_curvature_bound(const Terrain& terrain, double r_min_km) {
-  if (const auto* threat = dynamic_cast<const ThreatTerrain*>(&terrain)) {
-    return std::max(line_curvature_bound(threat->base(), r_min_km),
-                    peaks_curvature(threat->threats()));
-  }
-  if (const auto* sine = dynamic_cast<const SineTerrain*>(&terrain)) {
-    return sine_curvature(sine->params(), r_min_km);
-  }
-  return kInf;
 }
 
 }  // namespace uavplan

@@ -14,7 +14,6 @@
 #include "uavplan/model/boundary.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
-#include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 
@@ -65,7 +64,8 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
   const Scenario& sc = problem.scenario();
   const Constraints& c = sc.constraints;
   const SourceRaster& src = *problem.source_raster();
-  const auto* threat = dynamic_cast<const ThreatTerrain*>(&problem.terrain());
+  // Eq. 3's overlay (the Gaussian peaks) stands on the source DEM as on the planning grid.
+  const Terrain* overlay = problem.terrain().max_of().overlay;
   const double step = options.source_step_km > 0.0 ? options.source_step_km
                       : sc.geo                     ? sc.geo->source_step_m * 1e-3
                                                    : c.sampling_step_km;
@@ -88,7 +88,7 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
     src.sample(m + 1, xs.data(), ys.data(), zs.data(), ids.data());
     bool leg_filled = false;
     for (int k = 0; k <= m; ++k) {
-      const double ground = threat ? std::max(zs[k], threat->peaks_height_km(xs[k], ys[k])) : zs[k];
+      const double ground = overlay ? std::max(zs[k], overlay->height_km(xs[k], ys[k])) : zs[k];
       const double above = sample_altitude(a.z, b.z, k, m) - ground;
       ++ev.source_samples;
       if (above < ev.source_min_clearance_km) {
@@ -238,13 +238,10 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
                     snap_into(a.y, extent.y_min_km, extent.y_max_km),
                     snap_into(b.x, extent.x_min_km, extent.x_max_km),
                     snap_into(b.y, extent.y_min_km, extent.y_max_km), m, ground);
-    // The trajectory's endpoints S and T are placed clear by construction (spec section 2) and
-    // are checked by the endpoint rule instead.
-    const int s_first = i == 0 ? 1 : 0;
-    const int s_last = i + 2 == count ? m - 1 : m;
+    const SampleRange samples = clearance_samples(i == 0, i + 2 == count, m);
     int worst = -1;
     double worst_margin = std::numeric_limits<double>::infinity();
-    for (int k = s_first; k <= s_last; ++k) {
+    for (int k = samples.first; k <= samples.last; ++k) {
       const double z = sample_altitude(a.z, b.z, k, m);
       const double need = ground[k] + c.clearance_km;
       ev.min_clearance_km = std::min(ev.min_clearance_km, z - ground[k]);

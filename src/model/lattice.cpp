@@ -92,9 +92,9 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
   const Vec3& a0 = pl.nodes[u0];
   const Vec3& b0 = next.nodes[v0];
   const int m = sample_intervals(horizontal_distance(a0, b0), c.sampling_step_km);
-  // The trajectory's own endpoints are governed by the placement rule, not sampled.
+  const SampleRange samples = clearance_samples(first, last, m);
   detail::LineClearance line(problem_.terrain(), c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
-                             first ? 1 : 0, last ? m - 1 : m);
+                             samples.first, samples.last);
   // Clearance is monotone in both altitudes (every sample altitude is non-decreasing in za and
   // zb, also in floating point), so the lowest clear target level never rises with the source
   // level and each source level needs only the tests that step below the previous one.

@@ -29,11 +29,11 @@
 #include <unordered_map>
 #include <vector>
 
-#include "planners/detail/diagnose.hpp"
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/boundary.hpp"
+#include "uavplan/model/diagnosis.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
@@ -379,8 +379,7 @@ PlanResult AstarPlanner::plan(const Problem& problem, const PlanRequest& request
           line(kk, lat.row(kk, uu), lat.decision_di(d))[kk == 0 ? 0 : lat.level(kk, uu)];
       return checker.check(kk, uu, d, lowest, cost);
     };
-    finish(PlanStatus::infeasible,
-           detail::diagnose_unreachable(problem, lat, k, f_prev, dy, status));
+    finish(PlanStatus::infeasible, diagnose_unreachable(problem, lat, k, f_prev, dy, status));
     return result;
   }
 

@@ -23,6 +23,7 @@
 #include "uavplan/core/parallel.hpp"
 #include "uavplan/core/random.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/model/diagnosis.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 
@@ -433,8 +434,7 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
   const std::vector<State>& last = boundary.back().states();
   if (static_cast<int>(boundary.size()) != q + 1 || last.empty()) {
     result.status = PlanStatus::infeasible;
-    result.message =
-        "no feasible trajectory: no lattice path from S reaches T under the edge and turn limits";
+    result.message = diagnose_infeasible(problem);  // the DP's reason, from the model
     result.wall_seconds = watch.seconds();
     return result;
   }

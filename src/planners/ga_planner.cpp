@@ -12,6 +12,7 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/random.hpp"
 #include "uavplan/core/timer.hpp"
+#include "uavplan/model/diagnosis.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 
@@ -75,8 +76,7 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
                     {"budget", static_cast<long>(options_.population) * options_.generations}};
   if (!r.feasible) {
     result.status = PlanStatus::infeasible;
-    result.message =
-        "no feasible trajectory: no lattice path from S reaches T under the edge and turn limits";
+    result.message = diagnose_infeasible(problem);  // the DP's reason, from the model
     result.wall_seconds = watch.seconds();
     return result;
   }

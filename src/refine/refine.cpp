@@ -21,8 +21,6 @@
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
 #include "uavplan/refine/refine_model.hpp"
-#include "uavplan/terrain/raster_terrain.hpp"
-#include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 
@@ -66,26 +64,6 @@ void RefineOptions::validate() const {
     throw InputError("refine.angle_margin_deg", format_number(angle_margin_deg),
                      "must be >= 0 degrees and finite");
   }
-}
-
-double margin_curvature(const Terrain& terrain, double r_min) {
-  const double h = line_curvature_bound(terrain, r_min);
-  if (std::isfinite(h)) return h;
-  if (const auto* threat = dynamic_cast<const ThreatTerrain*>(&terrain)) {
-    const double base = margin_curvature(threat->base(), r_min);
-    return std::max(base, peaks_curvature_bound(threat->threats()));
-  }
-  if (const auto* r = dynamic_cast<const RasterTerrain*>(&terrain)) {
-    double e = 0.0;
-    for (int row = 0; row + 1 < r->rows(); ++row) {
-      for (int c = 0; c + 1 < r->cols(); ++c) {
-        e = std::max(e, std::abs(r->value(c, row) - r->value(c + 1, row) - r->value(c, row + 1) +
-                                 r->value(c + 1, row + 1)));
-      }
-    }
-    return e / (r->cell_x_km() * r->cell_y_km());
-  }
-  return 0.0;
 }
 
 namespace {
@@ -268,7 +246,9 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
     double r_min = kInf;
     for (const Vec3& p : start) r_min = std::min(r_min, std::hypot(p.x, p.y));
     r_min = std::clamp(0.5 * r_min, 1e-3, 1.0);
-    const double curvature = margin_curvature(terrain, r_min);
+    // The sample margin's curvature (refine_model.hpp): a true bound for the analytic terrain,
+    // the inside of the cells for a raster, 0 when the terrain declares nothing.
+    const double curvature = terrain.piece_curvature_bound(r_min);
     Trajectory current = start;
     // The first round makes the big move on the coarse points (a QP over half the constraints);
     // the later ones settle on the fine points from there.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace uavplan {
 
@@ -48,6 +49,17 @@ double SineTerrain::slope_bound() const {
 double SineTerrain::slope_bound_along(double ux, double uy) const {
   // d/dt z1(p + t u) = A'(x) ux + C'(y) uy + B'(r) (grad r . u), and |grad r . u| <= 1.
   return a_slope(p_) * std::abs(ux) + std::abs(p_.e + p_.g) * std::abs(uy) + b_slope(p_);
+}
+
+double SineTerrain::curvature_bound(double r_min) const {
+  // docs/refinement.md §2: |A'' ux^2 + C'' uy^2| <= max(1 + |b|, |e| + |g|) and the Hessian of
+  // B(r) has eigenvalues B'' and B'/r with |B''| <= |c| d^2 + |f|^3, |B'/r| <= |c| d^2 + f^2/r.
+  const double ac = std::max(1.0 + std::abs(p_.b), std::abs(p_.e) + std::abs(p_.g));
+  const double f2 = p_.f * p_.f;
+  const double radial = f2 == 0.0 ? 0.0
+                                  : (r_min > 0.0 ? std::max(std::abs(p_.f) * f2, f2 / r_min)
+                                                 : std::numeric_limits<double>::infinity());
+  return ac + std::abs(p_.c) * p_.d * p_.d + radial;
 }
 
 }  // namespace uavplan

@@ -23,7 +23,9 @@ double GaussianPeak::add_gradient(double x, double y, double& gx, double& gy) co
 }
 
 ThreatTerrain::ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats)
-    : base_(std::move(base)), threats_(std::move(threats)) {
+    : base_(std::move(base)),
+      threats_(std::move(threats)),
+      peaks_(threats_.gaussian_peaks, base_->extent()) {
   for (const GaussianPeak& p : threats_.gaussian_peaks) {
     all_peaks_non_negative_ = all_peaks_non_negative_ && p.h_km >= 0.0;
   }
@@ -41,16 +43,63 @@ double GaussianPeak::slope_bound_along(double ux, double uy) const {
   return std::abs(h_km) * std::sqrt(2.0 / std::exp(1.0)) * std::hypot(ux / x1_km, uy / y1_km);
 }
 
+double GaussianPeaksTerrain::height_km(double x, double y) const {
+  double z2 = 0.0;
+  for (const GaussianPeak& p : peaks_) z2 += p.height_km(x, y);
+  return z2;
+}
+
+double GaussianPeaksTerrain::slope_bound() const {
+  double bound = 0.0;
+  for (const GaussianPeak& p : peaks_) bound += p.slope_bound();
+  return bound;
+}
+
+double GaussianPeaksTerrain::slope_bound_along(double ux, double uy) const {
+  double bound = 0.0;
+  for (const GaussianPeak& p : peaks_) bound += p.slope_bound_along(ux, uy);
+  return bound;
+}
+
+bool GaussianPeaksTerrain::gradient(double x, double y, double& gx, double& gy) const {
+  gx = gy = 0.0;
+  for (const GaussianPeak& p : peaks_) p.add_gradient(x, y, gx, gy);
+  return true;
+}
+
+double GaussianPeaksTerrain::curvature_bound(double) const {
+  // One term h exp(-q): D^2 = h e^{-rho^2} (q'^2 - 2 kappa^2), 0 <= q'^2 <= 4 rho^2 kappa^2, so
+  // |D^2| <= |h| kappa^2 max_rho e^{-rho^2} max(2, 4 rho^2 - 2) = 2 |h| / min(x1, y1)^2.
+  double h = 0.0;
+  for (const GaussianPeak& p : peaks_) {
+    const double m = std::min(p.x1_km, p.y1_km);
+    h += 2.0 * std::abs(p.h_km) / (m * m);
+  }
+  return h;
+}
+
+std::string GaussianPeaksTerrain::describe() const {
+  return std::to_string(peaks_.size()) + " Gaussian peaks (paper eq. 2)";
+}
+
 double ThreatTerrain::slope_bound_along(double ux, double uy) const {
-  double peaks = 0.0;
-  for (const GaussianPeak& p : threats_.gaussian_peaks) peaks += p.slope_bound_along(ux, uy);
-  return std::max(base_->slope_bound_along(ux, uy), peaks);
+  return std::max(base_->slope_bound_along(ux, uy), peaks_.slope_bound_along(ux, uy));
 }
 
 double ThreatTerrain::slope_bound() const {
-  double peaks = 0.0;
-  for (const GaussianPeak& p : threats_.gaussian_peaks) peaks += p.slope_bound();
-  return std::max(base_->slope_bound(), peaks);
+  return std::max(base_->slope_bound(), peaks_.slope_bound());
+}
+
+double ThreatTerrain::curvature_bound(double r_min_km) const {
+  return std::max(base_->curvature_bound(r_min_km), peaks_.curvature_bound(r_min_km));
+}
+
+double ThreatTerrain::piece_curvature_bound(double r_min_km) const {
+  return std::max(base_->piece_curvature_bound(r_min_km), peaks_.piece_curvature_bound(r_min_km));
+}
+
+Terrain::MaxOf ThreatTerrain::max_of() const {
+  return {base_.get(), threats_.empty() ? nullptr : &peaks_};
 }
 
 double ThreatTerrain::height_km(double x, double y) const {
@@ -69,15 +118,7 @@ double ThreatTerrain::height_km(double x, double y) const {
     }
     if (bound < z1 * (1.0 - 1e-12)) return z1;
   }
-  double z2 = 0.0;
-  for (const GaussianPeak& p : peaks) z2 += p.height_km(x, y);
-  return std::max(z1, z2);
-}
-
-double ThreatTerrain::peaks_height_km(double x, double y) const {
-  double z2 = 0.0;
-  for (const GaussianPeak& p : threats_.gaussian_peaks) z2 += p.height_km(x, y);
-  return z2;
+  return std::max(z1, peaks_.height_km(x, y));
 }
 
 bool ThreatTerrain::gradient(double x, double y, double& gx, double& gy) const {

@@ -12,7 +12,6 @@
 
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/terrain/terrain.hpp"
-#include "uavplan/terrain/threats.hpp"
 
 namespace uavplan {
 
@@ -68,14 +67,5 @@ struct TrajectoryCertificate {
 // if any segment is, else clear.
 TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajectory& nodes,
                                          double clearance_km, const CertifyOptions& options = {});
-
-// H with |d^2 z / ds^2| <= H along every horizontal line at distance >= r_min_km from the
-// origin, for each smooth branch of the terrain (eq. 1 and eq. 2 separately; the max of eq. 3
-// is handled branch by branch). +inf when the terrain has no such bound (a raster: its kinks at
-// cell edges). Between samples h apart on such a line, a margin >= H h^2 / 8 at the samples
-// proves the whole stretch clear; the refinement uses this.
-double line_curvature_bound(const Terrain& terrain, double r_min_km);
-// The same for eq. 2 alone: sum of 2 |h| / min(x1, y1)^2.
-double peaks_curvature_bound(const Threats& threats);
 
 }  // namespace uavplan

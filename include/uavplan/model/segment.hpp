@@ -65,6 +65,21 @@ constexpr double kMaxSampleIntervals = 1e7;
 // path through the terrain pass.
 int sample_intervals(double horizontal_km, double step_km);
 
+// The clearance samples s = first..last that the sampled rule checks on one segment of a
+// trajectory, sampled with m intervals. The trajectory's own endpoints are placed clear by
+// construction (spec section 2) and governed by the endpoint rule, so S (sample 0 of the first
+// segment, from_start) and T (sample m of the last, to_target) are not sampled (docs/model.md
+// §3). The lattice's edges, the evaluator, the infeasibility diagnosis and the refinement's
+// clearance points all take the range from here; the certified rule covers the whole closed
+// segment instead.
+struct SampleRange {
+  int first;
+  int last;
+};
+inline SampleRange clearance_samples(bool from_start, bool to_target, int m) {
+  return {from_start ? 1 : 0, to_target ? m - 1 : m};
+}
+
 // Horizontal position of sample s of m on the line a -> b: a + (b - a) * s / m.
 inline void sample_xy(double ax, double ay, double bx, double by, int s, int m, double& x,
                       double& y) {

@@ -22,12 +22,6 @@
 
 namespace uavplan {
 
-// Curvature H used for the sample margin. Analytic terrain: the bound of certified.hpp (sound
-// away from eq. 1's cone point at the origin). Raster: the largest |E| / (cx cy) of a bilinear
-// cell, which bounds the curvature inside cells but not at their edges; there the final
-// certified check decides and a failed round retries at a finer sample step.
-double margin_curvature(const Terrain& terrain, double r_min);
-
 class RefineModel {
  public:
   // Slack kept from every constraint boundary so that the evaluator's own comparisons (atan2
@@ -44,6 +38,9 @@ class RefineModel {
   // Clearance points whose margin at base exceeds screen_km are left out (inf: all kept); the
   // caller re-screens at the next iterate and verifies every accepted point in full.
   // angle_margin_deg (RefineOptions) is taken off every angle limit before the slacks.
+  // curvature: H of the sample margin, Terrain::piece_curvature_bound. Sound for the analytic
+  // terrain away from eq. 1's cone point; inside the cells only for a raster, whose kinks at
+  // cell edges the final certified check decides (a failed round retries at a finer step).
   RefineModel(const Problem& problem, const Trajectory& base, bool move_x, double sample_step_km,
               double curvature, double screen_km = kInf, double angle_margin_deg = 0.0)
       : problem_(problem),
@@ -65,13 +62,14 @@ class RefineModel {
     for (int i = 0; i + 1 < n_; ++i) {
       const int m = sample_intervals(horizontal_distance(base[i], base[i + 1]), sample_step_km);
       m_.push_back(m);
-      // j = 0 is node i (skipped for S, which is fixed); node i + 1 is j = 0 of the next
-      // segment, and T is fixed.
+      // The sampled rule's points (S and T not sampled), j = m left out: node i + 1 is j = 0 of
+      // the next segment.
       const Vec3& a = base[i];
       const Vec3& b = base[i + 1];
       const double dx = b.x - a.x, dy = b.y - a.y;
       const double delta = curvature_ * (dx * dx + dy * dy) / (8.0 * m * m);
-      for (int j = i == 0 ? 1 : 0; j < m; ++j) {
+      const SampleRange samples = clearance_samples(i == 0, i + 2 == n_, m);
+      for (int j = samples.first; j <= std::min(samples.last, m - 1); ++j) {
         const double s = static_cast<double>(j) / m;
         const double need = terrain_.height_km(a.x + dx * s, a.y + dy * s) + clearance_ + delta;
         if (a.z + (b.z - a.z) * s - need < screen_km) points_.push_back({i, j});

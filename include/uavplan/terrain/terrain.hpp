@@ -1,11 +1,24 @@
 // The one height interface: z(x, y) in km over a rectangular extent in km. Every planner and the
 // evaluator see terrain only through it, so an analytic surface and a raster DEM are
-// interchangeable (spec section 1).
+// interchangeable (spec section 1). What the certified clearance check and the refinement need
+// beyond heights are capabilities declared here too, so no code needs the concrete class.
 #pragma once
 
+#include <limits>
 #include <string>
 
+#include "uavplan/core/vec3.hpp"
+
 namespace uavplan {
+
+// The smallest clearance margin z(t) - clearance - height over a straight segment, where a
+// terrain can compute it exactly (Terrain::exact_min_margin): attained at parameter t (point
+// a + (b - a) t), found with `evaluations` height evaluations. km.
+struct SegmentMinimum {
+  double margin_km = std::numeric_limits<double>::infinity();
+  double t = 0.0;
+  long evaluations = 0;
+};
 
 struct Extent {
   double x_min_km = 0.0;
@@ -47,6 +60,54 @@ class Terrain {
     gx = gy = 0.0;
     return false;
   }
+
+  // Capabilities the certified clearance check (model/certified.hpp) and the refinement use in
+  // place of knowing the concrete class. Each default is the generic, still-correct behaviour; a
+  // terrain that declares nothing is certified from slope_bound() alone (docs/library.md says
+  // what a user terrain must provide for a certified clearance).
+
+  // H with |d^2 z / ds^2| <= H along every horizontal line, at points at least r_min_km from
+  // the frame's origin (x, y) = (0, 0), for each smooth branch of the surface (see max_of). The
+  // origin is eq. 1's cone point, where the paper's terrain has no curvature bound; a terrain
+  // without such a point ignores r_min_km. +inf (default) when unknown or when the surface has
+  // kinks (a raster's cell edges). Between samples h apart on such a line, a margin >= H h^2 / 8
+  // at the samples proves the stretch clear.
+  virtual double curvature_bound(double r_min_km) const {
+    (void)r_min_km;
+    return std::numeric_limits<double>::infinity();
+  }
+  // The same inside the surface's smooth pieces only, the kinks between them ignored (a raster:
+  // the largest |d^2 z / ds^2| inside a bilinear cell). Not a certificate: the refinement spaces
+  // its clearance margin with it and verifies every point it accepts. Default: curvature_bound
+  // where finite, else 0 (nothing known: no margin between samples).
+  virtual double piece_curvature_bound(double r_min_km) const {
+    const double h = curvature_bound(r_min_km);
+    return h < std::numeric_limits<double>::infinity() ? h : 0.0;
+  }
+  // The exact minimum over the closed segment a -> b of a.z + (b.z - a.z) t - clearance_km -
+  // height_km(a + (b - a) t), for a surface whose structure allows it (a bilinear raster: a
+  // quadratic between consecutive cell-edge crossings). False (default) when the terrain cannot;
+  // the certified check then bounds the minimum by branch and bound from slope_bound() and
+  // curvature_bound().
+  virtual bool exact_min_margin(const Vec3& a, const Vec3& b, double clearance_km,
+                                SegmentMinimum& out) const {
+    (void)a;
+    (void)b;
+    (void)clearance_km;
+    (void)out;
+    return false;
+  }
+  // Paper eq. 3's structure: height_km is max(base, overlay) of two terrains over the same
+  // extent (ThreatTerrain: the base and the sum of the Gaussian peaks; overlay null when it has
+  // none). The certified check bounds each smooth branch on its own, and the source check of a
+  // geo scenario lays the overlay over the source DEM as it lies over the base. Default: one
+  // surface, both null.
+  struct MaxOf {
+    const Terrain* base = nullptr;
+    const Terrain* overlay = nullptr;
+  };
+  virtual MaxOf max_of() const { return {}; }
+
   // One line for result files and tables, e.g. "sine (paper eq. 1)".
   virtual std::string describe() const = 0;
 };

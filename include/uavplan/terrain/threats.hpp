@@ -4,6 +4,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "uavplan/terrain/no_fly.hpp"
@@ -35,6 +37,29 @@ struct Threats {
   bool empty() const { return gaussian_peaks.empty(); }
 };
 
+// Eq. 2 alone: z2, the sum of the Gaussian peaks, over a given extent. ThreatTerrain's overlay
+// branch (Terrain::max_of); a smooth surface with closed-form bounds.
+class GaussianPeaksTerrain final : public Terrain {
+ public:
+  GaussianPeaksTerrain(std::vector<GaussianPeak> peaks, Extent extent)
+      : peaks_(std::move(peaks)), extent_(extent) {}
+  double height_km(double x_km, double y_km) const override;
+  Extent extent() const override { return extent_; }
+  // The sum of the peaks' bounds (a sum of functions is Lipschitz with the sum of constants).
+  double slope_bound() const override;
+  double slope_bound_along(double ux, double uy) const override;
+  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
+  // Sum of 2 |h| / min(x1, y1)^2 (docs/refinement.md §2); no singular point, so r_min_km is
+  // not used.
+  double curvature_bound(double r_min_km) const override;
+  std::string describe() const override;
+  const std::vector<GaussianPeak>& peaks() const { return peaks_; }
+
+ private:
+  std::vector<GaussianPeak> peaks_;
+  Extent extent_;
+};
+
 class ThreatTerrain final : public Terrain {
  public:
   ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats);
@@ -47,15 +72,22 @@ class ThreatTerrain final : public Terrain {
   double slope_bound_along(double ux, double uy) const override;
   // Gradient of the active branch of max(z1, z2) (z1 on a tie); false when the base has none.
   bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
-  // z2 alone (sum of the peaks, eq. 2) and its gradient.
-  double peaks_height_km(double x_km, double y_km) const;
+  // Each branch's bound, the larger taken: the base's and the peaks'.
+  double curvature_bound(double r_min_km) const override;
+  double piece_curvature_bound(double r_min_km) const override;
+  // {base, peaks}; the peaks are left out when there are none.
+  MaxOf max_of() const override;
+  // z2 alone (sum of the peaks, eq. 2).
+  double peaks_height_km(double x_km, double y_km) const { return peaks_.height_km(x_km, y_km); }
   std::string describe() const override;
   const Terrain& base() const { return *base_; }
+  const GaussianPeaksTerrain& peaks() const { return peaks_; }
   const Threats& threats() const { return threats_; }
 
  private:
   std::shared_ptr<const Terrain> base_;
   Threats threats_;
+  GaussianPeaksTerrain peaks_;
   bool all_peaks_non_negative_ = true;
 };
 

@@ -1,6 +1,8 @@
-// The shared "no feasible trajectory" diagnosis of the exact lattice planners: the DP reads
-// edge statuses from the lattice tables, the best-first planner decides them on demand with the
-// same check (EdgeChecker), so both give the same report. Defined in dp_planner.cpp.
+// The "no feasible trajectory" diagnosis, in the model so that every planner gives the same
+// precise reason: the DP reads edge statuses from the lattice tables, the best-first planner
+// decides them on demand with the same check (EdgeChecker), and a planner without a
+// reachability sweep of its own (GA, DPGA) asks diagnose_infeasible, which runs one on the
+// tables.
 #pragma once
 
 #include <functional>
@@ -9,7 +11,7 @@
 
 #include "uavplan/model/lattice.hpp"
 
-namespace uavplan::detail {
+namespace uavplan {
 
 // Status of the edge from node u of plane k by decision d (Lattice::edge_status semantics).
 using EdgeStatusFn = std::function<EdgeStatus(int k, int u, int d)>;
@@ -23,4 +25,11 @@ std::string diagnose_unreachable(const Problem& problem, const Lattice& lat, int
                                  const std::vector<double>& f_prev, int dy,
                                  const EdgeStatusFn& edge_status);
 
-}  // namespace uavplan::detail
+// The same report for a problem as a whole: a forward sweep from S over (node, incoming row
+// offset) states with the lattice's edge and turn tables, as the DP relaxes them, then
+// diagnose_unreachable at the first plane with no reachable state. Needs the edge tables
+// (Lattice::has_tables). When T is reachable it says so: a planner that reports infeasible then
+// missed an existing path.
+std::string diagnose_infeasible(const Problem& problem);
+
+}  // namespace uavplan
