@@ -1,7 +1,7 @@
-# Three short programs that use uavplan as a library (docs/library.md), built with the project
-# and run as tests so CI keeps them working. paper_planners is also what the consumer test builds
+# Four short programs that use uavplan as a library (docs/library.md, docs/adding_a_planner.md),
+# built with the project and run as tests so CI keeps them working. paper_planners is also what the consumer test builds
 # against an installed uavplan (tests/consumer).
-foreach(example paper_planners own_terrain dem_to_qgc)
+foreach(example paper_planners own_terrain own_planner dem_to_qgc)
   add_executable(example_${example} ${example}.cpp)
   target_link_libraries(example_${example} PRIVATE uavplan::uavplan)
   target_compile_options(example_${example} PRIVATE -Wall -Wextra)
@@ -10,6 +10,11 @@ endforeach()
 if(UAVPLAN_BUILD_TESTS)
   add_test(NAME example_paper_planners COMMAND example_paper_planners)
   add_test(NAME example_own_terrain COMMAND example_own_terrain)
+  add_test(NAME example_own_planner COMMAND example_own_planner)
+  add_test(NAME example_own_planner_in_docs
+           COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/adding_a_planner.md
+                   -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/own_planner.cpp
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_in_docs.cmake)
   add_test(NAME example_in_docs
            COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/library.md
                    -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/paper_planners.cpp

@@ -1,4 +1,4 @@
-# Checks that docs/library.md shows examples/paper_planners.cpp as the file is (cmake -P), so the
+# Checks that a docs page shows an example file as the file is (cmake -P), so the
 # documented program is the one that is built and run. Arguments: -DDOC=file -DEXAMPLE=file.
 file(READ ${DOC} doc)
 file(READ ${EXAMPLE} example)
