@@ -1,15 +1,17 @@
 // Example: planning over a terrain of your own. Any subclass of uavplan::Terrain (height, extent,
 // a slope bound) goes into Problem::build in place of the scenario's terrain; here a valley
 // between two ridges, written in closed form, which also declares a curvature bound so that the
-// clearance can be certified along every whole segment, not only at the samples. Two planners
-// plan over it under the certified rule and the evaluator re-checks each trajectory. Exit 0 when
-// both solved.
+// clearance can be certified along every whole segment, not only at the samples, and its
+// gradient so that the refinement can move the nodes off the lattice. Two planners plan over it
+// under the certified rule, the evaluator re-checks each trajectory, and the DP's is refined.
+// Exit 0 when both solved and the refined trajectory is feasible and certified clear.
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/registry.hpp"
+#include "uavplan/refine/refine.hpp"
 
 namespace {
 
@@ -33,6 +35,14 @@ class WindingValley final : public uavplan::Terrain {
   double curvature_bound(double) const override {
     return kHigh / (kWidth * kWidth) * (1.0 + (kAmp / kLen) * (kAmp / kLen)) +
            kHigh * std::exp(-0.5) / kWidth * kAmp / (kLen * kLen);
+  }
+  // dz/dy = phi'(d), dz/dx = -phi'(d) c'(x): what the refinement's NLopt model differentiates.
+  bool gradient(double x, double y, double& gx, double& gy) const override {
+    const double d = y - (50.0 + kAmp * std::sin(x / kLen));
+    const double dphi = kHigh * d / (kWidth * kWidth) * std::exp(-d * d / (2.0 * kWidth * kWidth));
+    gx = -dphi * kAmp / kLen * std::cos(x / kLen);
+    gy = dphi;
+    return true;
   }
   std::string describe() const override { return "winding valley (examples/own_terrain.cpp)"; }
 
@@ -58,8 +68,10 @@ int main() {
   std::printf("terrain  %s\n", problem.terrain().describe().c_str());
 
   int unsolved = 0;
+  Trajectory dp_nodes;
   for (const char* name : {"dp", "dpga"}) {
     const PlanResult r = make_planner(name)->plan(problem, PlanRequest{});
+    if (dp_nodes.empty()) dp_nodes = r.nodes;
     std::printf("%-5s %s, cost %.4f, min clearance %.3f km, evaluator (certified rule: %s): %s\n",
                 name, to_string(r.status), r.evaluation.cost, r.evaluation.min_clearance_km,
                 r.evaluation.certified_rule ? "on" : "off",
@@ -68,5 +80,12 @@ int main() {
     std::printf("\n");
     if (r.status != PlanStatus::solved || !r.evaluation.feasible) ++unsolved;
   }
-  return unsolved == 0 ? 0 : 1;
+  if (unsolved > 0) return 1;
+  // Off the lattice: the margin between its clearance points comes from the curvature bound.
+  const RefineResult refined = refine(problem, dp_nodes, RefineOptions{});
+  std::printf("refine %.4f -> %.4f, certified %s\n", refined.start_cost, refined.refined_cost,
+              to_string(refined.certified_verdict));
+  const bool ok =
+      refined.evaluation.feasible && refined.certified_verdict == CertifiedVerdict::clear;
+  return ok ? 0 : 1;
 }
