@@ -79,6 +79,10 @@ endif()
 add_test(NAME consumer_add_subdirectory
          COMMAND ${CMAKE_COMMAND} --fresh -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer/subproject
                  -B ${CMAKE_CURRENT_BINARY_DIR}/subproject -DUAVPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+# No library or CLI code casts to a concrete terrain: it asks Terrain's capabilities instead.
+add_test(NAME no_terrain_casts
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/no_terrain_casts.cmake)
 # Bounded resources and numbers that cannot overflow: memory estimates and the limit, count
 # rules, finite terrain, exceptions out of parallel regions, JSON depth and range, CLI ranges.
 uavplan_add_test(test_limits)

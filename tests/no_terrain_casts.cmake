@@ -1,0 +1,35 @@
+# Fails when library or CLI code casts to a concrete terrain class (cmake -P): what such code
+# needs from a terrain is a capability of Terrain (terrain/terrain.hpp), so that a user's own
+# terrain gets it too. The concrete classes are read from the terrain headers, so a new one is
+# covered without editing this file. Argument: -DSOURCE_DIR=the source tree.
+cmake_minimum_required(VERSION 3.25)
+file(GLOB terrain_headers ${SOURCE_DIR}/include/uavplan/terrain/*.hpp)
+set(classes "")
+foreach(header ${terrain_headers})
+  file(READ ${header} text)
+  string(REGEX MATCHALL "class [A-Za-z0-9_]+ (final )?: public Terrain" found "${text}")
+  foreach(decl ${found})
+    string(REGEX REPLACE "class ([A-Za-z0-9_]+) .*" "\\1" name "${decl}")
+    list(APPEND classes ${name})
+  endforeach()
+endforeach()
+list(LENGTH classes count)
+if(count LESS 3)
+  message(FATAL_ERROR "found only '${classes}' deriving from Terrain; the scan is broken")
+endif()
+list(JOIN classes "|" alternatives)
+file(GLOB_RECURSE sources ${SOURCE_DIR}/src/*.cpp ${SOURCE_DIR}/src/*.hpp
+     ${SOURCE_DIR}/include/*.hpp ${SOURCE_DIR}/apps/*.cpp ${SOURCE_DIR}/apps/*.hpp)
+# A report string, not a list: code lines hold semicolons.
+set(report "")
+foreach(source ${sources})
+  file(READ ${source} text)
+  string(REGEX MATCHALL "dynamic_cast<[^>]*(${alternatives})[ *&>]" found "${text}")
+  foreach(hit ${found})
+    string(APPEND report "${source}: ${hit}\n")
+  endforeach()
+endforeach()
+if(NOT report STREQUAL "")
+  message(FATAL_ERROR "casts to a concrete terrain (${alternatives}):\n${report}")
+endif()
+message(STATUS "no cast to any of ${alternatives}")
