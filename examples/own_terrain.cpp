@@ -1,13 +1,17 @@
 // Example: planning over a terrain of your own. Any subclass of uavplan::Terrain (height, extent,
 // a slope bound) goes into Problem::build in place of the scenario's terrain; here a valley
-// between two ridges, written in closed form. Two planners plan over it and the evaluator
-// re-checks each trajectory. Exit 0 when both solved.
+// between two ridges, written in closed form, which also declares a curvature bound so that the
+// clearance can be certified along every whole segment, not only at the samples, and its
+// gradient so that the refinement can move the nodes off the lattice. Two planners plan over it
+// under the certified rule, the evaluator re-checks each trajectory, and the DP's is refined.
+// Exit 0 when both solved and the refined trajectory is feasible and certified clear.
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "uavplan/model/problem.hpp"
 #include "uavplan/planners/registry.hpp"
+#include "uavplan/refine/refine.hpp"
 
 namespace {
 
@@ -24,6 +28,21 @@ class WindingValley final : public uavplan::Terrain {
   // lets the lattice skip clearance samples that are provably clear (+inf would be correct too).
   double slope_bound() const override {
     return kHigh * std::exp(-0.5) / kWidth * std::sqrt(1.0 + (kAmp / kLen) * (kAmp / kLen));
+  }
+  // Along a horizontal line z'' = phi''(d) d'^2 + phi'(d) d'' with phi(d) = H (1 - e^(-d^2 / (2
+  // w^2))): |phi''| <= H / w^2, |phi'| <= H e^(-1/2) / w, d'^2 <= 1 + (A / L)^2, |d''| <= A / L^2.
+  // The certified clearance check uses it to prove whole segments clear (model/certified.hpp).
+  double curvature_bound(double) const override {
+    return kHigh / (kWidth * kWidth) * (1.0 + (kAmp / kLen) * (kAmp / kLen)) +
+           kHigh * std::exp(-0.5) / kWidth * kAmp / (kLen * kLen);
+  }
+  // dz/dy = phi'(d), dz/dx = -phi'(d) c'(x): what the refinement's NLopt model differentiates.
+  bool gradient(double x, double y, double& gx, double& gy) const override {
+    const double d = y - (50.0 + kAmp * std::sin(x / kLen));
+    const double dphi = kHigh * d / (kWidth * kWidth) * std::exp(-d * d / (2.0 * kWidth * kWidth));
+    gx = -dphi * kAmp / kLen * std::cos(x / kLen);
+    gy = dphi;
+    return true;
   }
   std::string describe() const override { return "winding valley (examples/own_terrain.cpp)"; }
 
@@ -42,18 +61,31 @@ int main() {
   scenario.target = {98.0, 50.0, 0.0};
   scenario.lattice.n = 13;
   scenario.lattice.h_y_km = 2.5;  // rows 2.5 km apart, so the valley can be followed
+  // Every segment proven clear over its whole length (with the curvature bound above), not only
+  // at the spec's samples.
+  scenario.constraints.certified_clearance = true;
   const Problem problem = Problem::build(scenario, std::make_shared<WindingValley>());
   std::printf("terrain  %s\n", problem.terrain().describe().c_str());
 
   int unsolved = 0;
+  Trajectory dp_nodes;
   for (const char* name : {"dp", "dpga"}) {
     const PlanResult r = make_planner(name)->plan(problem, PlanRequest{});
-    std::printf("%-5s %s, cost %.4f, min clearance %.3f km, evaluator: %s\n", name,
-                to_string(r.status), r.evaluation.cost, r.evaluation.min_clearance_km,
+    if (dp_nodes.empty()) dp_nodes = r.nodes;
+    std::printf("%-5s %s, cost %.4f, min clearance %.3f km, evaluator (certified rule: %s): %s\n",
+                name, to_string(r.status), r.evaluation.cost, r.evaluation.min_clearance_km,
+                r.evaluation.certified_rule ? "on" : "off",
                 r.evaluation.feasible ? "feasible" : "infeasible");
     for (const Vec3& p : r.nodes) std::printf("  (%5.1f, %5.1f, %4.1f)", p.x, p.y, p.z);
     std::printf("\n");
     if (r.status != PlanStatus::solved || !r.evaluation.feasible) ++unsolved;
   }
-  return unsolved == 0 ? 0 : 1;
+  if (unsolved > 0) return 1;
+  // Off the lattice: the margin between its clearance points comes from the curvature bound.
+  const RefineResult refined = refine(problem, dp_nodes, RefineOptions{});
+  std::printf("refine %.4f -> %.4f, certified %s\n", refined.start_cost, refined.refined_cost,
+              to_string(refined.certified_verdict));
+  const bool ok =
+      refined.evaluation.feasible && refined.certified_verdict == CertifiedVerdict::clear;
+  return ok ? 0 : 1;
 }

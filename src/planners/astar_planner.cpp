@@ -29,11 +29,11 @@
 #include <unordered_map>
 #include <vector>
 
-#include "planners/detail/diagnose.hpp"
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/boundary.hpp"
+#include "uavplan/model/diagnosis.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
@@ -274,7 +274,7 @@ class AstarSearch {
           line(kk, lat_.row(kk, uu), lat_.decision_di(d))[kk == 0 ? 0 : lat_.level(kk, uu)];
       return checker_.check(kk, uu, d, lowest, cost);
     };
-    return detail::diagnose_unreachable(problem_, lat_, k, f_prev, dy_, status);
+    return diagnose_unreachable(problem_, lat_, k, f_prev, dy_, status);
   }
 
   bool budget_hit() const { return budget_hit_; }
