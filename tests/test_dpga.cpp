@@ -60,8 +60,8 @@ TEST(Dpga, QEqualsOneIsTheGa) {
   d.equal_effort = true;  // eq. 18 with q = 1: M1 = M, N1 = N
   d.population = 40;
   d.generations = 30;
-  EXPECT_EQ(d.effective_stage_population(), 40);
-  EXPECT_EQ(d.effective_stage_generations(), 30);
+  EXPECT_EQ(d.stage_ga_size(p.lattice()).population, 40);
+  EXPECT_EQ(d.stage_ga_size(p.lattice()).generations, 30);
   for (std::uint64_t s : {1u, 5u}) {
     for (int threads : {1, 2}) {
       const PlanResult a = GaPlanner(g).plan(p, plan_request(s, threads));
@@ -133,11 +133,29 @@ TEST(Dpga, EqualEffortSplitsTheGaBudgetByEq18) {
   o.q = 4;
   o.population = 100;
   o.generations = 200;
-  EXPECT_EQ(o.effective_stage_population(), 25);
-  EXPECT_EQ(o.effective_stage_generations(), 50);  // 25 * 50 = 100 * 200 / 16
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).population, 25);
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).generations, 50);  // 25 * 50 = 100 * 200 / 16
   const auto planner = make_planner("dpga", {{"q", 4}, {"equal_effort", true}});
   EXPECT_EQ(planner->options_json()["stage_population"], 25);
   EXPECT_EQ(planner->options_json()["stage_generations"], 50);
+}
+
+// The stage GA is sized from the lattice unless given: 60 x 15 on the paper preset with q = 4
+// (p = 5 edges per stage, 25 decisions per node), smaller on n = 10 (p = 2, 81 decisions);
+// given values win, "auto" is the rule, and the result's options carry the sizes used.
+TEST(Dpga, StageGaSizedFromTheLatticeUnlessGiven) {
+  const DpgaOptions o;
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).population, 60);
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).generations, 15);
+  EXPECT_EQ(o.stage_ga_size(paper(10).lattice()).population, 54);  // 60 sqrt(0.81)
+  EXPECT_EQ(o.stage_ga_size(paper(10).lattice()).generations, 14);
+  const auto given =
+      make_planner("dpga", {{"stage_population", 30}, {"stage_generations", "auto"}});
+  const PlanResult r = given->plan(paper(20), plan_request(1, 1));
+  EXPECT_EQ(given->options_json()["stage_generations"], "auto");
+  EXPECT_EQ(r.options["stage_population"], 30);
+  EXPECT_EQ(r.options["stage_generations"], 15);
+  EXPECT_EQ(r.details["stage_population"], 30);
 }
 
 void expect_rejected(const nlohmann::json& options, const std::string& field) {

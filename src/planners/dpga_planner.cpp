@@ -115,6 +115,7 @@ MemoryEstimate dpga_memory(const DpgaOptions& options, const Lattice& lat,
   const double dy = detail::offset_count(lat);
   const double pairs = static_cast<double>(options.max_states) * options.max_targets;
   MemoryEstimate e = detail::reach_memory(lat);
+  for (int k = 0; k < lat.planes(); ++k) e.add(lat.plane_size(k), sizeof(double));  // free_
   double stage_max = 0.0;
   for (std::size_t i = 0; i < b.size(); ++i) {
     const double states = lat.plane_size(b[i]) * dy;
@@ -122,10 +123,10 @@ MemoryEstimate dpga_memory(const DpgaOptions& options, const Lattice& lat,
     // Boundary i: its index and at most one state (with its segment) per (node, offset).
     e.add(states, sizeof(int) + sizeof(State) + len * sizeof(int));
     if (i == 0) continue;
-    // Stage i, freed before the next: forward marks, screening scores, the reach mask, the
-    // (source, target) pairs, every run's result and the populations of the runs in flight.
+    // Stage i, freed before the next: forward marks and costs, screening scores, the reach mask,
+    // the (source, target) pairs, every run's result and the populations of the runs in flight.
     MemoryEstimate st;
-    for (int k = b[i - 1]; k <= b[i]; ++k) st.add(lat.plane_size(k) * dy, 1.0);
+    for (int k = b[i - 1]; k <= b[i]; ++k) st.add(lat.plane_size(k), dy + sizeof(double));
     st.add(lat.plane_size(b[i - 1]) * dy + lat.plane_size(b[i]), 4 * sizeof(double));
     st.add(detail::reach_mask_memory(lat, b[i - 1], b[i], options.max_targets));
     st.add(pairs, 2 * sizeof(int) + sizeof(detail::SegmentResult));
@@ -137,36 +138,78 @@ MemoryEstimate dpga_memory(const DpgaOptions& options, const Lattice& lat,
   return e.add(stage_max, 1.0);
 }
 
+int eq18_population(const DpgaOptions& o) {
+  return std::max(4, static_cast<int>(std::lround(static_cast<double>(o.population) / o.q)));
+}
+
+int eq18_generations(const DpgaOptions& o) {
+  const double budget = static_cast<double>(o.population) * o.generations / (double(o.q) * o.q);
+  return std::max(1, static_cast<int>(std::lround(budget / eq18_population(o))));
+}
+
+// The smallest stage population the lattice rule gives, so the operator options (tournament of
+// 3, one elite by default) can be checked before the lattice is known.
+constexpr int kMinAutoPopulation = 10;
+
+// The stage GA size from the lattice. A stage segment of p edges has p - 1 free nodes, each
+// moved by mutation among up to D = decisions-per-node candidates, so the search space a run
+// must cover grows as s = (p - 1) D; the budget M1 N1 grows linearly with s, split evenly
+// between population and generations (each by sqrt(s)), calibrated to 60 x 15 at s = 100, the
+// paper preset with q = 4 (p = 5, D = 25), where that size met 200 of 200 per-segment trials.
+StageGaSize lattice_stage_ga_size(int p, int decisions) {
+  const double scale = std::sqrt(std::max(0, p - 1) * static_cast<double>(decisions) / 100.0);
+  return {std::max(kMinAutoPopulation, static_cast<int>(std::lround(60.0 * scale))),
+          std::max(1, static_cast<int>(std::lround(15.0 * scale)))};
+}
+
+// An integer option that may also be given as "auto" (unset: the lattice rule).
+void read_auto_option(const nlohmann::json& j, const char* key, std::optional<int>& out) {
+  if (!j.contains(key)) return;
+  if (j.at(key) == "auto") {
+    out.reset();
+    return;
+  }
+  int v = 0;
+  detail::read_option(j, key, v);
+  out = v;
+}
+
 }  // namespace
 
 void DpgaOptions::validate() const {
   check_option(q >= 1, "q", q, "must be >= 1 (and <= n - 1)");
-  check_option(stage_population >= 2, "stage_population", stage_population, "must be >= 2");
-  check_option(stage_generations >= 0, "stage_generations", stage_generations, "must be >= 0");
+  check_option(stage_population.value_or(2) >= 2, "stage_population", stage_population.value_or(2),
+               "must be >= 2");
+  check_option(stage_generations.value_or(0) >= 0, "stage_generations",
+               stage_generations.value_or(0), "must be >= 0");
   check_option(population >= 2, "population", population, "must be >= 2");
   check_option(generations >= 0, "generations", generations, "must be >= 0");
   check_option(screening == "bound" || screening == "pareto", "screening", screening,
                "must be \"bound\" or \"pareto\"");
   check_option(max_states >= 1, "max_states", max_states, "must be >= 1");
   check_option(max_targets >= 1, "max_targets", max_targets, "must be >= 1");
-  detail::check_operator_options(*this, effective_stage_population());
+  if (equal_effort || stage_population) {
+    detail::check_operator_options(*this,
+                                   equal_effort ? eq18_population(*this) : *stage_population);
+  } else {
+    detail::check_operator_options(*this, kMinAutoPopulation);
+  }
 }
 
-int DpgaOptions::effective_stage_population() const {
-  if (!equal_effort) return stage_population;
-  return std::max(4, static_cast<int>(std::lround(static_cast<double>(population) / q)));
-}
-
-int DpgaOptions::effective_stage_generations() const {
-  if (!equal_effort) return stage_generations;
-  const double budget = static_cast<double>(population) * generations / (double(q) * q);  // eq. 18
-  return std::max(1, static_cast<int>(std::lround(budget / effective_stage_population())));
+StageGaSize DpgaOptions::stage_ga_size(const Lattice& lat) const {
+  if (equal_effort) return {eq18_population(*this), eq18_generations(*this)};
+  const StageGaSize rule = lattice_stage_ga_size(lat.planes() / q, lat.decisions());
+  return {stage_population.value_or(rule.population), stage_generations.value_or(rule.generations)};
 }
 
 nlohmann::json DpgaOptions::to_json() const {
+  auto size = [&](const std::optional<int>& given, int eq18) -> nlohmann::json {
+    if (equal_effort) return eq18;
+    return given ? nlohmann::json(*given) : nlohmann::json("auto");
+  };
   nlohmann::json j = {{"q", q},
-                      {"stage_population", effective_stage_population()},
-                      {"stage_generations", effective_stage_generations()},
+                      {"stage_population", size(stage_population, eq18_population(*this))},
+                      {"stage_generations", size(stage_generations, eq18_generations(*this))},
                       {"equal_effort", equal_effort},
                       {"population", population},
                       {"generations", generations},
@@ -180,8 +223,8 @@ nlohmann::json DpgaOptions::to_json() const {
 DpgaOptions DpgaOptions::from_json(const nlohmann::json& j) {
   DpgaOptions o;
   detail::read_option(j, "q", o.q);
-  detail::read_option(j, "stage_population", o.stage_population);
-  detail::read_option(j, "stage_generations", o.stage_generations);
+  read_auto_option(j, "stage_population", o.stage_population);
+  read_auto_option(j, "stage_generations", o.stage_generations);
   detail::read_operator_options(j, o);
   detail::read_option(j, "equal_effort", o.equal_effort);
   detail::read_option(j, "population", o.population);
@@ -207,8 +250,10 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
   const int dy = detail::offset_count(lat);
   const int threads = std::max(1, request.threads);
   const bool pareto = options_.screening == "pareto";
-  const detail::GaParams params{options_.effective_stage_population(),
-                                options_.effective_stage_generations(),
+  const StageGaSize size = options_.stage_ga_size(lat);
+  detail::check_operator_options(options_, size.population);
+  const detail::GaParams params{size.population,
+                                size.generations,
                                 options_.crossover_probability,
                                 options_.mutation_probability,
                                 options_.tournament_size,
@@ -316,14 +361,22 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
           }
         }
         info["targets_feasible"] = feasible.size();
-        // Cost so far at a target, before planning: the best kept source plus the segment bound.
-        std::vector<double> fhat(feasible.size(), kInf);
-        for (std::size_t t = 0; t < feasible.size(); ++t) {
-          for (int s : kept) {
-            fhat[t] = std::min(fhat[t],
-                               src[s].f + bounds.segment_bound(k0, src[s].node, k1, feasible[t]));
+        std::vector<std::vector<double>> fc(k1 - k0 + 1);
+        for (int k = k0; k <= k1; ++k) fc[k - k0].assign(lat.plane_size(k), kInf);
+        for (int s : kept) fc[0][src[s].node] = std::min(fc[0][src[s].node], src[s].f);
+        for (int k = k0; k < k1; ++k) {
+          for (int u = 0; u < lat.plane_size(k); ++u) {
+            if (fc[k - k0][u] == kInf) continue;
+            for (int d = 0; d < lat.decisions(); ++d) {
+              const double c = lat.edge_cost(k, u, d);
+              if (c == kInf) continue;
+              double& to = fc[k + 1 - k0][lat.edge_target(k, u, d)];
+              to = std::min(to, fc[k - k0][u] + c);
+            }
           }
         }
+        std::vector<double> fhat(feasible.size(), kInf);
+        for (std::size_t t = 0; t < feasible.size(); ++t) fhat[t] = fc[k1 - k0][feasible[t]];
         std::vector<int> chosen;
         if (pareto) {
           std::vector<double> m(feasible.size());
@@ -422,6 +475,8 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
   }
 
   result.evaluations = evaluations;
+  result.options["stage_population"] = params.population;  // as used on this lattice
+  result.options["stage_generations"] = params.generations;
   result.details = {{"q", q},
                     {"boundaries", b},
                     {"stage_population", params.population},

@@ -7,16 +7,26 @@
 // q = 1 is the GA (same seed and budget give the same result); q = n - 1 is the exact DP.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "uavplan/planners/planner.hpp"
 
 namespace uavplan {
 
+class Lattice;
+
+// The stage GA's population M1 and generations N1 as a plan uses them.
+struct StageGaSize {
+  int population = 0;
+  int generations = 0;
+};
+
 struct DpgaOptions {
-  int q = 4;                           // stages (eq. 11); 1 <= q <= n - 1
-  int stage_population = 60;           // M1 of each stage GA run
-  int stage_generations = 15;          // N1 of each stage GA run
+  int q = 4;  // stages (eq. 11); 1 <= q <= n - 1
+  // M1 and N1 of each stage GA run; unset: sized from the lattice by stage_ga_size().
+  std::optional<int> stage_population;
+  std::optional<int> stage_generations;
   double crossover_probability = 0.9;  // p_c of the stage GA
   double mutation_probability = 1.0;   // p_m of the stage GA
   int tournament_size = 3;
@@ -33,9 +43,9 @@ struct DpgaOptions {
   void validate() const;
   nlohmann::json to_json() const;
   static DpgaOptions from_json(const nlohmann::json& j);
-  // The stage GA budget actually used (eq. 18 applied when equal_effort).
-  int effective_stage_population() const;
-  int effective_stage_generations() const;
+  // The stage GA budget a plan on `lat` uses: eq. 18 when equal_effort, else the values given,
+  // else the lattice rule of docs/planners.md (60 x 15 on the paper preset with q = 4).
+  StageGaSize stage_ga_size(const Lattice& lat) const;
 };
 
 class DpgaPlanner final : public Planner {

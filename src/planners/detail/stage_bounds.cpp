@@ -20,19 +20,28 @@ StageBounds::StageBounds(const Problem& problem)
   rows_ = lat_.row_max() - lat_.row_min() + 1;
   dy_ = 2 * ly + 1;
   zlb_.assign(n, std::vector<double>(rows_, kInf));
-  zmin_.assign(n, kInf);
   for (int k = 0; k < n; ++k) {
     for (int u = 0; u < lat_.plane_size(k); ++u) {
       if (!lat_.node_clear(k, u)) continue;
       double& z = zlb_[k][lat_.row(k, u) - lat_.row_min()];
       z = std::min(z, lat_.node(k, u).z);
-      zmin_[k] = std::min(zmin_[k], lat_.node(k, u).z);
     }
   }
-  dx2_prefix_.assign(n, 0.0);
-  for (int k = 0; k + 1 < n; ++k) {
-    const double dx = lat_.node(k + 1, 0).x - lat_.node(k, 0).x;
-    dx2_prefix_[k + 1] = dx2_prefix_[k] + dx * dx;
+  // Exact cost-to-go over the edge tables with the turn limit dropped: one pass over the edges.
+  free_.assign(n, {});
+  free_[n - 1].assign(lat_.plane_size(n - 1), 0.0);
+  for (int k = n - 2; k >= 0; --k) {
+    free_[k].assign(lat_.plane_size(k), kInf);
+    for (int u = 0; u < lat_.plane_size(k); ++u) {
+      if (!lat_.live(k, u)) continue;
+      double best = kInf;
+      for (int d = 0; d < lat_.decisions(); ++d) {
+        const double c = lat_.edge_cost(k, u, d);
+        if (c == kInf) continue;
+        best = std::min(best, c + free_[k + 1][lat_.edge_target(k, u, d)]);
+      }
+      free_[k][u] = best;
+    }
   }
   // Relaxed backward DP over (plane, row, incoming offset).
   const double zt = lat_.node(n - 1, 0).z;
@@ -78,18 +87,7 @@ double StageBounds::cost_to_go_bound(int k, int u, int a) const {
   const double zt = lat_.node(n - 1, 0).z;
   const double g = g_[k][row_index(k, u) * dy_ + (k == 0 ? lat_.l_y() : a)];
   const int r = n - 1 - k;
-  return w2_ * z / 2 + g + w1_ * (z - zt) * (z - zt) / r;
-}
-
-double StageBounds::segment_bound(int k0, int u0, int k1, int u1) const {
-  const Vec3& a = lat_.node(k0, u0);
-  const Vec3& b = lat_.node(k1, u1);
-  const int r = k1 - k0;
-  double heights = a.z / 2 + b.z / 2;
-  for (int k = k0 + 1; k < k1; ++k) heights += zmin_[k];
-  return w1_ * (dx2_prefix_[k1] - dx2_prefix_[k0] + (b.y - a.y) * (b.y - a.y) / r +
-                (b.z - a.z) * (b.z - a.z) / r) +
-         w2_ * heights;
+  return std::max(free_[k][u], w2_ * z / 2 + g + w1_ * (z - zt) * (z - zt) / r);
 }
 
 double StageBounds::best_state_value(int k, int u) const {
