@@ -39,11 +39,11 @@ TEST(Dpga, QEqualsNMinusOneIsTheExactDp) {
     const Problem& p = paper(n);
     DpgaOptions o;
     o.q = n - 1;
-    for (const char* rule : {"bound", "pareto"}) {
+    for (Screening rule : {Screening::bound, Screening::pareto}) {
       o.screening = rule;
       const PlanResult r = DpgaPlanner(o).plan(p, plan_request(3, 1));
       ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-      EXPECT_NEAR(r.cost, dp_cost(p), 1e-9) << "n = " << n << ", " << rule;
+      EXPECT_NEAR(r.cost, dp_cost(p), 1e-9) << "n = " << n << ", " << to_string(rule);
       EXPECT_EQ(r.details["ga_runs"], 0);
       EXPECT_EQ(r.history.size(), static_cast<std::size_t>(n - 1));
     }
@@ -92,7 +92,7 @@ DpgaOptions small_q4() {
 TEST(Dpga, FeasibleNeverBelowOptimumWithStageHistory) {
   const Problem& p = paper(20);
   const double opt = dp_cost(p);
-  for (const char* rule : {"bound", "pareto"}) {
+  for (Screening rule : {Screening::bound, Screening::pareto}) {
     DpgaOptions o = small_q4();
     o.screening = rule;
     for (std::uint64_t s : {1u, 2u}) {
@@ -136,8 +136,9 @@ TEST(Dpga, EqualEffortSplitsTheGaBudgetByEq18) {
   EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).population, 25);
   EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).generations, 50);  // 25 * 50 = 100 * 200 / 16
   const auto planner = make_planner("dpga", {{"q", 4}, {"equal_effort", true}});
-  EXPECT_EQ(planner->options_json()["stage_population"], 25);
-  EXPECT_EQ(planner->options_json()["stage_generations"], 50);
+  const PlanResult r = planner->plan(paper(20), plan_request(1, 1));
+  EXPECT_EQ(r.options["stage_population"], 25);  // the options as used
+  EXPECT_EQ(r.options["stage_generations"], 50);
 }
 
 // The stage GA is sized from the lattice unless given: 60 x 15 on the paper preset with q = 4
@@ -171,6 +172,9 @@ TEST(Dpga, BadOptionsNameTheOption) {
   expect_rejected({{"q", 0}}, "options.q");
   expect_rejected({{"q", 2.5}}, "options.q");
   expect_rejected({{"screening", "greedy"}}, "options.screening");
+  expect_rejected({{"screening", 1}}, "options.screening");
+  expect_rejected({{"stage_generations", "many"}}, "options.stage_generations");
+  expect_rejected({{"tournament_size", 61}, {"stage_population", 60}}, "options.tournament_size");
   expect_rejected({{"equal_effort", "yes"}}, "options.equal_effort");
   expect_rejected({{"max_states", 0}}, "options.max_states");
   expect_rejected({{"max_targets", 0}}, "options.max_targets");

@@ -65,7 +65,7 @@ TEST(SegmentGa, OperatorsKeepIndividualsOnTheLatticeAndFeasible) {
   const Lattice& lat = p.lattice();
   const int n = lat.planes();
   const detail::ReachMask mask(lat, 0, n - 1, {0}, nullptr);
-  detail::GaParams params{16, 12, 1.0, 1.0, 2, 1};
+  detail::GaParams params{{1.0, 1.0, 2, 1}, 16, 12};  // p_c, p_m, tournament, elites; M x N
   detail::Segment seg;
   seg.k1 = n - 1;
   seg.a0 = lat.l_y();
@@ -108,8 +108,8 @@ TEST(SegmentGa, StageSegmentRespectsSourceTurnAndTarget) {
   ASSERT_TRUE(mask.test(5, u0, a0, 0));
   const detail::Segment seg{5, 10, u0, a0, u1, 0};
   for (std::uint64_t s = 1; s <= 10; ++s) {
-    const auto r = detail::run_segment_ga(lat, seg, mask, reach[10].data(), {12, 8, 1.0, 1.0, 2, 1},
-                                          s, 1, true);
+    const auto r = detail::run_segment_ga(lat, seg, mask, reach[10].data(),
+                                          {{1.0, 1.0, 2, 1}, 12, 8}, s, 1, true);
     ASSERT_TRUE(r.feasible);
     EXPECT_EQ(r.path.front(), u0);
     EXPECT_EQ(r.path.back(), u1);

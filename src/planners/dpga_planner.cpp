@@ -7,7 +7,8 @@
 // candidate targets (nodes forward-reachable from the sources and backward-reachable to T) to
 // max_targets, by the paper's non-inferior rule on (cost so far, M of eq. 10) or by this
 // project's lower-bound rule (f + h); a stage of single edges runs no GA and is screened by
-// nothing, which makes q = n - 1 the exact DP. The GA runs of a stage are independent and run in
+// nothing, which makes q = n - 1 the exact DP. Unless given, the stage GA's size follows the
+// lattice (decisions per node, stage length). The GA runs of a stage are independent and run in
 // parallel; each draws from derive_seed(seed, {stage, run}) and results are combined in run
 // order, so the result does not depend on the thread count.
 #include "uavplan/planners/dpga_planner.hpp"
@@ -31,8 +32,6 @@ namespace uavplan {
 namespace {
 
 constexpr double kInf = Lattice::kInfinity;
-
-using detail::check_option;
 
 struct State {
   int node = 0;
@@ -153,8 +152,8 @@ constexpr int kMinAutoPopulation = 10;
 
 // The stage GA size from the lattice. A stage segment of p edges has p - 1 free nodes, each
 // moved by mutation among up to D = decisions-per-node candidates, so the search space a run
-// must cover grows as s = (p - 1) D; the budget M1 N1 grows linearly with s, split evenly
-// between population and generations (each by sqrt(s)), calibrated to 60 x 15 at s = 100, the
+// must cover grows as s = (p - 1) D / 100; the budget M1 N1 grows linearly with s, split evenly
+// between population and generations (each by sqrt(s)), calibrated to 60 x 15 at s = 1, the
 // paper preset with q = 4 (p = 5, D = 25), where that size met 200 of 200 per-segment trials.
 StageGaSize lattice_stage_ga_size(int p, int decisions) {
   const double scale = std::sqrt(std::max(0, p - 1) * static_cast<double>(decisions) / 100.0);
@@ -162,39 +161,67 @@ StageGaSize lattice_stage_ga_size(int p, int decisions) {
           std::max(1, static_cast<int>(std::lround(15.0 * scale)))};
 }
 
-// An integer option that may also be given as "auto" (unset: the lattice rule).
-void read_auto_option(const nlohmann::json& j, const char* key, std::optional<int>& out) {
-  if (!j.contains(key)) return;
-  if (j.at(key) == "auto") {
-    out.reset();
-    return;
-  }
-  int v = 0;
-  detail::read_option(j, key, v);
-  out = v;
+const std::vector<detail::OptionField<DpgaOptions>>& fields() {
+  using O = DpgaOptions;
+  static const std::vector<detail::OptionField<O>> table = [] {
+    std::vector<detail::OptionField<O>> t = {
+        {"q", &O::q, [](const O& o) { return o.q >= 1; }, "must be >= 1 (and <= n - 1)",
+         "stages (eq. 11)"},
+        {"stage_population", &O::stage_population,
+         [](const O& o) { return o.stage_population.value_or(2) >= 2; }, "must be >= 2 or \"auto\"",
+         "M1 of each stage GA run; auto: from the lattice"},
+        {"stage_generations", &O::stage_generations,
+         [](const O& o) { return o.stage_generations.value_or(0) >= 0; },
+         "must be >= 0 or \"auto\"", "N1 of each stage GA run; auto: from the lattice"},
+        {"equal_effort", &O::equal_effort, nullptr, "",
+         "true: M1, N1 from eq. 18 and (population, generations)"},
+        {"population", &O::population, [](const O& o) { return o.population >= 2; }, "must be >= 2",
+         "M of the GA budget N*M that eq. 18 splits"},
+        {"generations", &O::generations, [](const O& o) { return o.generations >= 0; },
+         "must be >= 0", "N of the GA budget N*M that eq. 18 splits"},
+        {"screening", &O::screening, nullptr, "must be one of bound, pareto",
+         "bound: f + admissible cost-to-go bound; pareto: the paper's non-inferior rule"},
+        {"max_states", &O::max_states, [](const O& o) { return o.max_states >= 1; }, "must be >= 1",
+         "boundary states kept as GA sources per stage"},
+        {"max_targets", &O::max_targets, [](const O& o) { return o.max_targets >= 1; },
+         "must be >= 1", "boundary nodes kept as GA targets per stage"},
+    };
+    for (auto& f : detail::operator_fields<O>()) t.push_back(f);
+    return t;
+  }();
+  return table;
 }
 
 }  // namespace
 
-void DpgaOptions::validate() const {
-  check_option(q >= 1, "q", q, "must be >= 1 (and <= n - 1)");
-  check_option(stage_population.value_or(2) >= 2, "stage_population", stage_population.value_or(2),
-               "must be >= 2");
-  check_option(stage_generations.value_or(0) >= 0, "stage_generations",
-               stage_generations.value_or(0), "must be >= 0");
-  check_option(population >= 2, "population", population, "must be >= 2");
-  check_option(generations >= 0, "generations", generations, "must be >= 0");
-  check_option(screening == "bound" || screening == "pareto", "screening", screening,
-               "must be \"bound\" or \"pareto\"");
-  check_option(max_states >= 1, "max_states", max_states, "must be >= 1");
-  check_option(max_targets >= 1, "max_targets", max_targets, "must be >= 1");
-  if (equal_effort || stage_population) {
-    detail::check_operator_options(*this,
-                                   equal_effort ? eq18_population(*this) : *stage_population);
-  } else {
-    detail::check_operator_options(*this, kMinAutoPopulation);
-  }
+int detail::operator_population(const DpgaOptions& o) {
+  if (o.equal_effort) return eq18_population(o);
+  return o.stage_population.value_or(kMinAutoPopulation);
 }
+
+const char* to_string(Screening screening) {
+  switch (screening) {
+    case Screening::bound:
+      return "bound";
+    case Screening::pareto:
+      return "pareto";
+  }
+  return "?";
+}
+
+bool from_string(const std::string& value, Screening* out) {
+  for (Screening s : {Screening::bound, Screening::pareto}) {
+    if (value == to_string(s)) {
+      *out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string screening_names() { return "bound, pareto"; }
+
+void DpgaOptions::validate() const { detail::check_fields(fields(), *this); }
 
 StageGaSize DpgaOptions::stage_ga_size(const Lattice& lat) const {
   if (equal_effort) return {eq18_population(*this), eq18_generations(*this)};
@@ -202,39 +229,330 @@ StageGaSize DpgaOptions::stage_ga_size(const Lattice& lat) const {
   return {stage_population.value_or(rule.population), stage_generations.value_or(rule.generations)};
 }
 
-nlohmann::json DpgaOptions::to_json() const {
-  auto size = [&](const std::optional<int>& given, int eq18) -> nlohmann::json {
-    if (equal_effort) return eq18;
-    return given ? nlohmann::json(*given) : nlohmann::json("auto");
-  };
-  nlohmann::json j = {{"q", q},
-                      {"stage_population", size(stage_population, eq18_population(*this))},
-                      {"stage_generations", size(stage_generations, eq18_generations(*this))},
-                      {"equal_effort", equal_effort},
-                      {"population", population},
-                      {"generations", generations},
-                      {"screening", screening},
-                      {"max_states", max_states},
-                      {"max_targets", max_targets}};
-  detail::write_operator_options(*this, j);
-  return j;
-}
+nlohmann::json DpgaOptions::to_json() const { return detail::write_fields(fields(), *this); }
 
 DpgaOptions DpgaOptions::from_json(const nlohmann::json& j) {
   DpgaOptions o;
-  detail::read_option(j, "q", o.q);
-  read_auto_option(j, "stage_population", o.stage_population);
-  read_auto_option(j, "stage_generations", o.stage_generations);
-  detail::read_operator_options(j, o);
-  detail::read_option(j, "equal_effort", o.equal_effort);
-  detail::read_option(j, "population", o.population);
-  detail::read_option(j, "generations", o.generations);
-  detail::read_option(j, "screening", o.screening);
-  detail::read_option(j, "max_states", o.max_states);
-  detail::read_option(j, "max_targets", o.max_targets);
+  detail::read_fields(fields(), j, o);
   o.validate();
   return o;
 }
+
+std::vector<OptionInfo> DpgaOptions::describe() { return detail::describe_fields(fields()); }
+
+namespace {
+
+// What every stage reads: the lattice, its bounds and reachability, the options as used on this
+// lattice and the call's request.
+struct StageContext {
+  const Lattice& lat;
+  const detail::StageBounds& bounds;
+  const std::vector<std::vector<std::uint8_t>>& reach;  // reach_to_target
+  const DpgaOptions& options;
+  const detail::GaParams& params;
+  const PlanRequest& request;
+  const detail::GaControl& control;
+  int threads;
+  int ly, dy;
+  bool pareto() const { return options.screening == Screening::pareto; }
+};
+
+// What a stage adds to the plan's totals.
+struct StageTally {
+  long evaluations = 0;
+  long ga_runs = 0;
+  bool stopped = false;  // a GA run was cut short by the time limit
+};
+
+// Stage boundaries by eq. 11 (Algorithm 1 line 4: k = i * p, the last one T's plane).
+std::vector<int> stage_boundaries(int n, int q) {
+  const int p = n / q;
+  std::vector<int> b(q + 1);
+  for (int i = 0; i < q; ++i) b[i] = i * p;
+  b[q] = n - 1;
+  return b;
+}
+
+// A stage of single edges: the segment is one decision, scored exactly (eq. 8 as in the DP).
+void run_edge_stage(const StageContext& c, int k0, const std::vector<State>& src, Boundary& out,
+                    StageTally& tally) {
+  const Lattice& lat = c.lat;
+  for (int s = 0; s < static_cast<int>(src.size()); ++s) {
+    const State& st = src[s];
+    const int row = lat.row(k0, st.node);
+    for (int d = 0; d < lat.decisions(); ++d) {
+      const double cost = lat.edge_cost(k0, st.node, d);
+      if (cost == kInf) continue;
+      const int di = lat.decision_di(d);
+      if (k0 > 0 && !lat.turn_ok(k0, st.node, row - (st.a - c.ly), row + di)) continue;
+      const int v = lat.edge_target(k0, st.node, d);
+      if (!c.reach[k0 + 1][v * c.dy + di + c.ly]) continue;
+      ++tally.evaluations;
+      out.offer(v, di + c.ly, st.f + cost, s, {st.node, v});
+    }
+  }
+}
+
+// The sources of a stage (Algorithm 1 line 5 restricted to promising states), by the rule.
+std::vector<int> screen_sources(const StageContext& c, int k0, const std::vector<State>& src,
+                                nlohmann::json& info) {
+  std::vector<double> f(src.size()), score(src.size());
+  for (std::size_t s = 0; s < src.size(); ++s) {
+    f[s] = src[s].f;
+    score[s] = c.pareto() ? c.bounds.best_state_value(k0, src[s].node)
+                          : src[s].f + c.bounds.cost_to_go_bound(k0, src[s].node, src[s].a);
+  }
+  if (!c.pareto()) return keep_lowest(score, c.options.max_states);
+  int fronts = 0;
+  std::vector<int> kept = keep_pareto(f, score, c.options.max_states, &fronts);
+  info["source_fronts"] = fronts;
+  return kept;
+}
+
+// Boundary nodes of plane k1 forward-reachable from the kept sources under the edge and turn
+// rules (a boolean pass over states) that can still continue to T.
+std::vector<int> feasible_targets(const StageContext& c, int k0, int k1,
+                                  const std::vector<State>& src, const std::vector<int>& kept) {
+  const Lattice& lat = c.lat;
+  const int dy = c.dy;
+  std::vector<std::vector<std::uint8_t>> fw(k1 - k0 + 1);
+  for (int k = k0; k <= k1; ++k)
+    fw[k - k0].assign(static_cast<std::size_t>(lat.plane_size(k)) * dy, 0);
+  for (int s : kept) fw[0][src[s].node * dy + src[s].a] = 1;
+  for (int k = k0; k < k1; ++k) {
+    for (int u = 0; u < lat.plane_size(k); ++u) {
+      const int row = lat.row(k, u);
+      for (int a = 0; a < dy; ++a) {
+        if (!fw[k - k0][u * dy + a]) continue;
+        for (int d = 0; d < lat.decisions(); ++d) {
+          if (lat.edge_cost(k, u, d) == kInf) continue;
+          const int di = lat.decision_di(d);
+          if (k > 0 && !lat.turn_ok(k, u, row - (a - c.ly), row + di)) continue;
+          fw[k + 1 - k0][lat.edge_target(k, u, d) * dy + di + c.ly] = 1;
+        }
+      }
+    }
+  }
+  std::vector<int> feasible;
+  for (int v = 0; v < lat.plane_size(k1); ++v) {
+    for (int a = 0; a < dy; ++a) {
+      if (fw[k1 - k0][v * dy + a] && c.reach[k1][v * dy + a]) {
+        feasible.push_back(v);
+        break;
+      }
+    }
+  }
+  return feasible;
+}
+
+// A lower bound on the cost so far at each node of plane k1 through the kept sources: the best
+// source value plus the cheapest path over the stage's edges with the turn limit dropped.
+std::vector<double> turn_free_cost_so_far(const StageContext& c, int k0, int k1,
+                                          const std::vector<State>& src,
+                                          const std::vector<int>& kept) {
+  const Lattice& lat = c.lat;
+  std::vector<double> cur(lat.plane_size(k0), kInf);
+  for (int s : kept) cur[src[s].node] = std::min(cur[src[s].node], src[s].f);
+  for (int k = k0; k < k1; ++k) {
+    std::vector<double> next(lat.plane_size(k + 1), kInf);
+    for (int u = 0; u < lat.plane_size(k); ++u) {
+      if (cur[u] == kInf) continue;
+      for (int d = 0; d < lat.decisions(); ++d) {
+        const double cost = lat.edge_cost(k, u, d);
+        if (cost == kInf) continue;
+        double& to = next[lat.edge_target(k, u, d)];
+        to = std::min(to, cur[u] + cost);
+      }
+    }
+    cur.swap(next);
+  }
+  return cur;
+}
+
+// The targets of a stage: T for the last one, else the feasible boundary nodes screened by the
+// rule, with their cost so far estimated by turn_free_cost_so_far.
+std::vector<int> screen_targets(const StageContext& c, int k0, int k1,
+                                const std::vector<State>& src, const std::vector<int>& kept,
+                                nlohmann::json& info) {
+  if (k1 == c.lat.planes() - 1) return {0};
+  const std::vector<int> feasible = feasible_targets(c, k0, k1, src, kept);
+  info["targets_feasible"] = feasible.size();
+  const std::vector<double> so_far = turn_free_cost_so_far(c, k0, k1, src, kept);
+  std::vector<double> fhat(feasible.size()), score(feasible.size());
+  for (std::size_t t = 0; t < feasible.size(); ++t) {
+    fhat[t] = so_far[feasible[t]];
+    if (c.pareto()) {
+      score[t] = c.bounds.best_state_value(k1, feasible[t]);
+      continue;
+    }
+    double h = kInf;
+    for (int a = 0; a < c.dy; ++a) {
+      if (c.reach[k1][feasible[t] * c.dy + a]) {
+        h = std::min(h, c.bounds.cost_to_go_bound(k1, feasible[t], a));
+      }
+    }
+    score[t] = fhat[t] + h;
+  }
+  std::vector<int> chosen;
+  if (c.pareto()) {
+    int fronts = 0;
+    chosen = keep_pareto(fhat, score, c.options.max_targets, &fronts);
+    info["target_fronts"] = fronts;
+  } else {
+    chosen = keep_lowest(score, c.options.max_targets);
+  }
+  std::vector<int> targets;
+  for (int t : chosen) targets.push_back(feasible[t]);
+  return targets;
+}
+
+struct Pair {
+  int s, t;  // index into the sources, index into the targets
+};
+
+// One GA per feasible (source, target) pair (Algorithm 1 lines 6-11), in parallel; each run
+// draws from derive_seed(seed, {stage - 1, run}), so the results do not depend on the schedule.
+std::vector<detail::SegmentResult> run_stage_gas(const StageContext& c, int stage, int k0, int k1,
+                                                 const std::vector<State>& src,
+                                                 const std::vector<int>& targets,
+                                                 const detail::ReachMask& mask,
+                                                 const std::vector<Pair>& pairs) {
+  const int runs = static_cast<int>(pairs.size());
+  std::vector<detail::SegmentResult> res(runs);
+  const bool to_target = k1 == c.lat.planes() - 1;
+  const int inner = runs == 1 ? c.threads : 1;
+  ParallelErrors errors;
+#pragma omp parallel for num_threads(c.threads) schedule(dynamic, 1) if (c.threads > 1 && runs > 1)
+  for (int r = 0; r < runs; ++r) {
+    errors.run(r, [&] {
+      detail::Segment seg;
+      seg.k0 = k0;
+      seg.k1 = k1;
+      seg.u0 = src[pairs[r].s].node;
+      seg.a0 = src[pairs[r].s].a;
+      seg.u1 = targets[pairs[r].t];
+      seg.target = pairs[r].t;
+      const std::uint64_t stream = derive_seed(
+          c.request.seed, {static_cast<std::uint64_t>(stage - 1), static_cast<std::uint64_t>(r)});
+      res[r] = detail::run_segment_ga(c.lat, seg, mask, c.reach[k1].data(), c.params, stream, inner,
+                                      !to_target, c.control);
+    });
+  }
+  errors.rethrow();
+  return res;
+}
+
+// A stage with GA segments: screen, run the GAs, and combine their segments by eq. 8 in run
+// order with strict improvement (Boundary::offer), so ties resolve the same on any schedule.
+void run_ga_stage(const StageContext& c, int stage, int k0, int k1, const std::vector<State>& src,
+                  Boundary& out, StageTally& tally, nlohmann::json& info) {
+  const Lattice& lat = c.lat;
+  const std::vector<int> kept = screen_sources(c, k0, src, info);
+  info["states_kept"] = kept.size();
+  const std::vector<int> targets = screen_targets(c, k0, k1, src, kept, info);
+  info["targets_kept"] = targets.size();
+  const detail::ReachMask mask(lat, k0, k1, targets, c.reach[k1].data());
+  std::vector<Pair> pairs;
+  for (int s : kept) {
+    for (int t = 0; t < static_cast<int>(targets.size()); ++t) {
+      if (mask.test(k0, src[s].node, src[s].a, t)) pairs.push_back({s, t});
+    }
+  }
+  const std::vector<detail::SegmentResult> res =
+      run_stage_gas(c, stage, k0, k1, src, targets, mask, pairs);
+  long stage_evals = 0;
+  for (std::size_t r = 0; r < res.size(); ++r) {
+    const double f = src[pairs[r].s].f;
+    stage_evals += res[r].evaluations;
+    tally.stopped = tally.stopped || res[r].stopped;
+    if (!res[r].feasible) continue;
+    if (k1 == lat.planes() - 1) {
+      const std::vector<int>& path = res[r].path;
+      const int a =
+          path.size() >= 2 ? lat.row(k1, 0) - lat.row(k1 - 1, path[path.size() - 2]) + c.ly : c.ly;
+      out.offer(0, a, f + res[r].cost, pairs[r].s, path);
+      continue;
+    }
+    for (int a = 0; a < c.dy; ++a) {
+      if (res[r].arrival_cost[a] == kInf) continue;
+      out.offer(targets[pairs[r].t], a, f + res[r].arrival_cost[a], pairs[r].s,
+                res[r].arrival_path[a]);
+    }
+  }
+  tally.evaluations += stage_evals;
+  tally.ga_runs += static_cast<long>(res.size());
+  info["ga_runs"] = res.size();
+  info["evaluations"] = stage_evals;
+}
+
+// Stages 1..q (Algorithm 1 lines 3-16) from f_1(S) = 0 (eq. 8), each boundary's states offered
+// by the stage's edges or GA segments; stops after a stage that leaves no state. Returns the
+// per-stage details; history gets the best boundary value after each stage.
+nlohmann::json run_stages(const StageContext& ctx, const std::vector<int>& b,
+                          std::vector<Boundary>& boundary, StageTally& tally, int& stopped_stage,
+                          std::vector<double>& history) {
+  const Lattice& lat = ctx.lat;
+  const int q = static_cast<int>(b.size()) - 1;
+  boundary.reserve(q + 1);
+  boundary.emplace_back(lat.plane_size(0), ctx.dy);
+  if (ctx.reach[0][ctx.ly]) boundary[0].offer(0, ctx.ly, 0.0, -1, {0});
+  nlohmann::json stages = nlohmann::json::array();
+  for (int i = 1; i <= q; ++i) {
+    const std::vector<State>& src = boundary[i - 1].states();
+    boundary.emplace_back(lat.plane_size(b[i]), ctx.dy);
+    nlohmann::json info = {{"from_plane", b[i - 1]}, {"to_plane", b[i]}, {"states_in", src.size()}};
+    if (src.empty()) break;
+    if (b[i] - b[i - 1] == 1) {
+      run_edge_stage(ctx, b[i - 1], src, boundary[i], tally);
+      info["ga_runs"] = 0;
+    } else {
+      run_ga_stage(ctx, i, b[i - 1], b[i], src, boundary[i], tally, info);
+    }
+    if (tally.stopped && stopped_stage == 0) stopped_stage = i;
+    double best = kInf;
+    for (const State& st : boundary[i].states()) best = std::min(best, st.f);
+    history.push_back(best);
+    info["states_out"] = boundary[i].states().size();
+    info["best"] = best;
+    stages.push_back(info);
+    if (ctx.request.progress) {
+      ctx.request.progress(static_cast<double>(i) / q, "dpga: stage " + std::to_string(i) + " of " +
+                                                           std::to_string(q) + " done");
+    }
+  }
+  return stages;
+}
+
+// The best state at T traced back through the stored segments (Algorithm 1 lines 17-24: each
+// stage's segment ends where the next begins), as lattice node indices per plane.
+std::vector<int> backtrack(const std::vector<Boundary>& boundary, const std::vector<int>& b) {
+  const std::vector<State>& last = boundary.back().states();
+  int state = 0;
+  for (int s = 1; s < static_cast<int>(last.size()); ++s) {
+    if (last[s].f < last[state].f) state = s;
+  }
+  std::vector<int> path(b.back() + 1);
+  for (int i = static_cast<int>(b.size()) - 1; i >= 1; --i) {
+    const State& st = boundary[i].states()[state];
+    for (int k = b[i - 1]; k <= b[i]; ++k) path[k] = st.seg[k - b[i - 1]];
+    state = st.parent;
+  }
+  return path;
+}
+
+std::string outcome_message(const DpgaOptions& used, int stopped_stage, long ga_runs,
+                            double time_limit_s) {
+  const std::string q = std::to_string(used.q);
+  if (stopped_stage > 0) {
+    return "time limit of " + format_number(time_limit_s) + " s reached in stage " +
+           std::to_string(stopped_stage) + " of " + q +
+           "; GA runs from there on stopped early, the best trajectory found so far is returned";
+  }
+  return "DPGA, q = " + q + ", " + std::to_string(ga_runs) + " GA runs of " +
+         std::to_string(*used.stage_population) + " x " + std::to_string(*used.stage_generations);
+}
+
+}  // namespace
 
 PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request) const {
   Stopwatch watch;
@@ -246,281 +564,53 @@ PlanResult DpgaPlanner::plan(const Problem& problem, const PlanRequest& request)
     throw InputError("options.q", std::to_string(q),
                      "must be <= n - 1 = " + std::to_string(n - 1) + " (one edge per stage)");
   }
-  const int ly = lat.l_y();
-  const int dy = detail::offset_count(lat);
-  const int threads = std::max(1, request.threads);
-  const bool pareto = options_.screening == "pareto";
+  // The options as used on this lattice: the stage GA's size resolved, its operators checked
+  // against that size.
+  DpgaOptions used = options_;
   const StageGaSize size = options_.stage_ga_size(lat);
-  detail::check_operator_options(options_, size.population);
-  const detail::GaParams params{size.population,
-                                size.generations,
-                                options_.crossover_probability,
-                                options_.mutation_probability,
-                                options_.tournament_size,
-                                options_.elites};
-
-  // Stage boundaries by eq. 11 (Algorithm 1 line 4: k = i * p).
-  const int p = n / q;
-  std::vector<int> b(q + 1);
-  for (int i = 0; i < q; ++i) b[i] = i * p;
-  b[q] = n - 1;
-
-  check_memory(dpga_memory(options_, lat, b, params, threads), request.max_memory_bytes,
+  used.stage_population = size.population;
+  used.stage_generations = size.generations;
+  used.validate();
+  result.options = used.to_json();
+  const detail::GaParams params{used, size.population, size.generations};
+  const int threads = std::max(1, request.threads);
+  const std::vector<int> b = stage_boundaries(n, q);
+  check_memory(dpga_memory(used, lat, b, params, threads), request.max_memory_bytes,
                "dpga: stage tables and GA populations",
                "options.stage_population, options.stage_generations, options.max_states, "
                "options.max_targets (or the lattice's size)");
   const auto reach = detail::reach_to_target(lat);
   const detail::StageBounds bounds(problem);
+  const detail::GaControl control{&watch, request.time_limit_s, {}};
+  const StageContext ctx{lat,     bounds,  reach,   used,      params,
+                         request, control, threads, lat.l_y(), detail::offset_count(lat)};
 
   std::vector<Boundary> boundary;
-  boundary.reserve(q + 1);
-  boundary.emplace_back(lat.plane_size(0), dy);
-  if (reach[0][ly]) boundary[0].offer(0, ly, 0.0, -1, {0});  // f_1(s_1) = 0 (eq. 8)
-
-  long evaluations = 0;
-  long ga_runs = 0;
-  const detail::GaControl control{&watch, request.time_limit_s, {}};
+  StageTally tally;
   int stopped_stage = 0;  // first stage with a GA run cut short by the time limit (0: none)
-  nlohmann::json stages = nlohmann::json::array();
-  for (int i = 1; i <= q; ++i) {
-    const int k0 = b[i - 1], k1 = b[i];
-    const std::vector<State>& src = boundary[i - 1].states();
-    boundary.emplace_back(lat.plane_size(k1), dy);
-    Boundary& out = boundary[i];
-    nlohmann::json info = {{"from_plane", k0}, {"to_plane", k1}, {"states_in", src.size()}};
-    if (src.empty()) break;
-
-    if (k1 - k0 == 1) {
-      // A stage of single edges: the segment is one decision, scored exactly (eq. 8 as in DP).
-      for (int s = 0; s < static_cast<int>(src.size()); ++s) {
-        const State& st = src[s];
-        const int row = lat.row(k0, st.node);
-        for (int d = 0; d < lat.decisions(); ++d) {
-          const double c = lat.edge_cost(k0, st.node, d);
-          if (c == kInf) continue;
-          const int di = lat.decision_di(d);
-          if (k0 > 0 && !lat.turn_ok(k0, st.node, row - (st.a - ly), row + di)) continue;
-          const int v = lat.edge_target(k0, st.node, d);
-          if (!reach[k1][v * dy + di + ly]) continue;
-          ++evaluations;
-          out.offer(v, di + ly, st.f + c, s, {st.node, v});
-        }
-      }
-      info["ga_runs"] = 0;
-    } else {
-      // Screen the sources (Algorithm 1 line 5 restricted to promising states).
-      std::vector<int> kept;
-      int fronts = 0;
-      if (pareto) {
-        std::vector<double> f(src.size()), m(src.size());
-        for (std::size_t s = 0; s < src.size(); ++s) {
-          f[s] = src[s].f;
-          m[s] = bounds.best_state_value(k0, src[s].node);
-        }
-        kept = keep_pareto(f, m, options_.max_states, &fronts);
-      } else {
-        std::vector<double> score(src.size());
-        for (std::size_t s = 0; s < src.size(); ++s) {
-          score[s] = src[s].f + bounds.cost_to_go_bound(k0, src[s].node, src[s].a);
-        }
-        kept = keep_lowest(score, options_.max_states);
-      }
-      info["states_kept"] = kept.size();
-      if (pareto) info["source_fronts"] = fronts;
-
-      // Candidate targets: forward-reachable from the kept sources, able to continue to T.
-      std::vector<int> targets;
-      if (k1 == n - 1) {
-        targets = {0};
-      } else {
-        std::vector<std::vector<std::uint8_t>> fw(k1 - k0 + 1);
-        for (int k = k0; k <= k1; ++k)
-          fw[k - k0].assign(static_cast<std::size_t>(lat.plane_size(k)) * dy, 0);
-        for (int s : kept) fw[0][src[s].node * dy + src[s].a] = 1;
-        for (int k = k0; k < k1; ++k) {
-          for (int u = 0; u < lat.plane_size(k); ++u) {
-            const int row = lat.row(k, u);
-            for (int a = 0; a < dy; ++a) {
-              if (!fw[k - k0][u * dy + a]) continue;
-              for (int d = 0; d < lat.decisions(); ++d) {
-                if (lat.edge_cost(k, u, d) == kInf) continue;
-                const int di = lat.decision_di(d);
-                if (k > 0 && !lat.turn_ok(k, u, row - (a - ly), row + di)) continue;
-                fw[k + 1 - k0][lat.edge_target(k, u, d) * dy + di + ly] = 1;
-              }
-            }
-          }
-        }
-        std::vector<int> feasible;
-        for (int v = 0; v < lat.plane_size(k1); ++v) {
-          for (int a = 0; a < dy; ++a) {
-            if (fw[k1 - k0][v * dy + a] && reach[k1][v * dy + a]) {
-              feasible.push_back(v);
-              break;
-            }
-          }
-        }
-        info["targets_feasible"] = feasible.size();
-        std::vector<std::vector<double>> fc(k1 - k0 + 1);
-        for (int k = k0; k <= k1; ++k) fc[k - k0].assign(lat.plane_size(k), kInf);
-        for (int s : kept) fc[0][src[s].node] = std::min(fc[0][src[s].node], src[s].f);
-        for (int k = k0; k < k1; ++k) {
-          for (int u = 0; u < lat.plane_size(k); ++u) {
-            if (fc[k - k0][u] == kInf) continue;
-            for (int d = 0; d < lat.decisions(); ++d) {
-              const double c = lat.edge_cost(k, u, d);
-              if (c == kInf) continue;
-              double& to = fc[k + 1 - k0][lat.edge_target(k, u, d)];
-              to = std::min(to, fc[k - k0][u] + c);
-            }
-          }
-        }
-        std::vector<double> fhat(feasible.size(), kInf);
-        for (std::size_t t = 0; t < feasible.size(); ++t) fhat[t] = fc[k1 - k0][feasible[t]];
-        std::vector<int> chosen;
-        if (pareto) {
-          std::vector<double> m(feasible.size());
-          for (std::size_t t = 0; t < feasible.size(); ++t) {
-            m[t] = bounds.best_state_value(k1, feasible[t]);
-          }
-          chosen = keep_pareto(fhat, m, options_.max_targets, &fronts);
-          info["target_fronts"] = fronts;
-        } else {
-          std::vector<double> score(feasible.size());
-          for (std::size_t t = 0; t < feasible.size(); ++t) {
-            double h = kInf;
-            for (int a = 0; a < dy; ++a) {
-              if (reach[k1][feasible[t] * dy + a]) {
-                h = std::min(h, bounds.cost_to_go_bound(k1, feasible[t], a));
-              }
-            }
-            score[t] = fhat[t] + h;
-          }
-          chosen = keep_lowest(score, options_.max_targets);
-        }
-        for (int t : chosen) targets.push_back(feasible[t]);
-      }
-      info["targets_kept"] = targets.size();
-
-      // One GA per feasible (source, target) pair (Algorithm 1 lines 6-11).
-      const detail::ReachMask mask(lat, k0, k1, targets, reach[k1].data());
-      struct Pair {
-        int s, t;
-      };
-      std::vector<Pair> pairs;
-      for (int s : kept) {
-        for (int t = 0; t < static_cast<int>(targets.size()); ++t) {
-          if (mask.test(k0, src[s].node, src[s].a, t)) pairs.push_back({s, t});
-        }
-      }
-      const int runs = static_cast<int>(pairs.size());
-      std::vector<detail::SegmentResult> res(runs);
-      const bool to_target = k1 == n - 1;
-      const int inner = runs == 1 ? threads : 1;
-      ParallelErrors errors;
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1) if (threads > 1 && runs > 1)
-      for (int r = 0; r < runs; ++r) {
-        errors.run(r, [&] {
-          detail::Segment seg;
-          seg.k0 = k0;
-          seg.k1 = k1;
-          seg.u0 = src[pairs[r].s].node;
-          seg.a0 = src[pairs[r].s].a;
-          seg.u1 = targets[pairs[r].t];
-          seg.target = pairs[r].t;
-          res[r] = detail::run_segment_ga(
-              lat, seg, mask, reach[k1].data(), params,
-              derive_seed(request.seed,
-                          {static_cast<std::uint64_t>(i - 1), static_cast<std::uint64_t>(r)}),
-              inner, !to_target, control);
-        });
-      }
-      errors.rethrow();
-      // eq. 8, in run order.
-      long stage_evals = 0;
-      for (int r = 0; r < runs; ++r) {
-        const State& st = src[pairs[r].s];
-        stage_evals += res[r].evaluations;
-        if (res[r].stopped && stopped_stage == 0) stopped_stage = i;
-        if (!res[r].feasible) continue;
-        if (to_target) {
-          out.offer(0,
-                    res[r].path.size() >= 2
-                        ? lat.row(k1, 0) - lat.row(k1 - 1, res[r].path[res[r].path.size() - 2]) + ly
-                        : ly,
-                    st.f + res[r].cost, pairs[r].s, res[r].path);
-          continue;
-        }
-        for (int a = 0; a < dy; ++a) {
-          if (res[r].arrival_cost[a] == kInf) continue;
-          out.offer(targets[pairs[r].t], a, st.f + res[r].arrival_cost[a], pairs[r].s,
-                    res[r].arrival_path[a]);
-        }
-      }
-      evaluations += stage_evals;
-      ga_runs += runs;
-      info["ga_runs"] = runs;
-      info["evaluations"] = stage_evals;
-    }
-    double best = kInf;
-    for (const State& st : out.states()) best = std::min(best, st.f);
-    result.history.push_back(best);
-    info["states_out"] = out.states().size();
-    info["best"] = best;
-    stages.push_back(info);
-    if (request.progress) {
-      request.progress(static_cast<double>(i) / q,
-                       "dpga: stage " + std::to_string(i) + " of " + std::to_string(q) + " done");
-    }
-  }
-
-  result.evaluations = evaluations;
-  result.options["stage_population"] = params.population;  // as used on this lattice
-  result.options["stage_generations"] = params.generations;
+  const nlohmann::json stages = run_stages(ctx, b, boundary, tally, stopped_stage, result.history);
+  result.evaluations = tally.evaluations;
   result.details = {{"q", q},
                     {"boundaries", b},
                     {"stage_population", params.population},
                     {"stage_generations", params.generations},
                     {"run_budget", static_cast<long>(params.population) * params.generations},
-                    {"screening", options_.screening},
-                    {"ga_runs", ga_runs},
+                    {"screening", to_string(used.screening)},
+                    {"ga_runs", tally.ga_runs},
                     {"stages", stages}};
-  const std::vector<State>& last = boundary.back().states();
-  if (static_cast<int>(boundary.size()) != q + 1 || last.empty()) {
+  if (static_cast<int>(boundary.size()) != q + 1 || boundary.back().states().empty()) {
     result.status = PlanStatus::infeasible;
     result.message =
         "no feasible trajectory: no lattice path from S reaches T under the edge and turn limits";
     result.wall_seconds = watch.seconds();
     return result;
   }
-  int best = 0;
-  for (int s = 1; s < static_cast<int>(last.size()); ++s) {
-    if (last[s].f < last[best].f) best = s;
-  }
-  // Backtrack (Algorithm 1 lines 18-24): each stage's segment ends where the next begins.
-  std::vector<int> path(n);
-  int state = best;
-  for (int i = q; i >= 1; --i) {
-    const State& st = boundary[i].states()[state];
-    for (int k = b[i - 1]; k <= b[i]; ++k) path[k] = st.seg[k - b[i - 1]];
-    state = st.parent;
-  }
+  const std::vector<int> path = backtrack(boundary, b);
   result.nodes.resize(n);
   for (int k = 0; k < n; ++k) result.nodes[k] = lat.node(k, path[k]);
   result.cost = detail::path_cost(lat, path);
-  if (stopped_stage > 0) {
-    result.status = PlanStatus::budget_exhausted;
-    result.message = "time limit of " + format_number(request.time_limit_s) +
-                     " s reached in stage " + std::to_string(stopped_stage) + " of " +
-                     std::to_string(q) +
-                     "; GA runs from there on stopped early, the best trajectory found so far is "
-                     "returned";
-  } else {
-    result.status = PlanStatus::solved;
-    result.message = "DPGA, q = " + std::to_string(q) + ", " + std::to_string(ga_runs) +
-                     " GA runs of " + std::to_string(params.population) + " x " +
-                     std::to_string(params.generations);
-  }
+  result.status = stopped_stage > 0 ? PlanStatus::budget_exhausted : PlanStatus::solved;
+  result.message = outcome_message(used, stopped_stage, tally.ga_runs, request.time_limit_s);
   result.wall_seconds = watch.seconds();
   finalize_result(problem, result);
   return result;

@@ -17,26 +17,39 @@
 
 namespace uavplan {
 
-void GaOptions::validate() const {
-  detail::check_option(population >= 2, "population", population, "must be >= 2");
-  detail::check_option(generations >= 0, "generations", generations, "must be >= 0");
-  detail::check_operator_options(*this, population);
+namespace {
+
+const std::vector<detail::OptionField<GaOptions>>& fields() {
+  static const std::vector<detail::OptionField<GaOptions>> table = [] {
+    std::vector<detail::OptionField<GaOptions>> t = {
+        {"population", &GaOptions::population, [](const GaOptions& o) { return o.population >= 2; },
+         "must be >= 2", "M, individuals per generation"},
+        {"generations", &GaOptions::generations,
+         [](const GaOptions& o) { return o.generations >= 0; }, "must be >= 0",
+         "N, generations after the initial population"},
+    };
+    for (auto& f : detail::operator_fields<GaOptions>()) t.push_back(f);
+    return t;
+  }();
+  return table;
 }
 
-nlohmann::json GaOptions::to_json() const {
-  nlohmann::json j = {{"population", population}, {"generations", generations}};
-  detail::write_operator_options(*this, j);
-  return j;
-}
+}  // namespace
+
+int detail::operator_population(const GaOptions& o) { return o.population; }
+
+void GaOptions::validate() const { detail::check_fields(fields(), *this); }
+
+nlohmann::json GaOptions::to_json() const { return detail::write_fields(fields(), *this); }
 
 GaOptions GaOptions::from_json(const nlohmann::json& j) {
   GaOptions o;
-  detail::read_option(j, "population", o.population);
-  detail::read_option(j, "generations", o.generations);
-  detail::read_operator_options(j, o);
+  detail::read_fields(fields(), j, o);
   o.validate();
   return o;
 }
+
+std::vector<OptionInfo> GaOptions::describe() { return detail::describe_fields(fields()); }
 
 PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) const {
   Stopwatch watch;
@@ -49,9 +62,7 @@ PlanResult GaPlanner::plan(const Problem& problem, const PlanRequest& request) c
                request.max_memory_bytes, "ga: population and reachability tables",
                "options.population, options.generations (or the lattice's size)");
   const detail::ReachMask mask(lat, 0, n - 1, {0}, nullptr);
-  detail::GaParams params{
-      options_.population,           options_.generations,     options_.crossover_probability,
-      options_.mutation_probability, options_.tournament_size, options_.elites};
+  const detail::GaParams params{options_, options_.population, options_.generations};
   detail::Segment seg;
   seg.k0 = 0;
   seg.k1 = n - 1;

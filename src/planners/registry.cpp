@@ -1,6 +1,9 @@
 // The explicit planner list. Each entry turns a JSON options object into a configured planner.
 #include "uavplan/planners/registry.hpp"
 
+#include <algorithm>
+#include <type_traits>
+
 #include "uavplan/core/error.hpp"
 #include "uavplan/planners/astar_planner.hpp"
 #include "uavplan/planners/dp_planner.hpp"
@@ -11,18 +14,17 @@ namespace uavplan {
 
 namespace {
 
+// The allowed keys are the planner's option table (PlannerEntry::options).
 void reject_unknown(const nlohmann::json& options, const std::string& planner,
-                    std::initializer_list<const char*> allowed) {
+                    const std::vector<OptionInfo>& allowed) {
   if (!options.is_object()) {
     throw InputError("options", options.dump(), "planner options must be a JSON object");
   }
+  std::string list;
+  for (const OptionInfo& a : allowed) list += (list.empty() ? "" : ", ") + a.name;
   for (const auto& [key, value] : options.items()) {
-    bool ok = false;
-    std::string list;
-    for (const char* a : allowed) {
-      ok = ok || key == a;
-      list += list.empty() ? a : std::string(", ") + a;
-    }
+    const bool ok = std::any_of(allowed.begin(), allowed.end(),
+                                [&](const OptionInfo& a) { return a.name == key; });
     if (!ok) {
       throw InputError("options." + key, value.dump(),
                        "not an option of planner '" + planner + "'" +
@@ -31,37 +33,39 @@ void reject_unknown(const nlohmann::json& options, const std::string& planner,
   }
 }
 
+// An entry whose options are read by Options::from_json after the unknown keys are rejected.
+template <class P, class Options>
+PlannerEntry entry(std::string name, std::string summary, std::vector<OptionInfo> options) {
+  PlannerEntry e{std::move(name), std::move(summary), std::move(options), {}};
+  e.make = [name = e.name,
+            allowed = e.options](const nlohmann::json& j) -> std::unique_ptr<Planner> {
+    reject_unknown(j, name, allowed);
+    if constexpr (std::is_empty_v<Options>) {
+      return std::make_unique<P>(Options{});
+    } else {
+      return std::make_unique<P>(Options::from_json(j));
+    }
+  };
+  return e;
+}
+
 }  // namespace
 
 const std::vector<PlannerEntry>& planner_registry() {
   static const std::vector<PlannerEntry> entries = {
-      {"astar",
-       "exact best-first search over the DP's states, edges decided on demand (same optimum as "
-       "dp, no edge tables)",
-       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
-         reject_unknown(options, "astar", {});
-         return std::make_unique<AstarPlanner>(AstarOptions{});
-       }},
-      {"dp", "exact dynamic programming over the lattice (paper eq. 7-8, turn-aware state)",
-       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
-         reject_unknown(options, "dp", {});
-         return std::make_unique<DpPlanner>(DpOptions{});
-       }},
-      {"ga", "genetic algorithm over whole lattice paths with elitism (paper IV.A.2, Theorem 1)",
-       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
-         reject_unknown(options, "ga",
-                        {"population", "generations", "crossover_probability",
-                         "mutation_probability", "tournament_size", "elites"});
-         return std::make_unique<GaPlanner>(GaOptions::from_json(options));
-       }},
-      {"dpga", "dynamic programming over stage boundaries with GA stage segments (Algorithm 1)",
-       [](const nlohmann::json& options) -> std::unique_ptr<Planner> {
-         reject_unknown(options, "dpga",
-                        {"q", "stage_population", "stage_generations", "crossover_probability",
-                         "mutation_probability", "tournament_size", "elites", "equal_effort",
-                         "population", "generations", "screening", "max_states", "max_targets"});
-         return std::make_unique<DpgaPlanner>(DpgaOptions::from_json(options));
-       }},
+      entry<AstarPlanner, AstarOptions>(
+          "astar",
+          "exact best-first search over the DP's states, edges decided on demand (same optimum as "
+          "dp, no edge tables)",
+          {}),
+      entry<DpPlanner, DpOptions>(
+          "dp", "exact dynamic programming over the lattice (paper eq. 7-8, turn-aware state)", {}),
+      entry<GaPlanner, GaOptions>(
+          "ga", "genetic algorithm over whole lattice paths with elitism (paper IV.A.2, Theorem 1)",
+          GaOptions::describe()),
+      entry<DpgaPlanner, DpgaOptions>(
+          "dpga", "dynamic programming over stage boundaries with GA stage segments (Algorithm 1)",
+          DpgaOptions::describe()),
   };
   return entries;
 }

@@ -9,12 +9,24 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "uavplan/planners/ga_planner.hpp"
 #include "uavplan/planners/planner.hpp"
 
 namespace uavplan {
 
 class Lattice;
+
+// How boundary states and targets are screened before a stage's GA runs (docs/planners.md).
+enum class Screening {
+  bound,   // this project: f + an admissible cost-to-go bound
+  pareto,  // the paper: non-inferior (cost so far, M of eq. 10)
+};
+const char* to_string(Screening screening);
+// False (and *out unchanged) when value names no rule.
+bool from_string(const std::string& value, Screening* out);
+std::string screening_names();  // "bound, pareto", for messages
 
 // The stage GA's population M1 and generations N1 as a plan uses them.
 struct StageGaSize {
@@ -22,27 +34,25 @@ struct StageGaSize {
   int generations = 0;
 };
 
-struct DpgaOptions {
+// Inherits the stage GA's operators (p_c, p_m, tournament, elites) from the GA's.
+struct DpgaOptions : GaOperatorOptions {
   int q = 4;  // stages (eq. 11); 1 <= q <= n - 1
   // M1 and N1 of each stage GA run; unset: sized from the lattice by stage_ga_size().
   std::optional<int> stage_population;
   std::optional<int> stage_generations;
-  double crossover_probability = 0.9;  // p_c of the stage GA
-  double mutation_probability = 1.0;   // p_m of the stage GA
-  int tournament_size = 3;
-  int elites = 1;
   // eq. 18: when true, M1 = max(4, round(M / q)) and N1 = max(1, round(N * M / (q^2 * M1))),
   // so N1 * M1 = N * M / q^2 with (M, N) = (population, generations) below.
   bool equal_effort = false;
-  int population = 100;             // M of the GA whose budget eq. 18 splits (equal_effort only)
-  int generations = 200;            // N of that GA
-  std::string screening = "bound";  // "bound" (this project) or "pareto" (paper, eq. 10)
-  int max_states = 4;               // boundary states kept as GA sources per stage
-  int max_targets = 8;              // boundary nodes kept as GA targets per stage
+  int population = 100;   // M of the GA whose budget eq. 18 splits (equal_effort only)
+  int generations = 200;  // N of that GA
+  Screening screening = Screening::bound;
+  int max_states = 4;   // boundary states kept as GA sources per stage
+  int max_targets = 8;  // boundary nodes kept as GA targets per stage
 
   void validate() const;
   nlohmann::json to_json() const;
   static DpgaOptions from_json(const nlohmann::json& j);
+  static std::vector<OptionInfo> describe();
   // The stage GA budget a plan on `lat` uses: eq. 18 when equal_effort, else the values given,
   // else the lattice rule of docs/planners.md (60 x 15 on the paper preset with q = 4).
   StageGaSize stage_ga_size(const Lattice& lat) const;

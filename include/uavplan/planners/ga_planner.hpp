@@ -6,23 +6,31 @@
 // in docs/planners.md.
 #pragma once
 
+#include <vector>
+
 #include "uavplan/planners/planner.hpp"
 
 namespace uavplan {
 
-struct GaOptions {
-  int population = 100;                // M
-  int generations = 200;               // N
+// The GA's operators, shared by the `ga` planner and DPGA's stage GA (same keys and rules).
+struct GaOperatorOptions {
   double crossover_probability = 0.9;  // p_c
   double mutation_probability = 1.0;   // p_m, per child: one node moved
   int tournament_size = 3;             // selection pressure
   int elites = 1;                      // individuals copied unchanged (>= 1: Theorem 1)
+};
+
+struct GaOptions : GaOperatorOptions {
+  int population = 100;   // M
+  int generations = 200;  // N
 
   // Throws InputError("options.<field>", value, rule) on the first bad field.
   void validate() const;
   nlohmann::json to_json() const;
-  // Defaults overridden by the keys present; unknown keys are rejected by the registry.
+  // Defaults overridden by the keys present; throws InputError naming an unknown key.
   static GaOptions from_json(const nlohmann::json& j);
+  // Every option: key, default, rule, help (the registry's and the CLI's list).
+  static std::vector<OptionInfo> describe();
 };
 
 class GaPlanner final : public Planner {

@@ -47,6 +47,15 @@ struct PlanResult {
   nlohmann::json details;       // planner-specific figures
 };
 
+// One option of a planner as the registry lists it: its JSON key (also `--opt KEY=VALUE`), its
+// default ("auto" when the planner derives it from the problem), its rule and what it does.
+struct OptionInfo {
+  std::string name;
+  nlohmann::json default_value;
+  std::string rule;
+  std::string help;
+};
+
 class Planner {
  public:
   virtual ~Planner() = default;

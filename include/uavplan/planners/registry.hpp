@@ -15,6 +15,9 @@ namespace uavplan {
 struct PlannerEntry {
   std::string name;
   std::string summary;
+  // Every option the planner takes, from its option table (empty: none); the only keys make
+  // accepts.
+  std::vector<OptionInfo> options;
   // Builds the planner from its options as JSON (keys as in the planner's options struct);
   // throws InputError naming the bad option.
   std::function<std::unique_ptr<Planner>(const nlohmann::json& options)> make;

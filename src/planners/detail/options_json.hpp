@@ -1,88 +1,155 @@
-// Reading planner options from JSON: each getter takes the value of one key when present, keeps
-// the default otherwise, and throws InputError naming the option ("options.<key>") when the value
-// has the wrong type, so the command line's --opt KEY=VALUE errors name the key the user typed.
-// Also the one rule check of every validate(), and the GA operator options that `ga` and `dpga`
-// share (same keys, rules and JSON), read, checked and written in one place.
+// A planner's options as one table: each row names a key once and gives its member, its rule and
+// its help, and from_json, to_json, validate and the registry's list of allowed keys all read
+// the same rows, so a key cannot be spelled two ways or be read but not written. Values are read
+// strictly (50 and 50.0 are an integer, 2.5 and "50" are not) and every error is an InputError
+// naming "options.<key>", the value and the rule, so `--opt KEY=VALUE` errors name what the user
+// typed. The GA operator rows are written once for `ga` and `dpga` (operator_fields).
 #pragma once
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/planners/dpga_planner.hpp"
+#include "uavplan/planners/ga_planner.hpp"
 
 namespace uavplan::detail {
 
-inline void read_option(const nlohmann::json& j, const char* key, int& out) {
-  if (!j.contains(key)) return;
-  const nlohmann::json& v = j.at(key);
-  const std::string field = std::string("options.") + key;
-  // 50 and 50.0 are both accepted; 2.5 and "50" are not.
+// The population the operator rows check tournament_size and elites against (ga_planner.cpp,
+// dpga_planner.cpp).
+int operator_population(const GaOptions& o);
+int operator_population(const DpgaOptions& o);
+
+template <class O>
+struct OptionField {
+  // std::optional<int>: an integer or "auto" (unset: the planner derives it).
+  using Member =
+      std::variant<int O::*, double O::*, bool O::*, Screening O::*, std::optional<int> O::*>;
+  const char* name;
+  Member member;
+  bool (*ok)(const O&);  // the rule; null: every value of the type
+  const char* rule;      // the rule in words, as errors and `planners` say it
+  const char* help;
+};
+
+inline std::string option_field(const char* key) { return std::string("options.") + key; }
+
+inline int read_int(const nlohmann::json& v, const char* key) {
   const double d = v.is_number() ? v.get<double>() : 0.5;
-  if (!v.is_number() || std::floor(d) != d) throw InputError(field, v.dump(), "must be an integer");
-  if (std::abs(d) > 1e9) throw InputError(field, v.dump(), "integer out of range");
-  out = static_cast<int>(d);
-}
-
-inline void read_option(const nlohmann::json& j, const char* key, double& out) {
-  if (!j.contains(key)) return;
-  const nlohmann::json& v = j.at(key);
-  if (!v.is_number()) throw InputError(std::string("options.") + key, v.dump(), "must be a number");
-  out = v.get<double>();
-}
-
-inline void read_option(const nlohmann::json& j, const char* key, bool& out) {
-  if (!j.contains(key)) return;
-  const nlohmann::json& v = j.at(key);
-  if (!v.is_boolean()) {
-    throw InputError(std::string("options.") + key, v.dump(), "must be true or false");
+  if (!v.is_number() || std::floor(d) != d) {
+    throw InputError(option_field(key), v.dump(), "must be an integer");
   }
-  out = v.get<bool>();
+  if (std::abs(d) > 1e9) throw InputError(option_field(key), v.dump(), "integer out of range");
+  return static_cast<int>(d);
 }
 
-inline void read_option(const nlohmann::json& j, const char* key, std::string& out) {
-  if (!j.contains(key)) return;
-  const nlohmann::json& v = j.at(key);
-  if (!v.is_string()) throw InputError(std::string("options.") + key, v.dump(), "must be a string");
-  out = v.get<std::string>();
+// Reads one value of a member's type from v (the value of `key`).
+struct ReadValue {
+  const nlohmann::json& v;
+  const char* key;
+  void operator()(int& out) const { out = read_int(v, key); }
+  void operator()(double& out) const {
+    if (!v.is_number()) throw InputError(option_field(key), v.dump(), "must be a number");
+    out = v.get<double>();
+  }
+  void operator()(bool& out) const {
+    if (!v.is_boolean()) throw InputError(option_field(key), v.dump(), "must be true or false");
+    out = v.get<bool>();
+  }
+  void operator()(Screening& out) const {
+    if (!v.is_string() || !from_string(v.get<std::string>(), &out)) {
+      throw InputError(option_field(key), v.dump(), "must be one of " + screening_names());
+    }
+  }
+  void operator()(std::optional<int>& out) const {
+    if (v == "auto") {
+      out.reset();
+    } else {
+      out = read_int(v, key);
+    }
+  }
+};
+
+inline nlohmann::json write_value(int v) { return v; }
+inline nlohmann::json write_value(double v) { return v; }
+inline nlohmann::json write_value(bool v) { return v; }
+inline nlohmann::json write_value(Screening v) { return to_string(v); }
+inline nlohmann::json write_value(const std::optional<int>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json("auto");
 }
 
-inline void check_option(bool ok, const char* key, const std::string& value, const char* rule) {
-  if (!ok) throw InputError(std::string("options.") + key, value, rule);
-}
-inline void check_option(bool ok, const char* key, double value, const char* rule) {
-  if (!ok) throw InputError(std::string("options.") + key, format_number(value), rule);
-}
-
-// Options: any struct with crossover_probability, mutation_probability, tournament_size and
-// elites (GaOptions, DpgaOptions).
-template <class Options>
-void read_operator_options(const nlohmann::json& j, Options& o) {
-  read_option(j, "crossover_probability", o.crossover_probability);
-  read_option(j, "mutation_probability", o.mutation_probability);
-  read_option(j, "tournament_size", o.tournament_size);
-  read_option(j, "elites", o.elites);
+// The value as an error message shows it (numbers as format_number writes them).
+inline std::string shown_value(const nlohmann::json& v) {
+  if (v.is_number()) return format_number(v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
 }
 
-// population: the size of the population the operators work on (the GA's, or a DPGA stage's).
-template <class Options>
-void check_operator_options(const Options& o, int population) {
-  check_option(o.crossover_probability >= 0.0 && o.crossover_probability <= 1.0,
-               "crossover_probability", o.crossover_probability, "must be in [0, 1]");
-  check_option(o.mutation_probability >= 0.0 && o.mutation_probability <= 1.0,
-               "mutation_probability", o.mutation_probability, "must be in [0, 1]");
-  check_option(o.tournament_size >= 1 && o.tournament_size <= population, "tournament_size",
-               o.tournament_size, "must be in [1, population] (the GA's or a DPGA stage's)");
-  check_option(o.elites >= 1 && o.elites < population, "elites", o.elites,
-               "must be in [1, population - 1] (elitism keeps the best, Theorem 1)");
+template <class O>
+void read_fields(const std::vector<OptionField<O>>& fields, const nlohmann::json& j, O& o) {
+  for (const OptionField<O>& f : fields) {
+    if (!j.contains(f.name)) continue;
+    std::visit([&](auto member) { ReadValue{j.at(f.name), f.name}(o.*member); }, f.member);
+  }
 }
 
-template <class Options>
-void write_operator_options(const Options& o, nlohmann::json& j) {
-  j["crossover_probability"] = o.crossover_probability;
-  j["mutation_probability"] = o.mutation_probability;
-  j["tournament_size"] = o.tournament_size;
-  j["elites"] = o.elites;
+template <class O>
+nlohmann::json write_fields(const std::vector<OptionField<O>>& fields, const O& o) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const OptionField<O>& f : fields) {
+    j[f.name] = std::visit([&](auto member) { return write_value(o.*member); }, f.member);
+  }
+  return j;
+}
+
+// Throws InputError("options.<key>", value, rule) for the first row whose rule fails.
+template <class O>
+void check_fields(const std::vector<OptionField<O>>& fields, const O& o) {
+  for (const OptionField<O>& f : fields) {
+    if (f.ok == nullptr || f.ok(o)) continue;
+    const nlohmann::json v =
+        std::visit([&](auto member) { return write_value(o.*member); }, f.member);
+    throw InputError(option_field(f.name), shown_value(v), f.rule);
+  }
+}
+
+template <class O>
+std::vector<OptionInfo> describe_fields(const std::vector<OptionField<O>>& fields) {
+  const nlohmann::json defaults = write_fields(fields, O{});
+  std::vector<OptionInfo> out;
+  for (const OptionField<O>& f : fields) {
+    out.push_back({f.name, defaults.at(f.name), f.rule == nullptr ? "" : f.rule, f.help});
+  }
+  return out;
+}
+
+// The GA operator rows, shared by `ga` and `dpga` (O derives from GaOperatorOptions). The
+// population they act on is operator_population(o): the GA's M, or a DPGA stage's M1 when it is
+// known before the lattice (given, or eq. 18), else the smallest size the lattice rule gives.
+template <class O>
+std::vector<OptionField<O>> operator_fields() {
+  return {
+      {"crossover_probability", &O::crossover_probability,
+       [](const O& o) { return o.crossover_probability >= 0.0 && o.crossover_probability <= 1.0; },
+       "must be in [0, 1]", "p_c, probability that a child is a crossover of its two parents"},
+      {"mutation_probability", &O::mutation_probability,
+       [](const O& o) { return o.mutation_probability >= 0.0 && o.mutation_probability <= 1.0; },
+       "must be in [0, 1]", "p_m, probability that a child has one node moved"},
+      {"tournament_size", &O::tournament_size,
+       [](const O& o) {
+         return o.tournament_size >= 1 && o.tournament_size <= operator_population(o);
+       },
+       "must be in [1, population] (the GA's or a DPGA stage's)",
+       "individuals per selection tournament (selection pressure)"},
+      {"elites", &O::elites,
+       [](const O& o) { return o.elites >= 1 && o.elites < operator_population(o); },
+       "must be in [1, population - 1] (elitism keeps the best, Theorem 1)",
+       "best individuals copied unchanged into the next generation"},
+  };
 }
 
 }  // namespace uavplan::detail

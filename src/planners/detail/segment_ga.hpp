@@ -16,6 +16,7 @@
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/lattice.hpp"
+#include "uavplan/planners/ga_planner.hpp"
 
 namespace uavplan::detail {
 
@@ -54,13 +55,10 @@ class ReachMask {
   std::vector<std::vector<std::uint64_t>> bits_;
 };
 
-struct GaParams {
+// One run's operators and size (the GA's M x N, or a DPGA stage's M1 x N1).
+struct GaParams : GaOperatorOptions {
   int population = 100;
   int generations = 200;
-  double crossover_probability = 0.9;
-  double mutation_probability = 1.0;
-  int tournament_size = 3;
-  int elites = 1;
 };
 
 // A segment: from node u0 of plane k0 (entered with offset a0 when k0 > 0) to node u1 of plane
