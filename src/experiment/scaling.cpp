@@ -277,6 +277,7 @@ void scaling(Context& ctx) {
       (!literal_b_message.empty() && literal_b_message.back() == '.' ? "\n\n" : ".\n\n");
   std::string verdict;
   int faster_anywhere = 0;  // sizes, over both sweeps, where DPGA beat the DP in search time
+  int beats_astar_anywhere = 0, compared_astar_anywhere = 0;  // the same against A*
   for (const Sweep& sw : sweeps) {
     json pts = json::array();
     std::vector<std::vector<std::string>> rows;
@@ -411,9 +412,12 @@ void scaling(Context& ctx) {
                " sizes in search time and at " + std::to_string(dpga_faster_total) + " of " +
                std::to_string(compared) + " including the lattice build." + cross +
                " Against the best-first exact planner (A*, no tables), sizes at which DPGA reached "
-               "the optimum in every run and took less time: " +
+               "the optimum in every run and its search on prebuilt tables took less time than "
+               "A*'s whole plan: " +
                std::to_string(dpga_beats_astar) + " of " + std::to_string(compared_astar) + ".\n";
     faster_anywhere += dpga_faster_search;
+    beats_astar_anywhere += dpga_beats_astar;
+    compared_astar_anywhere += compared_astar;
   }
   json& sum = ctx.summary("scaling");
   sum = {{"runs", runs},      {"dp_time_limit_s", o.dp_time_limit_s},
@@ -435,6 +439,17 @@ void scaling(Context& ctx) {
                       : "The paper's claim that DPGA beats DP holds here only at the sizes "
                         "counted above as DPGA faster; at every other size measured it does "
                         "not.\n\n");
+  md +=
+      "Against the exact planner that is `plan`'s default (A*), at equal quality (DPGA at "
+      "the optimum in every run): " +
+      (beats_astar_anywhere == 0
+           ? "DPGA was faster at none of the " + std::to_string(compared_astar_anywhere) +
+                 " sizes compared, even with its edge tables (which A* does not build) left out "
+                 "of its time. Where DPGA wins, if anywhere, is outside what was measured.\n\n"
+           : "DPGA was faster at " + std::to_string(beats_astar_anywhere) + " of " +
+                 std::to_string(compared_astar_anywhere) +
+                 " sizes compared, with its edge tables (which A* does not build) left out of "
+                 "its time; at the others it was not.\n\n");
   md += ctx.figure_md(ctx.figure_base("scaling_time"),
                       "Scaling: time against lattice size (log axes)");
   ctx.add_section(md);
