@@ -159,6 +159,20 @@ TEST(Dpga, StageGaSizedFromTheLatticeUnlessGiven) {
   EXPECT_EQ(r.details["stage_population"], 30);
 }
 
+// One source of truth per option: the registry lists exactly the keys and defaults that
+// to_json writes, and from_json reads every listed key back to the same options.
+TEST(PlannerOptions, RegistryListIsWhatToJsonWritesAndFromJsonReads) {
+  for (const PlannerEntry& e : planner_registry()) {
+    nlohmann::json defaults = nlohmann::json::object();
+    for (const OptionInfo& o : e.options) {
+      EXPECT_FALSE(o.help.empty()) << e.name << "." << o.name;
+      defaults[o.name] = o.default_value;
+    }
+    EXPECT_EQ(e.make(nlohmann::json::object())->options_json(), defaults) << e.name;
+    EXPECT_EQ(e.make(defaults)->options_json(), defaults) << e.name;
+  }
+}
+
 void expect_rejected(const nlohmann::json& options, const std::string& field) {
   try {
     make_planner("dpga", options);
