@@ -23,9 +23,17 @@ namespace {
 const Config kDp{"dp", json::object(), "DP"};
 const Config kGa{"ga", json::object(), "GA"};
 
+// The fixed budget is the same stage GA (60 x 15, the paper preset's size at q = 4) for every q,
+// given explicitly: left to the planner, the stage GA would be sized per q from the stage
+// length, and the experiment compares q at one per-stage budget.
 Config dpga(int q, bool equal_effort) {
   json o = {{"q", q}};
-  if (equal_effort) o["equal_effort"] = true;
+  if (equal_effort) {
+    o["equal_effort"] = true;
+  } else {
+    o["stage_population"] = 60;
+    o["stage_generations"] = 15;
+  }
   return {"dpga", o,
           "DPGA q=" + std::to_string(q) + (equal_effort ? " (eq. 18 budget)" : " (fixed budget)")};
 }
