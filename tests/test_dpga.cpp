@@ -39,11 +39,11 @@ TEST(Dpga, QEqualsNMinusOneIsTheExactDp) {
     const Problem& p = paper(n);
     DpgaOptions o;
     o.q = n - 1;
-    for (const char* rule : {"bound", "pareto"}) {
+    for (Screening rule : {Screening::bound, Screening::pareto}) {
       o.screening = rule;
       const PlanResult r = DpgaPlanner(o).plan(p, plan_request(3, 1));
       ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-      EXPECT_NEAR(r.cost, dp_cost(p), 1e-9) << "n = " << n << ", " << rule;
+      EXPECT_NEAR(r.cost, dp_cost(p), 1e-9) << "n = " << n << ", " << to_string(rule);
       EXPECT_EQ(r.details["ga_runs"], 0);
       EXPECT_EQ(r.history.size(), static_cast<std::size_t>(n - 1));
     }
@@ -60,8 +60,8 @@ TEST(Dpga, QEqualsOneIsTheGa) {
   d.equal_effort = true;  // eq. 18 with q = 1: M1 = M, N1 = N
   d.population = 40;
   d.generations = 30;
-  EXPECT_EQ(d.effective_stage_population(), 40);
-  EXPECT_EQ(d.effective_stage_generations(), 30);
+  EXPECT_EQ(d.stage_ga_size(p.lattice()).population, 40);
+  EXPECT_EQ(d.stage_ga_size(p.lattice()).generations, 30);
   for (std::uint64_t s : {1u, 5u}) {
     for (int threads : {1, 2}) {
       const PlanResult a = GaPlanner(g).plan(p, plan_request(s, threads));
@@ -92,7 +92,7 @@ DpgaOptions small_q4() {
 TEST(Dpga, FeasibleNeverBelowOptimumWithStageHistory) {
   const Problem& p = paper(20);
   const double opt = dp_cost(p);
-  for (const char* rule : {"bound", "pareto"}) {
+  for (Screening rule : {Screening::bound, Screening::pareto}) {
     DpgaOptions o = small_q4();
     o.screening = rule;
     for (std::uint64_t s : {1u, 2u}) {
@@ -133,11 +133,44 @@ TEST(Dpga, EqualEffortSplitsTheGaBudgetByEq18) {
   o.q = 4;
   o.population = 100;
   o.generations = 200;
-  EXPECT_EQ(o.effective_stage_population(), 25);
-  EXPECT_EQ(o.effective_stage_generations(), 50);  // 25 * 50 = 100 * 200 / 16
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).population, 25);
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).generations, 50);  // 25 * 50 = 100 * 200 / 16
   const auto planner = make_planner("dpga", {{"q", 4}, {"equal_effort", true}});
-  EXPECT_EQ(planner->options_json()["stage_population"], 25);
-  EXPECT_EQ(planner->options_json()["stage_generations"], 50);
+  const PlanResult r = planner->plan(paper(20), plan_request(1, 1));
+  EXPECT_EQ(r.options["stage_population"], 25);  // the options as used
+  EXPECT_EQ(r.options["stage_generations"], 50);
+}
+
+// The stage GA is sized from the lattice unless given: 60 x 15 on the paper preset with q = 4
+// (p = 5 edges per stage, 25 decisions per node), smaller on n = 10 (p = 2, 81 decisions);
+// given values win, "auto" is the rule, and the result's options carry the sizes used.
+TEST(Dpga, StageGaSizedFromTheLatticeUnlessGiven) {
+  const DpgaOptions o;
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).population, 60);
+  EXPECT_EQ(o.stage_ga_size(paper(20).lattice()).generations, 15);
+  EXPECT_EQ(o.stage_ga_size(paper(10).lattice()).population, 54);  // 60 sqrt(0.81)
+  EXPECT_EQ(o.stage_ga_size(paper(10).lattice()).generations, 14);
+  const auto given =
+      make_planner("dpga", {{"stage_population", 30}, {"stage_generations", "auto"}});
+  const PlanResult r = given->plan(paper(20), plan_request(1, 1));
+  EXPECT_EQ(given->options_json()["stage_generations"], "auto");
+  EXPECT_EQ(r.options["stage_population"], 30);
+  EXPECT_EQ(r.options["stage_generations"], 15);
+  EXPECT_EQ(r.details["stage_population"], 30);
+}
+
+// One source of truth per option: the registry lists exactly the keys and defaults that
+// to_json writes, and from_json reads every listed key back to the same options.
+TEST(PlannerOptions, RegistryListIsWhatToJsonWritesAndFromJsonReads) {
+  for (const PlannerEntry& e : planner_registry()) {
+    nlohmann::json defaults = nlohmann::json::object();
+    for (const OptionInfo& o : e.options) {
+      EXPECT_FALSE(o.help.empty()) << e.name << "." << o.name;
+      defaults[o.name] = o.default_value;
+    }
+    EXPECT_EQ(e.make(nlohmann::json::object())->options_json(), defaults) << e.name;
+    EXPECT_EQ(e.make(defaults)->options_json(), defaults) << e.name;
+  }
 }
 
 void expect_rejected(const nlohmann::json& options, const std::string& field) {
@@ -153,6 +186,9 @@ TEST(Dpga, BadOptionsNameTheOption) {
   expect_rejected({{"q", 0}}, "options.q");
   expect_rejected({{"q", 2.5}}, "options.q");
   expect_rejected({{"screening", "greedy"}}, "options.screening");
+  expect_rejected({{"screening", 1}}, "options.screening");
+  expect_rejected({{"stage_generations", "many"}}, "options.stage_generations");
+  expect_rejected({{"tournament_size", 61}, {"stage_population", 60}}, "options.tournament_size");
   expect_rejected({{"equal_effort", "yes"}}, "options.equal_effort");
   expect_rejected({{"max_states", 0}}, "options.max_states");
   expect_rejected({{"max_targets", 0}}, "options.max_targets");

@@ -458,6 +458,7 @@ struct SweepReport {
   std::string md;
   std::string verdict;
   int dpga_faster_search = 0;
+  int dpga_beats_astar = 0, compared_astar = 0;
 };
 
 SweepReport report_sweep(const Context& ctx, const Sweep& sw, const SweepRun& run) {
@@ -504,10 +505,13 @@ SweepReport report_sweep(const Context& ctx, const Sweep& sw, const SweepRun& ru
                 " sizes in search time and at " + std::to_string(c.dpga_faster_total) + " of " +
                 std::to_string(c.compared) + " including the lattice build." + crossing(series, c) +
                 " Against the best-first exact planner (A*, no tables), sizes at which DPGA "
-                "reached the optimum in every run and took less time: " +
+                "reached the optimum in every run and its search on prebuilt tables took less "
+                "time than A*'s whole plan: " +
                 std::to_string(c.dpga_beats_astar) + " of " + std::to_string(c.compared_astar) +
                 ".\n";
   out.dpga_faster_search = c.dpga_faster_search;
+  out.dpga_beats_astar = c.dpga_beats_astar;
+  out.compared_astar = c.compared_astar;
   return out;
 }
 
@@ -554,6 +558,21 @@ std::string scaling_verdict(const std::string& verdict, int faster_anywhere) {
   return md;
 }
 
+// DPGA against the exact planner that is `plan`'s default, at equal quality.
+std::string astar_verdict(int beats_astar_anywhere, int compared_astar_anywhere) {
+  return "Against the exact planner that is `plan`'s default (A*), at equal quality (DPGA at "
+         "the optimum in every run): " +
+         (beats_astar_anywhere == 0
+              ? "DPGA was faster at none of the " + std::to_string(compared_astar_anywhere) +
+                    " sizes compared, even with its edge tables (which A* does not build) left "
+                    "out of its time. Where DPGA wins, if anywhere, is outside what was "
+                    "measured.\n\n"
+              : "DPGA was faster at " + std::to_string(beats_astar_anywhere) + " of " +
+                    std::to_string(compared_astar_anywhere) +
+                    " sizes compared, with its edge tables (which A* does not build) left out of "
+                    "its time; at the others it was not.\n\n");
+}
+
 }  // namespace
 
 void scaling(Context& ctx) {
@@ -571,12 +590,15 @@ void scaling(Context& ctx) {
   std::string md = scaling_intro(o, literal_b_message);
   std::string verdict;
   int faster_anywhere = 0;  // sizes, over both sweeps, where DPGA beat the DP in search time
+  int beats_astar_anywhere = 0, compared_astar_anywhere = 0;  // the same against A*
   for (std::size_t i = 0; i < sweeps.size(); ++i) {
     SweepReport rep = report_sweep(ctx, sweeps[i], measured[i]);
     jsweeps.push_back(std::move(rep.data));
     md += rep.md;
     verdict += rep.verdict;
     faster_anywhere += rep.dpga_faster_search;
+    beats_astar_anywhere += rep.dpga_beats_astar;
+    compared_astar_anywhere += rep.compared_astar;
   }
   json& sum = ctx.summary("scaling");
   sum = {{"runs", o.scaling_runs}, {"dp_time_limit_s", o.dp_time_limit_s},
@@ -587,6 +609,7 @@ void scaling(Context& ctx) {
   ctx.plot("scaling.py", {data, ctx.figure_base("scaling_time")},
            {ctx.figure_base("scaling_time")});
   md += scaling_verdict(verdict, faster_anywhere);
+  md += astar_verdict(beats_astar_anywhere, compared_astar_anywhere);
   md += ctx.figure_md(ctx.figure_base("scaling_time"),
                       "Scaling: time against lattice size (log axes)");
   ctx.add_section(md);

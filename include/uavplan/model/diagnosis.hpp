@@ -13,6 +13,8 @@
 
 namespace uavplan {
 
+class Problem;
+
 // Status of the edge from node u of plane k by decision d (Lattice::edge_status semantics).
 using EdgeStatusFn = std::function<EdgeStatus(int k, int u, int d)>;
 

@@ -7,35 +7,46 @@
 // q = 1 is the GA (same seed and budget give the same result); q = n - 1 is the exact DP.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "uavplan/planners/ga_planner.hpp"
 #include "uavplan/planners/planner.hpp"
+#include "uavplan/planners/screening.hpp"
 
 namespace uavplan {
 
-struct DpgaOptions {
-  int q = 4;                           // stages (eq. 11); 1 <= q <= n - 1
-  int stage_population = 60;           // M1 of each stage GA run
-  int stage_generations = 15;          // N1 of each stage GA run
-  double crossover_probability = 0.9;  // p_c of the stage GA
-  double mutation_probability = 1.0;   // p_m of the stage GA
-  int tournament_size = 3;
-  int elites = 1;
+class Lattice;
+
+// The stage GA's population M1 and generations N1 as a plan uses them.
+struct StageGaSize {
+  int population = 0;
+  int generations = 0;
+};
+
+// Inherits the stage GA's operators (p_c, p_m, tournament, elites) from the GA's.
+struct DpgaOptions : GaOperatorOptions {
+  int q = 4;  // stages (eq. 11); 1 <= q <= n - 1
+  // M1 and N1 of each stage GA run; unset: sized from the lattice by stage_ga_size().
+  std::optional<int> stage_population;
+  std::optional<int> stage_generations;
   // eq. 18: when true, M1 = max(4, round(M / q)) and N1 = max(1, round(N * M / (q^2 * M1))),
   // so N1 * M1 = N * M / q^2 with (M, N) = (population, generations) below.
   bool equal_effort = false;
-  int population = 100;             // M of the GA whose budget eq. 18 splits (equal_effort only)
-  int generations = 200;            // N of that GA
-  std::string screening = "bound";  // "bound" (this project) or "pareto" (paper, eq. 10)
-  int max_states = 4;               // boundary states kept as GA sources per stage
-  int max_targets = 8;              // boundary nodes kept as GA targets per stage
+  int population = 100;   // M of the GA whose budget eq. 18 splits (equal_effort only)
+  int generations = 200;  // N of that GA
+  Screening screening = Screening::bound;
+  int max_states = 4;   // boundary states kept as GA sources per stage
+  int max_targets = 8;  // boundary nodes kept as GA targets per stage
 
   void validate() const;
   nlohmann::json to_json() const;
   static DpgaOptions from_json(const nlohmann::json& j);
-  // The stage GA budget actually used (eq. 18 applied when equal_effort).
-  int effective_stage_population() const;
-  int effective_stage_generations() const;
+  static std::vector<OptionInfo> describe();
+  // The stage GA budget a plan on `lat` uses: eq. 18 when equal_effort, else the values given,
+  // else the lattice rule of docs/planners.md (60 x 15 on the paper preset with q = 4).
+  StageGaSize stage_ga_size(const Lattice& lat) const;
 };
 
 class DpgaPlanner final : public Planner {
