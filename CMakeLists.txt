@@ -38,6 +38,8 @@ else()
 endif()
 
 file(GLOB_RECURSE UAVPLAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The GDAL module's sources are not the library's (below).
+list(FILTER UAVPLAN_SOURCES EXCLUDE REGEX "/src/terrain/gdal_module/")
 add_library(uavplan STATIC ${UAVPLAN_SOURCES})
 add_library(uavplan::uavplan ALIAS uavplan)
 # The public headers are C++20; a consumer gets the standard with the target.
@@ -47,12 +49,13 @@ target_include_directories(uavplan
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Public headers include nlohmann/json.hpp and nothing else outside the standard library, so JSON
-# is the one PUBLIC dependency. GDAL (rasters), OpenMP (GA / DPGA parallelism), NLopt
-# (refinement) and Threads are PRIVATE; the library is static, so CMake still puts them on a
-# consumer's link line ($<LINK_ONLY:...>) and uavplanConfig.cmake finds each of them.
+# is the one PUBLIC dependency. OpenMP (GA / DPGA parallelism), NLopt (refinement), Threads and
+# dlopen are PRIVATE; the library is static, so CMake still puts them on a consumer's link line
+# ($<LINK_ONLY:...>) and uavplanConfig.cmake finds each of them. GDAL is not linked at all: it is
+# reached through the module below, opened on first use.
 target_link_libraries(uavplan PUBLIC nlohmann_json::nlohmann_json)
-target_link_libraries(uavplan PRIVATE GDAL::GDAL Threads::Threads OpenMP::OpenMP_CXX
-                                      ${UAVPLAN_NLOPT_TARGET})
+target_link_libraries(uavplan PRIVATE Threads::Threads OpenMP::OpenMP_CXX ${UAVPLAN_NLOPT_TARGET}
+                                      ${CMAKE_DL_LIBS})
 target_compile_definitions(uavplan PRIVATE UAVPLAN_VERSION="${PROJECT_VERSION}")
 # Where the experiment figures find scripts/plots (src/experiment/plot.cpp) when no path beside
 # the program has them: the installed copy (a program outside the install prefix linking the
@@ -63,6 +66,30 @@ set_source_files_properties(src/experiment/plot.cpp PROPERTIES COMPILE_DEFINITIO
   "UAVPLAN_INSTALL_PLOTS_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/uavplan/plots\";UAVPLAN_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\"")
 # -fno-math-errno changes no result; it lets libm calls skip the errno wrapper.
 target_compile_options(uavplan PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+
+# GDAL behind a module (src/terrain/detail/gdal_backend.hpp): every GDAL/OGR/CPL call of the
+# library lives in libuavplan_gdal.so, which links GDAL and not the library, and which the library
+# opens with dlopen the first time it needs a raster, a CRS or an OGR file. A program that plans
+# without one never loads GDAL's ~116 shared libraries (docs/performance.md, "Start-up"). Built
+# beside the CLI (the first place the loader looks) and installed to <libdir>/uavplan.
+add_library(uavplan_gdal MODULE src/terrain/gdal_module/gdal_module.cpp)
+target_include_directories(uavplan_gdal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(uavplan_gdal PRIVATE GDAL::GDAL)
+target_compile_features(uavplan_gdal PRIVATE cxx_std_20)
+target_compile_options(uavplan_gdal PRIVATE -Wall -Wextra -Wpedantic)
+# Only the entry (uavplan_gdal_backend) is exported: a smaller dynamic symbol table to resolve.
+set_target_properties(uavplan_gdal PROPERTIES CXX_VISIBILITY_PRESET hidden
+                                              VISIBILITY_INLINES_HIDDEN ON
+                                              LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Whatever links the library may need the module at run time.
+add_dependencies(uavplan uavplan_gdal)
+# Where the loader looks (src/terrain/gdal_backend.cpp): relative to the running program's
+# directory as installed (bin -> <libdir>/uavplan), this build tree, the configured install
+# directory. Set on that file alone, like plot.cpp's directories below.
+file(RELATIVE_PATH UAVPLAN_GDAL_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/uavplan)
+set_source_files_properties(src/terrain/gdal_backend.cpp PROPERTIES COMPILE_DEFINITIONS
+  "UAVPLAN_GDAL_MODULE_FROM_BINDIR=\"${UAVPLAN_GDAL_FROM_BINDIR}\";UAVPLAN_GDAL_MODULE_BUILD_PATH=\"$<TARGET_FILE:uavplan_gdal>\";UAVPLAN_GDAL_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/uavplan\"")
 
 add_executable(uavplan_cli apps/uavplan_main.cpp)
 set_target_properties(uavplan_cli PROPERTIES OUTPUT_NAME uavplan)
@@ -94,6 +121,7 @@ if(UAVPLAN_INSTALL)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/uavplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS uavplan_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS uavplan_gdal LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/uavplan)
   install(DIRECTORY scripts/plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/uavplan/plots
           FILES_MATCHING PATTERN "*.py")
   install(EXPORT uavplanTargets NAMESPACE uavplan:: DESTINATION ${UAVPLAN_CMAKE_DIR})

@@ -3,8 +3,8 @@ include(GoogleTest)
 
 function(uavplan_add_test name)
   add_executable(${name} ${name}.cpp)
-  # GDAL directly too: the geo tests write and read rasters themselves, and the library links it
-  # privately (its public headers do not include it).
+  # GDAL directly too: the geo tests write and read rasters themselves, and the library does not
+  # link it (it opens libuavplan_gdal.so on first use).
   target_link_libraries(${name} PRIVATE uavplan GTest::gtest_main GDAL::GDAL)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
@@ -52,7 +52,10 @@ uavplan_add_test(test_weakening)
 uavplan_add_test(test_source_truth)
 # The best-first planner against the full DP, real terrain included.
 uavplan_add_test(test_astar)
-foreach(t test_geo test_export test_threats test_weakening test_source_truth test_astar)
+# GDAL loaded on first use: not by the paper preset's plan; a missing module is a clear error.
+uavplan_add_test(test_gdal_module)
+foreach(t test_geo test_export test_threats test_weakening test_source_truth test_astar
+          test_gdal_module)
   target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
                                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
   add_dependencies(${t} uavplan_cli)

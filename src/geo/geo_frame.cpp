@@ -1,13 +1,12 @@
-// Local transverse-Mercator frame through OGR/PROJ. Axis order is set to the traditional GIS
-// order (longitude, latitude; easting, northing) on every spatial reference so that no call
-// depends on the EPSG axis order of the CRS.
+// Local transverse-Mercator frame through OGR/PROJ (the GDAL backend module). Axis order is the
+// traditional GIS order (longitude, latitude; easting, northing) on every CRS the backend hands
+// out, so that no call depends on the EPSG axis order of the CRS.
 #include "uavplan/geo/geo_frame.hpp"
-
-#include <ogr_spatialref.h>
 
 #include <cmath>
 #include <cstdio>
 
+#include "terrain/detail/gdal_backend.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 
@@ -31,9 +30,7 @@ GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg, double
       false_easting_m_(false_easting_m),
       false_northing_m_(false_northing_m),
       cos_(std::cos(deg_to_rad(rotation_deg))),
-      sin_(std::sin(deg_to_rad(rotation_deg))),
-      projected_(std::make_unique<OGRSpatialReference>()),
-      wgs84_(std::make_unique<OGRSpatialReference>()) {
+      sin_(std::sin(deg_to_rad(rotation_deg))) {
   if (!(std::isfinite(lon0_deg) && std::abs(lon0_deg) <= 180.0 && std::isfinite(lat0_deg) &&
         std::abs(lat0_deg) < 90.0 && std::isfinite(rotation_deg))) {
     throw InputError("frame", number17(lon0_deg) + ", " + number17(lat0_deg),
@@ -43,14 +40,12 @@ GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg, double
   proj_ = "+proj=tmerc +lat_0=" + number17(lat0_deg) + " +lon_0=" + number17(lon0_deg) +
           " +k=1 +x_0=" + number17(false_easting_m) + " +y_0=" + number17(false_northing_m) +
           " +datum=WGS84 +units=m +no_defs";
-  projected_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  wgs84_->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  if (projected_->importFromProj4(proj_.c_str()) != OGRERR_NONE ||
-      wgs84_->SetWellKnownGeogCS("WGS84") != OGRERR_NONE) {
-    throw std::runtime_error("PROJ rejected the local frame " + proj_);
-  }
-  to_projected_.reset(OGRCreateCoordinateTransformation(wgs84_.get(), projected_.get()));
-  to_wgs84_.reset(OGRCreateCoordinateTransformation(projected_.get(), wgs84_.get()));
+  const detail::GdalBackend& gdal = detail::gdal_backend();
+  projected_ = gdal.crs_from_proj4(proj_);
+  const std::unique_ptr<detail::GdalCrs> wgs84 = gdal.wgs84();
+  if (!projected_) throw std::runtime_error("PROJ rejected the local frame " + proj_);
+  to_projected_ = gdal.transformation(*wgs84, *projected_);
+  to_wgs84_ = gdal.transformation(*projected_, *wgs84);
   if (!to_projected_ || !to_wgs84_) {
     throw std::runtime_error("PROJ cannot transform between WGS 84 and " + proj_);
   }
@@ -106,7 +101,7 @@ nlohmann::json GeoFrame::to_json() const {
 
 void GeoFrame::to_local_km(double lon, double lat, double& x_km, double& y_km) const {
   double e = lon, n = lat;
-  if (!to_projected_->Transform(1, &e, &n)) {
+  if (!to_projected_->transform(1, &e, &n)) {
     throw InputError("frame", number17(lon) + ", " + number17(lat), "cannot be projected");
   }
   // Rotate projected (E, N) by -rotation into the local axes.
@@ -121,7 +116,7 @@ void GeoFrame::local_km_to_projected_m(double x_km, double y_km, double& e_m, do
 
 void GeoFrame::to_geo(double x_km, double y_km, double& lon, double& lat) const {
   local_km_to_projected_m(x_km, y_km, lon, lat);
-  if (!to_wgs84_->Transform(1, &lon, &lat)) {
+  if (!to_wgs84_->transform(1, &lon, &lat)) {
     throw InputError("frame", number17(x_km) + ", " + number17(y_km), "cannot be unprojected");
   }
 }

@@ -9,10 +9,8 @@
 // surface is then >= the source.
 #include "uavplan/geo/geo_raster.hpp"
 
-#include <gdal_priv.h>
-#include <ogr_spatialref.h>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -21,7 +19,7 @@
 #include <optional>
 #include <vector>
 
-#include "terrain/detail/gdal_errors.hpp"
+#include "terrain/detail/gdal_backend.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/terrain/raster_source.hpp"
@@ -53,99 +51,86 @@ constexpr double kEarthRadiusM = 6371008.8;
   throw InputError("terrain.path", path, rule);
 }
 
-struct DatasetCloser {
-  void operator()(GDALDataset* ds) const { GDALClose(ds); }
-};
-using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
+using detail::GdalCrs;
+using detail::GdalRaster;
+using CrsPtr = std::unique_ptr<GdalCrs>;
+using Geotransform = std::array<double, 6>;
 
-// Keeps GDAL from writing .aux.xml side files next to (or into the zip of) read-only data.
-struct NoPam {
-  NoPam() { CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "NO"); }
-  ~NoPam() { CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr); }
-};
-
-// Opens the raster; errors (the scoped capture of the caller) give GDAL's own reason.
-DatasetPtr open_raster(const std::string& path, std::string& opened,
-                       const detail::GdalErrorCapture& errors, bool allow_remote) {
-  check_raster_source(path, allow_remote);  // before GDAL: no network, no FIFO, no huge header
+// The checks that need no GDAL (so a bad path is refused without loading it): no network, no
+// FIFO, no huge header, an existing regular file.
+void check_raster_path(const std::string& path, bool allow_remote) {
+  check_raster_source(path, allow_remote);
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) fail(path, "file does not exist");
   if (!virtual_path && std::filesystem::is_directory(path)) fail(path, "is a directory");
+}
+
+// Opens the raster (a .zip through /vsizip/) with PAM off, so that read-only data is never written
+// to; errors (the scoped capture of the caller) give GDAL's own reason.
+std::unique_ptr<GdalRaster> open_raster(const detail::GdalBackend& gdal, const std::string& path,
+                                        std::string& opened, const detail::GdalErrorScope& errors) {
+  const bool virtual_path = path.rfind("/vsi", 0) == 0;
   opened = path;
   const bool zip =
       !virtual_path && path.size() > 4 && (path.ends_with(".zip") || path.ends_with(".ZIP"));
   if (zip) opened = "/vsizip/" + std::filesystem::absolute(path).string();
-  // GDAL_OF_VERBOSE_ERROR: a file no driver recognises says so, for the error below.
-  DatasetPtr ds(static_cast<GDALDataset*>(
-      GDALOpenEx(opened.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, nullptr,
-                 nullptr, nullptr)));
+  // Verbose errors: a file no driver recognises says so, for the error below.
+  std::unique_ptr<GdalRaster> ds = gdal.open_raster(opened, true, false);
   if (!ds && zip) {
     // A zip with several members: open the first one GDAL reads as a raster.
-    char** list = VSIReadDir(opened.c_str());
-    for (int i = 0; list != nullptr && list[i] != nullptr && !ds; ++i) {
-      const std::string member = opened + "/" + list[i];
-      ds.reset(static_cast<GDALDataset*>(GDALOpenEx(
-          member.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
-      if (ds) opened = member;
+    for (const std::string& entry : gdal.read_dir(opened)) {
+      const std::string member = opened + "/" + entry;
+      ds = gdal.open_raster(member, false, false);
+      if (ds) {
+        opened = member;
+        break;
+      }
     }
-    CSLDestroy(list);
   }
   if (!ds) fail(path, "not a raster GDAL can read: " + errors.reason());
-  if (ds->GetRasterCount() < 1) fail(path, "raster has no band");
+  if (ds->band_count() < 1) fail(path, "raster has no band");
   return ds;
 }
 
 // terrain.crs parsed the way GDAL tools read a user's CRS (EPSG code, WKT, PROJ string, ...),
 // without file or network access; InputError naming terrain.crs when OGR cannot read it.
-OGRSpatialReference parse_scenario_crs(const std::string& text) {
-  const detail::GdalErrorCapture errors;
-  OGRSpatialReference srs;
-  if (srs.SetFromUserInput(text.c_str(),
-                           OGRSpatialReference::SET_FROM_USER_INPUT_LIMITATIONS_get()) !=
-          OGRERR_NONE ||
-      srs.IsEmpty()) {
+CrsPtr parse_scenario_crs(const detail::GdalBackend& gdal, const std::string& text) {
+  const auto errors = gdal.capture_errors();
+  CrsPtr crs = gdal.crs_from_user_input(text);
+  if (!crs) {
     throw InputError("terrain.crs", "\"" + text + "\"",
                      "not a coordinate reference system OGR can read (e.g. \"EPSG:4326\", WKT "
                      "or a PROJ string)" +
-                         (errors.any() ? ": " + errors.reason() : ""));
+                         (errors->any() ? ": " + errors->reason() : ""));
   }
-  return srs;
+  return crs;
 }
 
 // The source's CRS: the file's own; else terrain.crs; else, for an ESRI ASCII grid whose corners
 // are valid longitudes and latitudes, geographic WGS 84. A file CRS that differs from terrain.crs
 // is refused: one of the two is wrong, and guessing which would plan over misplaced terrain.
-OGRSpatialReference source_crs(GDALDataset& ds, const double* gt, const std::string& path,
-                               const GeoRasterOptions& options, GeoRasterInfo& info) {
-  const int src_cols = ds.GetRasterXSize();
-  const int src_rows = ds.GetRasterYSize();
-  OGRSpatialReference src_srs;
-  std::optional<OGRSpatialReference> given;
-  if (!options.crs.empty()) given = parse_scenario_crs(options.crs);
-  if (const OGRSpatialReference* srs = ds.GetSpatialRef(); srs != nullptr && !srs->IsEmpty()) {
-    src_srs = *srs;
+CrsPtr source_crs(const detail::GdalBackend& gdal, const GdalRaster& ds, const Geotransform& gt,
+                  const std::string& path, const GeoRasterOptions& options, GeoRasterInfo& info) {
+  CrsPtr given;
+  if (!options.crs.empty()) given = parse_scenario_crs(gdal, options.crs);
+  CrsPtr src = ds.crs();
+  if (src) {
     // Same CRS spelled another way (EPSG code, WKT, PROJ string; lat/lon or lon/lat order) is
     // the same CRS.
-    const char* const same_options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES",
-                                        "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS", nullptr};
-    if (given && !src_srs.IsSame(&*given, same_options)) {
-      char* proj4 = nullptr;
-      src_srs.exportToProj4(&proj4);
-      const std::string declared = proj4 ? proj4 : "";
-      CPLFree(proj4);
+    if (given && !src->same_as(*given)) {
       throw InputError("terrain.crs", "\"" + options.crs + "\"",
-                       "differs from the CRS the raster " + path + " declares (" + declared +
+                       "differs from the CRS the raster " + path + " declares (" + src->proj4() +
                            "); remove terrain.crs to use the file's, or correct the file");
     }
   } else if (given) {
-    src_srs = *given;
+    src = std::move(given);
     info.crs_from_scenario = true;
   } else {
     // An ESRI ASCII grid carries its CRS only in a side .prj file. Without one, corners that are
     // valid longitudes and latitudes mean geographic WGS 84 (how SRTM-derived ASCII grids are
     // distributed); anything else is refused rather than guessed.
-    const double x_lo = gt[0], x_hi = gt[0] + src_cols * gt[1];
-    const double y_a = gt[3], y_b = gt[3] + src_rows * gt[5];
+    const double x_lo = gt[0], x_hi = gt[0] + ds.cols() * gt[1];
+    const double y_a = gt[3], y_b = gt[3] + ds.rows() * gt[5];
     const bool lonlat = gt[2] == 0.0 && gt[4] == 0.0 && x_lo >= -180.0 && x_hi <= 180.0 &&
                         std::min(y_a, y_b) >= -90.0 && std::max(y_a, y_b) <= 90.0;
     if (info.driver != "AAIGrid" || !lonlat) {
@@ -153,20 +138,40 @@ OGRSpatialReference source_crs(GDALDataset& ds, const double* gt, const std::str
            "raster has no coordinate reference system; give it one with terrain.crs "
            "(e.g. \"EPSG:32613\")");
     }
-    src_srs.SetWellKnownGeogCS("WGS84");
+    src = gdal.wgs84();
     info.crs_assumed = true;
   }
-  src_srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  char* proj4 = nullptr;
-  src_srs.exportToProj4(&proj4);
-  info.source_crs = proj4 ? proj4 : "";
-  CPLFree(proj4);
-  return src_srs;
+  info.source_crs = src->proj4();
+  return src;
+}
+
+// An open raster with its geotransform and CRS, what both the endpoint check and the load start
+// from. The error scope outlives the dataset (members are destroyed in reverse order), so every
+// later failure can give GDAL's reason too; the host program's handler is never replaced.
+struct OpenRaster {
+  const detail::GdalBackend* gdal = nullptr;
+  std::unique_ptr<detail::GdalErrorScope> errors;
+  std::unique_ptr<GdalRaster> ds;
+  Geotransform gt{};
+  CrsPtr crs;
+};
+
+OpenRaster open_geo_raster(const std::string& path, const GeoRasterOptions& options,
+                           GeoRasterInfo& info) {
+  check_raster_path(path, options.allow_remote);
+  OpenRaster r;
+  r.gdal = &detail::gdal_backend();
+  r.errors = r.gdal->capture_errors();
+  r.ds = open_raster(*r.gdal, path, info.opened_path, *r.errors);
+  info.driver = r.ds->driver();
+  if (!r.ds->geotransform(r.gt)) fail(path, "raster has no geotransform (not geo-referenced)");
+  r.crs = source_crs(*r.gdal, *r.ds, r.gt, path, options, info);
+  return r;
 }
 
 // Metres per vertical unit of the band.
-double vertical_unit_m(GDALRasterBand* band, const std::string& path) {
-  std::string unit = band->GetUnitType() ? band->GetUnitType() : "";
+double vertical_unit_m(const GdalRaster& ds, const std::string& path) {
+  std::string unit = ds.band_unit();
   std::transform(unit.begin(), unit.end(), unit.begin(), ::tolower);
   if (unit.empty() || unit == "m" || unit == "metre" || unit == "meter" || unit == "metres" ||
       unit == "meters") {
@@ -296,38 +301,28 @@ NodataFill fill_nodata(std::vector<double>& win, int ww, int wh, int wx0, int wy
 
 void check_points_on_raster(const std::string& path, const GeoRasterOptions& options,
                             const std::vector<GeoPoint>& points) {
-  const detail::GdalErrorCapture gdal_errors;
-  NoPam no_pam;
   GeoRasterInfo info;
-  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors, options.allow_remote);
-  info.driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "?";
-  double gt[6];
-  if (ds->GetGeoTransform(gt) != CE_None)
-    fail(path, "raster has no geotransform (not geo-referenced)");
-  const OGRSpatialReference src_srs = source_crs(*ds, gt, path, options, info);
-  OGRSpatialReference wgs84;
-  wgs84.SetWellKnownGeogCS("WGS84");
-  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  std::unique_ptr<OGRCoordinateTransformation> to_src(
-      OGRCreateCoordinateTransformation(&wgs84, &src_srs));
-  std::unique_ptr<OGRCoordinateTransformation> to_wgs(
-      OGRCreateCoordinateTransformation(&src_srs, &wgs84));
+  const OpenRaster r = open_geo_raster(path, options, info);
+  const CrsPtr wgs84 = r.gdal->wgs84();
+  const auto to_src = r.gdal->transformation(*wgs84, *r.crs);
+  const auto to_wgs = r.gdal->transformation(*r.crs, *wgs84);
   if (!to_src || !to_wgs) fail(path, "PROJ cannot transform lon/lat into the raster's CRS");
-  double inv[6];
-  if (!GDALInvGeoTransform(gt, inv)) fail(path, "raster geotransform is not invertible");
-  const double cols = ds->GetRasterXSize(), rows = ds->GetRasterYSize();
+  Geotransform inv;
+  if (!r.gdal->invert_geotransform(r.gt, inv)) fail(path, "raster geotransform is not invertible");
+  const Geotransform& gt = r.gt;
+  const double cols = r.ds->cols(), rows = r.ds->rows();
   // Pixel (p, l) -> lon/lat; false when PROJ cannot.
   auto pixel_to_lonlat = [&](double p, double l, double& lon, double& lat) {
     lon = gt[0] + p * gt[1] + l * gt[2];
     lat = gt[3] + p * gt[4] + l * gt[5];
-    return to_wgs->Transform(1, &lon, &lat) != 0;
+    return to_wgs->transform(1, &lon, &lat);
   };
   for (const GeoPoint& pt : points) {
     // Degrees to 1e-7 (about 1 cm): enough to recognise a point, without binary noise.
     auto deg = [](double v) { return format_number(std::round(v * 1e7) / 1e7); };
     const std::string where = "lon_deg = " + deg(pt.lon_deg) + ", lat_deg = " + deg(pt.lat_deg);
     double e = pt.lon_deg, n = pt.lat_deg;
-    if (!to_src->Transform(1, &e, &n)) {
+    if (!to_src->transform(1, &e, &n)) {
       throw InputError(pt.name, where, "cannot be projected into the CRS of the raster " + path);
     }
     const double p = inv[0] + e * inv[1] + n * inv[2];
@@ -370,8 +365,7 @@ void check_points_on_raster(const std::string& path, const GeoRasterOptions& opt
   }
 }
 
-SourceRaster::SourceRaster(const GeoFrame& frame,
-                           std::unique_ptr<OGRCoordinateTransformation> to_source,
+SourceRaster::SourceRaster(const GeoFrame& frame, std::unique_ptr<detail::GdalTransform> to_source,
                            const double inv_geotransform[6], int x0, int y0, int cols, int rows,
                            std::vector<double> heights_km, std::vector<std::int32_t> void_id,
                            std::vector<long> void_cells, double cell_area_m2, std::string source)
@@ -401,7 +395,7 @@ void SourceRaster::to_pixel(int n, const double* x_km, const double* y_km, doubl
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (n > 0 && !to_source_->Transform(n, p, l)) {
+    if (n > 0 && !to_source_->transform(n, p, l)) {
       throw std::runtime_error("PROJ failed to transform a point of the planning region into " +
                                source_ + "'s CRS");
     }
@@ -450,36 +444,33 @@ double SourceRaster::height_km(double x_km, double y_km) const {
   return z;
 }
 
-GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const Extent& region,
-                          const GeoRasterOptions& options) {
-  // GDAL's messages for this load, for the reasons of the errors below; the host program's own
-  // handler is never replaced.
-  const detail::GdalErrorCapture gdal_errors;
-  NoPam no_pam;
-  GeoRasterInfo info;
-  DatasetPtr ds = open_raster(path, info.opened_path, gdal_errors, options.allow_remote);
-  info.driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "?";
-  const int src_cols = ds->GetRasterXSize();
-  const int src_rows = ds->GetRasterYSize();
-  double gt[6];
-  if (ds->GetGeoTransform(gt) != CE_None)
-    fail(path, "raster has no geotransform (not geo-referenced)");
+namespace {
 
-  const OGRSpatialReference src_srs = source_crs(*ds, gt, path, options, info);
-  // Source cell size in metres, to choose the planning grid's step.
-  double cell_area_m2 = 0.0;
-  if (src_srs.IsGeographic()) {
+// Source cell size in metres (info.source_cell_m, the smaller side), and the cell's area in m^2.
+double source_cell_size(const GdalCrs& crs, const Geotransform& gt, const GeoFrame& frame,
+                        GeoRasterInfo& info) {
+  double dx, dy;
+  if (crs.is_geographic()) {
     const double m_per_deg = kEarthRadiusM * kPi / 180.0;
-    const double dx = std::hypot(gt[1], gt[4]) * m_per_deg * std::cos(deg_to_rad(frame.lat0_deg()));
-    const double dy = std::hypot(gt[2], gt[5]) * m_per_deg;
-    info.source_cell_m = std::min(dx, dy);
-    cell_area_m2 = dx * dy;
+    dx = std::hypot(gt[1], gt[4]) * m_per_deg * std::cos(deg_to_rad(frame.lat0_deg()));
+    dy = std::hypot(gt[2], gt[5]) * m_per_deg;
   } else {
-    const double unit = src_srs.GetLinearUnits();
-    const double dx = std::hypot(gt[1], gt[4]) * unit, dy = std::hypot(gt[2], gt[5]) * unit;
-    info.source_cell_m = std::min(dx, dy);
-    cell_area_m2 = dx * dy;
+    const double unit = crs.linear_units_m();
+    dx = std::hypot(gt[1], gt[4]) * unit, dy = std::hypot(gt[2], gt[5]) * unit;
   }
+  info.source_cell_m = std::min(dx, dy);
+  return dx * dy;
+}
+
+// The planning grid: nodes at x0 + c * cell, y0 + r * cell, covering the region.
+struct PlanningGrid {
+  double x0_km, y0_km, cell_km;
+  int cols, rows;
+  std::size_t nodes() const { return static_cast<std::size_t>(cols) * rows; }
+};
+
+PlanningGrid planning_grid(const Extent& region, const GeoRasterOptions& options,
+                           const std::string& path, GeoRasterInfo& info) {
   // Default step: a quarter of the source cell, not below 5 m (nor the source's own cell when
   // that is finer). The envelope raises the surface by about slope x step; docs/performance.md
   // measures the raise at both steps.
@@ -488,8 +479,6 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
                     : std::max(info.source_cell_m / 4.0, std::min(info.source_cell_m, 5.0));
   if (!(info.cell_m > 0.0)) fail(path, "cannot derive a grid step from the raster's cell size");
   info.track_tolerance_m = options.track_tolerance_m;
-
-  // Planning grid: nodes at x0 + c * cell, y0 + r * cell, covering the region.
   const double cell_km = info.cell_m * 1e-3;
   const double x0 = region.x_min_km, y0 = region.y_min_km;
   // Counted in double and checked before the cast: a tiny cell_m must not wrap to a 2 x 2 grid.
@@ -501,50 +490,56 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
                    " cells (more than 4e7) at terrain.cell_m = " + format_number(info.cell_m) +
                    "; choose a coarser terrain.cell_m or a smaller corridor");
   }
-  const int cols = static_cast<int>(cols_d), rows = static_cast<int>(rows_d);
+  return {x0, y0, cell_km, static_cast<int>(cols_d), static_cast<int>(rows_d)};
+}
 
-  std::unique_ptr<OGRCoordinateTransformation> to_src(
-      OGRCreateCoordinateTransformation(&frame.projected_srs(), &src_srs));
-  if (!to_src) fail(path, "PROJ cannot transform the local frame into the raster's CRS");
-  double inv[6];
-  if (!GDALInvGeoTransform(gt, inv)) fail(path, "raster geotransform is not invertible");
-
-  // Every node in source pixel coordinates (P, L), one batched transform.
-  const std::size_t nodes = static_cast<std::size_t>(cols) * rows;
-  std::vector<double> P(nodes), L(nodes);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * cols + c;
-      frame.local_km_to_projected_m(x0 + c * cell_km, y0 + r * cell_km, P[i], L[i]);
+// Every node in source pixel coordinates (P, L), one batched transform.
+void trace_nodes(const PlanningGrid& g, const GeoFrame& frame, const detail::GdalTransform& to_src,
+                 const Geotransform& inv, const std::string& path, std::vector<double>& P,
+                 std::vector<double>& L) {
+  P.resize(g.nodes());
+  L.resize(g.nodes());
+  for (int r = 0; r < g.rows; ++r) {
+    for (int c = 0; c < g.cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * g.cols + c;
+      frame.local_km_to_projected_m(g.x0_km + c * g.cell_km, g.y0_km + r * g.cell_km, P[i], L[i]);
     }
   }
-  if (!to_src->Transform(static_cast<int>(nodes), P.data(), L.data())) {
+  if (!to_src.transform(static_cast<int>(g.nodes()), P.data(), L.data())) {
     fail(path, "planning region cannot be projected into the raster's CRS");
   }
-  for (std::size_t i = 0; i < nodes; ++i) {
+  for (std::size_t i = 0; i < g.nodes(); ++i) {
     const double e = P[i], n = L[i];
     P[i] = inv[0] + e * inv[1] + n * inv[2];
     L[i] = inv[3] + e * inv[4] + n * inv[5];
   }
+}
 
-  // Pads, in pixels, that make each node's 3 x 3 neighbourhood box cover its whole footprint:
-  // (1) curvature: over a planning cell the map local -> pixel differs from the bilinear
-  // interpolant of its corner images by at most (|f_xx| + |f_yy|) cell^2 / 8; the second
-  // differences between neighbouring nodes measure f_xx cell^2 and f_yy cell^2, and the map is
-  // smooth at cell scale (its curvature is of order 1 / earth radius), so the sum of the largest
-  // second differences (8 times the bound) is safe. (2) track tolerance: a point within
-  // tolerance_m of the planned leg is at most tolerance_m * (|dp/dx| + |dp/dy|) pixels from it.
+// Pads, in pixels, that make each node's 3 x 3 neighbourhood box cover its whole footprint:
+// (1) curvature: over a planning cell the map local -> pixel differs from the bilinear
+// interpolant of its corner images by at most (|f_xx| + |f_yy|) cell^2 / 8; the second
+// differences between neighbouring nodes measure f_xx cell^2 and f_yy cell^2, and the map is
+// smooth at cell scale (its curvature is of order 1 / earth radius), so the sum of the largest
+// second differences (8 times the bound) is safe. (2) track tolerance: a point within
+// tolerance_m of the planned leg is at most tolerance_m * (|dp/dx| + |dp/dy|) pixels from it.
+struct Pads {
+  double p, l;
+};
+
+Pads footprint_pads(const PlanningGrid& g, const std::vector<double>& P,
+                    const std::vector<double>& L, double cell_m, double tolerance_m) {
   double sd_p = 0.0, sd_l = 0.0, jp_x = 0.0, jp_y = 0.0, jl_x = 0.0, jl_y = 0.0;
+  const int cols = g.cols, rows = g.rows;
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const std::size_t i = static_cast<std::size_t>(r) * cols + c;
       if (c + 1 < cols) {
-        jp_x = std::max(jp_x, std::abs(P[i + 1] - P[i]) / info.cell_m);
-        jl_x = std::max(jl_x, std::abs(L[i + 1] - L[i]) / info.cell_m);
+        jp_x = std::max(jp_x, std::abs(P[i + 1] - P[i]) / cell_m);
+        jl_x = std::max(jl_x, std::abs(L[i + 1] - L[i]) / cell_m);
       }
       if (r + 1 < rows) {
-        jp_y = std::max(jp_y, std::abs(P[i + cols] - P[i]) / info.cell_m);
-        jl_y = std::max(jl_y, std::abs(L[i + cols] - L[i]) / info.cell_m);
+        jp_y = std::max(jp_y, std::abs(P[i + cols] - P[i]) / cell_m);
+        jl_y = std::max(jl_y, std::abs(L[i + cols] - L[i]) / cell_m);
       }
       if (c > 0 && c + 1 < cols) {
         sd_p = std::max(sd_p, std::abs(P[i - 1] - 2 * P[i] + P[i + 1]));
@@ -557,37 +552,48 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
     }
   }
   constexpr double kRoundPx = 1e-6;
-  const double pad_p = 2.0 * sd_p + 1.01 * options.track_tolerance_m * (jp_x + jp_y) + kRoundPx;
-  const double pad_l = 2.0 * sd_l + 1.01 * options.track_tolerance_m * (jl_x + jl_y) + kRoundPx;
+  return {2.0 * sd_p + 1.01 * tolerance_m * (jp_x + jp_y) + kRoundPx,
+          2.0 * sd_l + 1.01 * tolerance_m * (jl_x + jl_y) + kRoundPx};
+}
 
-  // Per node, its padded footprint's box in source centre coordinates (fx = p - 0.5: centre i at
-  // fx = i), and the centres it needs: fx lies between centres floor(fx) and that + 1.
-  struct Box {
-    double fx0, fx1, fy0, fy1;
-  };
-  std::vector<Box> boxes(nodes);
+// Per node, its padded footprint's box in source centre coordinates (fx = p - 0.5: centre i at
+// fx = i); the window is the source cells all boxes need (fx lies between centres floor(fx) and
+// that + 1), origin and size in source pixels, refused unless the raster holds it.
+struct Box {
+  double fx0, fx1, fy0, fy1;
+};
+struct Window {
+  int x0, y0, w, h;
+};
+
+std::vector<Box> footprint_boxes(const PlanningGrid& g, const std::vector<double>& P,
+                                 const std::vector<double>& L, const Pads& pad,
+                                 const GdalRaster& ds, const GeoRasterOptions& options,
+                                 const std::string& path, Window& window) {
+  std::vector<Box> boxes(g.nodes());
   long gi0 = std::numeric_limits<long>::max(), gj0 = gi0, gi1 = std::numeric_limits<long>::min(),
        gj1 = gi1;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
+  for (int r = 0; r < g.rows; ++r) {
+    for (int c = 0; c < g.cols; ++c) {
       double p_lo = std::numeric_limits<double>::infinity(), p_hi = -p_lo, l_lo = p_lo,
              l_hi = -p_lo;
-      for (int rr = std::max(0, r - 1); rr <= std::min(rows - 1, r + 1); ++rr) {
-        for (int cc = std::max(0, c - 1); cc <= std::min(cols - 1, c + 1); ++cc) {
-          const std::size_t k = static_cast<std::size_t>(rr) * cols + cc;
+      for (int rr = std::max(0, r - 1); rr <= std::min(g.rows - 1, r + 1); ++rr) {
+        for (int cc = std::max(0, c - 1); cc <= std::min(g.cols - 1, c + 1); ++cc) {
+          const std::size_t k = static_cast<std::size_t>(rr) * g.cols + cc;
           p_lo = std::min(p_lo, P[k]), p_hi = std::max(p_hi, P[k]);
           l_lo = std::min(l_lo, L[k]), l_hi = std::max(l_hi, L[k]);
         }
       }
-      Box& b = boxes[static_cast<std::size_t>(r) * cols + c];
-      b.fx0 = p_lo - pad_p - 0.5, b.fx1 = p_hi + pad_p - 0.5;
-      b.fy0 = l_lo - pad_l - 0.5, b.fy1 = l_hi + pad_l - 0.5;
+      Box& b = boxes[static_cast<std::size_t>(r) * g.cols + c];
+      b.fx0 = p_lo - pad.p - 0.5, b.fx1 = p_hi + pad.p - 0.5;
+      b.fy0 = l_lo - pad.l - 0.5, b.fy1 = l_hi + pad.l - 0.5;
       gi0 = std::min(gi0, static_cast<long>(std::floor(b.fx0)));
       gi1 = std::max(gi1, static_cast<long>(std::floor(b.fx1)) + 1);
       gj0 = std::min(gj0, static_cast<long>(std::floor(b.fy0)));
       gj1 = std::max(gj1, static_cast<long>(std::floor(b.fy1)) + 1);
     }
   }
+  const int src_cols = ds.cols(), src_rows = ds.rows();
   if (gi0 < 0 || gj0 < 0 || gi1 > src_cols - 1 || gj1 > src_rows - 1) {
     fail(path, "the planning region (the S-T corridor with its margins and the " +
                    format_number(options.track_tolerance_m) +
@@ -596,66 +602,94 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
                    ".." + std::to_string(gj1) + " of 0.." + std::to_string(src_cols - 1) +
                    " x 0.." + std::to_string(src_rows - 1));
   }
-  const int wx0 = static_cast<int>(gi0), wy0 = static_cast<int>(gj0);
-  const int ww = static_cast<int>(gi1 - gi0) + 1, wh = static_cast<int>(gj1 - gj0) + 1;
+  window = {static_cast<int>(gi0), static_cast<int>(gj0), static_cast<int>(gi1 - gi0) + 1,
+            static_cast<int>(gj1 - gj0) + 1};
+  return boxes;
+}
 
-  GDALRasterBand* band = ds->GetRasterBand(1);
-  const double unit_m = vertical_unit_m(band, path);
-  std::vector<double> win(static_cast<std::size_t>(ww) * wh);
-  if (band->RasterIO(GF_Read, wx0, wy0, ww, wh, win.data(), ww, wh, GDT_Float64, 0, 0, nullptr) !=
-      CE_None) {
-    fail(path, "read failed: " + gdal_errors.reason());
-  }
-  int has_nodata = 0;
-  const double nodata = band->GetNoDataValue(&has_nodata);
-  NodataFill fill =
-      fill_nodata(win, ww, wh, wx0, wy0, has_nodata != 0, nodata, options, unit_m, path);
-  info.nodata_filled = fill.filled;
-  info.nodata_voids = static_cast<long>(fill.void_cells.size());
-  for (const long v : fill.void_cells)
+// The source window's heights (source units) with the no-data policy applied.
+struct SourceWindow {
+  Window at;
+  std::vector<double> z;
+  NodataFill fill;
+};
+
+SourceWindow read_window(const GdalRaster& ds, const Window& w, const GeoRasterOptions& options,
+                         double unit_m, const detail::GdalErrorScope& errors,
+                         const std::string& path, GeoRasterInfo& info) {
+  SourceWindow out{w, std::vector<double>(static_cast<std::size_t>(w.w) * w.h), {}};
+  if (!ds.read(w.x0, w.y0, w.w, w.h, out.z.data())) fail(path, "read failed: " + errors.reason());
+  double nodata = 0.0;
+  const bool has_nodata = ds.nodata(nodata);
+  out.fill = fill_nodata(out.z, w.w, w.h, w.x0, w.y0, has_nodata, nodata, options, unit_m, path);
+  info.nodata_filled = out.fill.filled;
+  info.nodata_voids = static_cast<long>(out.fill.void_cells.size());
+  for (const long v : out.fill.void_cells)
     info.largest_void_cells = std::max(info.largest_void_cells, v);
+  return out;
+}
 
-  // The upper envelope: each node takes the maximum of the source's bilinear surface over its
-  // box, exactly: per source cell the box meets, the bilinear form is linear in each pixel axis
-  // separately, so its maximum over the clipped rectangle lies at one of its four corners. With
-  // filled_wall_m, a box whose cells touch a filled centre raises the node to the wall.
-  std::vector<double> z(nodes);
+// The maximum of the source's bilinear surface over a box, exactly: per source cell the box
+// meets, the bilinear form is linear in each pixel axis separately, so its maximum over the
+// clipped rectangle lies at one of its four corners. over_filled: a cell of the box has a filled
+// centre.
+double box_max(const SourceWindow& src, const Box& b, bool& over_filled) {
+  const int ww = src.at.w, wh = src.at.h;
+  const std::vector<double>& win = src.z;
+  const std::vector<std::int32_t>& void_id = src.fill.void_id;
+  double top = -std::numeric_limits<double>::infinity();
+  over_filled = false;
+  const double ax0 = b.fx0 - src.at.x0, ax1 = b.fx1 - src.at.x0;
+  const double ay0 = b.fy0 - src.at.y0, ay1 = b.fy1 - src.at.y0;
+  const int c0 = static_cast<int>(std::floor(ax0)), r0 = static_cast<int>(std::floor(ay0));
+  const int c1 = std::min(static_cast<int>(std::floor(ax1)), ww - 2);
+  const int r1 = std::min(static_cast<int>(std::floor(ay1)), wh - 2);
+  for (int j = r0; j <= r1; ++j) {
+    const double ty0 = std::max(ay0, static_cast<double>(j)) - j;
+    const double ty1 = std::min(ay1, j + 1.0) - j;
+    for (int k = c0; k <= c1; ++k) {
+      const double tx0 = std::max(ax0, static_cast<double>(k)) - k;
+      const double tx1 = std::min(ax1, k + 1.0) - k;
+      const std::size_t q = static_cast<std::size_t>(j) * ww + k;
+      const double z00 = win[q], z10 = win[q + 1], z01 = win[q + ww], z11 = win[q + ww + 1];
+      auto at = [&](double tx, double ty) {
+        return z00 + (z10 - z00) * tx + (z01 - z00) * ty + (z11 - z10 - z01 + z00) * tx * ty;
+      };
+      top = std::max({top, at(tx0, ty0), at(tx1, ty0), at(tx0, ty1), at(tx1, ty1)});
+      over_filled = over_filled || void_id[q] >= 0 || void_id[q + 1] >= 0 || void_id[q + ww] >= 0 ||
+                    void_id[q + ww + 1] >= 0;
+    }
+  }
+  return top;
+}
+
+// The source's bilinear height at source pixel coordinates (p, l), source units.
+double source_at(const SourceWindow& src, double p, double l) {
+  const int ww = src.at.w, wh = src.at.h;
+  const double fx = std::clamp(p - 0.5 - src.at.x0, 0.0, ww - 1.0);
+  const double fy = std::clamp(l - 0.5 - src.at.y0, 0.0, wh - 1.0);
+  const int c = std::min(static_cast<int>(fx), ww - 2), r = std::min(static_cast<int>(fy), wh - 2);
+  const double* z0 = &src.z[static_cast<std::size_t>(r) * ww + c];
+  const double* z1 = z0 + ww;
+  const double tx = fx - c, ty = fy - r;
+  const double a = z0[0] + (z0[1] - z0[0]) * tx, d = z1[0] + (z1[1] - z1[0]) * tx;
+  return a + (d - a) * ty;
+}
+
+// The upper envelope (km): each node takes the maximum of the source over its box; with
+// filled_wall_m, a box whose cells touch a filled centre raises the node to the wall. Records
+// what the guarantee costs (the raise over the source under the node itself).
+std::vector<double> upper_envelope(const std::vector<Box>& boxes, const std::vector<double>& P,
+                                   const std::vector<double>& L, const SourceWindow& src,
+                                   double unit_m, const GeoRasterOptions& options,
+                                   GeoRasterInfo& info) {
+  std::vector<double> z(boxes.size());
   const double to_km = unit_m * 1e-3;
   double raise_sum = 0.0;
-  for (std::size_t i = 0; i < nodes; ++i) {
-    const Box& b = boxes[i];
-    double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
     bool over_filled = false;
-    const double ax0 = b.fx0 - wx0, ax1 = b.fx1 - wx0, ay0 = b.fy0 - wy0, ay1 = b.fy1 - wy0;
-    const int c0 = static_cast<int>(std::floor(ax0)), r0 = static_cast<int>(std::floor(ay0));
-    const int c1 = std::min(static_cast<int>(std::floor(ax1)), ww - 2);
-    const int r1 = std::min(static_cast<int>(std::floor(ay1)), wh - 2);
-    for (int j = r0; j <= r1; ++j) {
-      const double ty0 = std::max(ay0, static_cast<double>(j)) - j;
-      const double ty1 = std::min(ay1, j + 1.0) - j;
-      for (int k = c0; k <= c1; ++k) {
-        const double tx0 = std::max(ax0, static_cast<double>(k)) - k;
-        const double tx1 = std::min(ax1, k + 1.0) - k;
-        const std::size_t q = static_cast<std::size_t>(j) * ww + k;
-        const double z00 = win[q], z10 = win[q + 1], z01 = win[q + ww], z11 = win[q + ww + 1];
-        auto at = [&](double tx, double ty) {
-          return z00 + (z10 - z00) * tx + (z01 - z00) * ty + (z11 - z10 - z01 + z00) * tx * ty;
-        };
-        top = std::max({top, at(tx0, ty0), at(tx1, ty0), at(tx0, ty1), at(tx1, ty1)});
-        over_filled = over_filled || fill.void_id[q] >= 0 || fill.void_id[q + 1] >= 0 ||
-                      fill.void_id[q + ww] >= 0 || fill.void_id[q + ww + 1] >= 0;
-      }
-    }
-    // The source under the node itself, to report what the guarantee costs.
-    const double fx = std::clamp(P[i] - 0.5 - wx0, 0.0, ww - 1.0);
-    const double fy = std::clamp(L[i] - 0.5 - wy0, 0.0, wh - 1.0);
-    const int c = std::min(static_cast<int>(fx), ww - 2),
-              r = std::min(static_cast<int>(fy), wh - 2);
-    const double* z0 = &win[static_cast<std::size_t>(r) * ww + c];
-    const double* z1 = z0 + ww;
-    const double tx = fx - c, ty = fy - r;
-    const double a = z0[0] + (z0[1] - z0[0]) * tx, d = z1[0] + (z1[1] - z1[0]) * tx;
-    const double raise_m = (top - (a + (d - a) * ty)) * unit_m;
+    const double top = box_max(src, boxes[i], over_filled);
+    const double raise_m = (top - source_at(src, P[i], L[i])) * unit_m;
     info.envelope_raise_max_m = std::max(info.envelope_raise_max_m, raise_m);
     raise_sum += raise_m;
     if (over_filled && options.filled_wall_m) {
@@ -665,15 +699,41 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
       z[i] = top * to_km;
     }
   }
-  info.envelope_raise_mean_m = raise_sum / static_cast<double>(nodes);
+  info.envelope_raise_mean_m = raise_sum / static_cast<double>(boxes.size());
+  return z;
+}
 
-  for (double& v : win) v *= to_km;
-  GeoRaster out{RasterTerrain(cols, rows, x0, y0, cell_km, cell_km, std::move(z), path),
-                std::make_shared<SourceRaster>(frame, std::move(to_src), inv, wx0, wy0, ww, wh,
-                                               std::move(win), std::move(fill.void_id),
-                                               std::move(fill.void_cells), cell_area_m2, path),
-                std::move(info)};
-  return out;
+}  // namespace
+
+GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const Extent& region,
+                          const GeoRasterOptions& options) {
+  GeoRasterInfo info;
+  const OpenRaster r = open_geo_raster(path, options, info);
+  const double cell_area_m2 = source_cell_size(*r.crs, r.gt, frame, info);
+  const PlanningGrid grid = planning_grid(region, options, path, info);
+  std::unique_ptr<detail::GdalTransform> to_src =
+      r.gdal->transformation(frame.projected_crs(), *r.crs);
+  if (!to_src) fail(path, "PROJ cannot transform the local frame into the raster's CRS");
+  Geotransform inv;
+  if (!r.gdal->invert_geotransform(r.gt, inv)) fail(path, "raster geotransform is not invertible");
+
+  std::vector<double> P, L;
+  trace_nodes(grid, frame, *to_src, inv, path, P, L);
+  const Pads pads = footprint_pads(grid, P, L, info.cell_m, options.track_tolerance_m);
+  Window window{};
+  const std::vector<Box> boxes = footprint_boxes(grid, P, L, pads, *r.ds, options, path, window);
+  const double unit_m = vertical_unit_m(*r.ds, path);
+  SourceWindow src = read_window(*r.ds, window, options, unit_m, *r.errors, path, info);
+  std::vector<double> z = upper_envelope(boxes, P, L, src, unit_m, options, info);
+
+  for (double& v : src.z) v *= unit_m * 1e-3;
+  return {RasterTerrain(grid.cols, grid.rows, grid.x0_km, grid.y0_km, grid.cell_km, grid.cell_km,
+                        std::move(z), path),
+          std::make_shared<SourceRaster>(frame, std::move(to_src), inv.data(), window.x0, window.y0,
+                                         window.w, window.h, std::move(src.z),
+                                         std::move(src.fill.void_id),
+                                         std::move(src.fill.void_cells), cell_area_m2, path),
+          std::move(info)};
 }
 
 }  // namespace uavplan

@@ -6,8 +6,6 @@
 // of km is below 1e-5).
 #include "uavplan/geo/mission_export.hpp"
 
-#include <ogrsf_frmts.h>
-
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -15,7 +13,7 @@
 
 #include "geo/detail/mavlink.hpp"
 #include "io/detail/geo_scenario_json.hpp"
-#include "terrain/detail/gdal_errors.hpp"
+#include "terrain/detail/gdal_backend.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
@@ -57,50 +55,24 @@ struct LineLabel {
 };
 
 void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& out,
-                    const char* driver_name, char** options, char** layer_options,
-                    const LineLabel& label) {
-  const detail::GdalErrorCapture gdal_errors;  // GDAL's reasons; the host's handler stays
-  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name);
-  if (driver == nullptr)
-    throw InputError(out, "", std::string("GDAL has no ") + driver_name + " driver");
+                    const std::string& driver_name, const detail::GdalOptions& options,
+                    const detail::GdalOptions& layer_options, const LineLabel& label) {
+  const detail::GdalBackend& gdal = detail::gdal_backend();
+  if (!gdal.has_vector_driver(driver_name))
+    throw InputError(out, "", "GDAL has no " + driver_name + " driver");
+  // "Name" and "Description" are the fields OGR's KML driver writes as <name> and <description>.
+  detail::GdalLineFeature feature;
+  feature.name = label.name;
+  feature.description = label.warning.empty()
+                            ? "uavplan result: status " + label.status + ", feasible"
+                            : label.warning;
+  feature.status = label.status;
+  feature.feasible = label.feasible;
+  for (const MissionNode& n : nodes) feature.points.push_back({n.lon_deg, n.lat_deg, n.alt_amsl_m});
   // The driver writes a temporary of the same extension, which replaces out only when complete.
   write_file_atomic_via(out, [&](const std::string& temp) {
-    std::unique_ptr<GDALDataset> ds(driver->Create(temp.c_str(), 0, 0, 0, GDT_Unknown, options));
-    if (!ds) throw IoError(out + ": cannot create: " + gdal_errors.reason());
-    OGRSpatialReference wgs84;
-    wgs84.SetWellKnownGeogCS("WGS84");
-    wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-    OGRLayer* layer = ds->CreateLayer("trajectory", &wgs84, wkbLineString25D, layer_options);
-    if (layer == nullptr) throw IoError(out + ": cannot create layer");
-    // "Name" and "Description" are the fields OGR's KML driver writes as <name> and <description>.
-    for (const char* f : {"Name", "Description", "status"}) {
-      OGRFieldDefn field(f, OFTString);
-      layer->CreateField(&field);
-    }
-    OGRFieldDefn feasible("feasible", OFTInteger);
-    feasible.SetSubType(OFSTBoolean);
-    layer->CreateField(&feasible);
-    OGRFeature feature(layer->GetLayerDefn());
-    feature.SetField("Name", label.name.c_str());
-    const std::string description = label.warning.empty()
-                                        ? "uavplan result: status " + label.status + ", feasible"
-                                        : label.warning;
-    feature.SetField("Description", description.c_str());
-    feature.SetField("status", label.status.c_str());
-    feature.SetField("feasible", label.feasible ? 1 : 0);
-    OGRLineString line;
-    for (const MissionNode& n : nodes) line.addPoint(n.lon_deg, n.lat_deg, n.alt_amsl_m);
-    feature.SetGeometry(&line);
-    if (layer->CreateFeature(&feature) != OGRERR_NONE) {
-      throw IoError(out + ": cannot write feature");
-    }
-    // GDAL 3.6 reports a failed flush only through its error state.
-    CPLErrorReset();
-    ds->FlushCache();
-    if (CPLGetLastErrorType() >= CE_Failure) {
-      throw IoError(out + ": write failed: " + gdal_errors.reason());
-    }
-    ds.reset();  // close
+    const std::string why = gdal.write_line(driver_name, temp, options, layer_options, feature);
+    if (!why.empty()) throw IoError(out + ": " + why);
   });
 }
 
@@ -313,14 +285,13 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
   check_output_file(out, "--out");
   if (format == MissionFormat::kml || format == MissionFormat::geojson) {
     const LineLabel label{name, string_at(result, "status"), info.refusal.empty(), warning};
-    CPLStringList opts;
     if (format == MissionFormat::kml) {
-      opts.SetNameValue("AltitudeMode", "absolute");  // altitudes above mean sea level
-      write_ogr_line(nodes, out, "KML", opts.List(), nullptr, label);
+      // Altitudes above mean sea level.
+      write_ogr_line(nodes, out, "KML", {{"AltitudeMode", "absolute"}}, {}, label);
     } else {
-      opts.SetNameValue("RFC7946", "YES");  // WGS 84 lon/lat order, as the standard requires
-      opts.SetNameValue("COORDINATE_PRECISION", "9");
-      write_ogr_line(nodes, out, "GeoJSON", nullptr, opts.List(), label);
+      // RFC 7946: WGS 84 lon/lat order, as the standard requires.
+      write_ogr_line(nodes, out, "GeoJSON", {}, {{"RFC7946", "YES"}, {"COORDINATE_PRECISION", "9"}},
+                     label);
     }
     info.marked = !info.refusal.empty();
     return info;

@@ -8,10 +8,6 @@
 // file, rather than judged as something it is not.
 #include "uavplan/geo/mission_import.hpp"
 
-#include <cpl_error.h>
-#include <gdal_priv.h>
-#include <ogrsf_frmts.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -23,6 +19,7 @@
 
 #include "geo/detail/mavlink.hpp"
 #include "io/detail/csv_fields.hpp"
+#include "terrain/detail/gdal_backend.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/input_file.hpp"
 #include "uavplan/geo/geo_frame.hpp"
@@ -288,43 +285,31 @@ Mission read_csv(const std::string& path) {
 }
 
 Mission read_geojson(const std::string& path) {
-  GDALAllRegister();
-  // Errors go to the message, not to stderr; the handler is this call's only.
-  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
-  CPLErrorReset();
-  const char* const drivers[] = {"GeoJSON", nullptr};
-  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(
-      GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, drivers, nullptr, nullptr)));
-  if (!ds) {
-    const std::string why = CPLGetLastErrorMsg();
+  const detail::GdalGeojsonLine file = detail::gdal_backend().read_geojson_line(path);
+  if (!file.opened) {
+    const std::string& why = file.open_error;
     throw InputError(path, "", "cannot read as GeoJSON" + (why.empty() ? "" : ": " + why));
   }
   const char* rule =
       "expected one Feature with a LineString of [lon, lat, alt AMSL] positions "
       "(as `uavplan export --format geojson` writes)";
-  if (ds->GetLayerCount() != 1) {
-    throw InputError(path, std::to_string(ds->GetLayerCount()) + " layers", rule);
+  if (file.layer_count != 1) {
+    throw InputError(path, std::to_string(file.layer_count) + " layers", rule);
   }
-  OGRLayer* layer = ds->GetLayer(0);
-  if (const OGRSpatialReference* srs = layer->GetSpatialRef();
-      srs != nullptr && !srs->IsGeographic()) {
+  if (!file.crs_geographic) {
     throw InputError(path, "crs", "expected WGS 84 longitude/latitude (RFC 7946)");
   }
-  const GIntBig count = layer->GetFeatureCount();
-  if (count != 1) throw InputError(path, std::to_string(count) + " features", rule);
-  layer->ResetReading();
-  std::unique_ptr<OGRFeature> feature(layer->GetNextFeature());
-  const OGRGeometry* g = feature ? feature->GetGeometryRef() : nullptr;
-  if (g == nullptr || wkbFlatten(g->getGeometryType()) != wkbLineString) {
-    throw InputError(path, g == nullptr ? "no geometry" : g->getGeometryName(), rule);
+  if (file.feature_count != 1)
+    throw InputError(path, std::to_string(file.feature_count) + " features", rule);
+  if (!file.has_geometry || !file.is_line_string) {
+    throw InputError(path, !file.has_geometry ? "no geometry" : file.geometry_name, rule);
   }
-  if (!g->Is3D())
+  if (!file.is_3d)
     throw InputError(path, "LineString", "its positions have no altitude; " + std::string(rule));
-  const OGRLineString* line = g->toLineString();
   Mission out;
   out.format = TrackFormat::geojson;
-  for (int i = 0; i < line->getNumPoints(); ++i) {
-    MissionWaypoint w{line->getX(i), line->getY(i), line->getZ(i)};
+  for (std::size_t i = 0; i < file.points.size(); ++i) {
+    MissionWaypoint w{file.points[i][0], file.points[i][1], file.points[i][2]};
     const std::string where = "coordinates[" + std::to_string(i) + "]";
     if (!std::isfinite(w.alt_amsl_m))
       throw InputError(path, where, "altitude is not a finite number");

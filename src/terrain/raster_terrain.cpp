@@ -1,15 +1,15 @@
-// Raster DEM through GDAL: the first band is read once into memory (km), then interpolated
-// bilinearly between cell centres. The extent is the rectangle of cell centres, so every point
-// of it has four neighbours; no-data cells are rejected at load time.
+// Raster DEM through GDAL (the backend module, terrain/detail/gdal_backend.hpp): the first band is
+// read once into memory (km), then interpolated bilinearly between cell centres. The extent is the
+// rectangle of cell centres, so every point of it has four neighbours; no-data cells are rejected
+// at load time.
 #include "uavplan/terrain/raster_terrain.hpp"
 
-#include <gdal_priv.h>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 
-#include "terrain/detail/gdal_errors.hpp"
+#include "terrain/detail/gdal_backend.hpp"
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/terrain/raster_source.hpp"
@@ -51,40 +51,40 @@ RasterTerrain::RasterTerrain(int cols, int rows, double x0_km, double y0_km, dou
 
 RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& options,
                                   std::uint64_t max_memory_bytes) {
-  // GDAL's messages for this file, for the reasons below (the host's handler stays in place).
-  const detail::GdalErrorCapture gdal_errors;
   check_raster_source(path, options.allow_remote);
   const bool virtual_path = path.rfind("/vsi", 0) == 0;
   if (!virtual_path && !std::filesystem::exists(path)) {
     throw InputError("terrain.path", path, "file does not exist");
   }
-  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  // GDAL is loaded only now, for a raster that may be read (a bad path is refused without it).
+  const detail::GdalBackend& gdal = detail::gdal_backend();
+  // GDAL's messages for this file, for the reasons below (the host's handler stays in place).
+  const auto gdal_errors = gdal.capture_errors();
+  const std::unique_ptr<detail::GdalRaster> ds = gdal.open_raster(path, true, true);
   if (!ds) {
-    throw InputError("terrain.path", path, "not a raster GDAL can read: " + gdal_errors.reason());
+    throw InputError("terrain.path", path, "not a raster GDAL can read: " + gdal_errors->reason());
   }
-  if (ds->GetRasterCount() < 1) throw InputError("terrain.path", path, "raster has no band");
-  double gt[6];
-  if (ds->GetGeoTransform(gt) != CE_None) {
+  if (ds->band_count() < 1) throw InputError("terrain.path", path, "raster has no band");
+  std::array<double, 6> gt;
+  if (!ds->geotransform(gt)) {
     throw InputError("terrain.path", path, "raster has no geotransform (origin and cell size)");
   }
   if (gt[2] != 0.0 || gt[4] != 0.0) {
     throw InputError("terrain.path", path, "rotated rasters are not supported");
   }
-  const int cols = ds->GetRasterXSize();
-  const int rows = ds->GetRasterYSize();
+  const int cols = ds->cols();
+  const int rows = ds->rows();
   // The header's size, before the body is read: the read buffer and the heights.
   check_memory(MemoryEstimate{}.add(2.0 * cols * rows, sizeof(double)), max_memory_bytes,
                "terrain raster " + path + " (" + std::to_string(cols) + " x " +
                    std::to_string(rows) + " cells)",
                "the raster's size (crop it, e.g. gdal_translate -projwin)");
-  GDALRasterBand* band = ds->GetRasterBand(1);
   std::vector<double> raw(static_cast<std::size_t>(cols) * rows);
-  if (band->RasterIO(GF_Read, 0, 0, cols, rows, raw.data(), cols, rows, GDT_Float64, 0, 0) !=
-      CE_None) {
-    throw InputError("terrain.path", path, "read failed: " + gdal_errors.reason());
+  if (!ds->read(0, 0, cols, rows, raw.data())) {
+    throw InputError("terrain.path", path, "read failed: " + gdal_errors->reason());
   }
-  int has_nodata = 0;
-  const double nodata = band->GetNoDataValue(&has_nodata);
+  double nodata = 0.0;
+  const bool has_nodata = ds->nodata(nodata);
   // GDAL rows run north to south when gt[5] < 0; store south-up so that row index grows with y.
   const bool north_up = gt[5] < 0;
   std::vector<double> z(raw.size());

@@ -23,6 +23,27 @@ foreach(f bin/uavplan share/uavplan/plots/trajectories.py include/uavplan/model/
 endforeach()
 run(${prefix}/bin/uavplan --version)
 
+# The GDAL module is installed under <libdir>/uavplan, and the installed CLI opens that copy (found
+# from its own directory), not the build tree's, when a raster asks for it.
+file(GLOB_RECURSE module ${prefix}/*/uavplan/libuavplan_gdal.so)
+if(NOT module)
+  message(FATAL_ERROR "cmake --install did not install libuavplan_gdal.so under <libdir>/uavplan")
+endif()
+set(dem ${SOURCE_DIR}/../shared/data/srtmgl3_boulder_co.asc)
+if(EXISTS ${dem})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env LD_DEBUG=libs ${prefix}/bin/uavplan plan --quiet
+                          --scenario ${SOURCE_DIR}/examples/boulder_geo.json
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE loader)
+  # The loader names each object it initialises by the path it was opened from.
+  string(REGEX MATCH "calling init: [^\n]*libuavplan_gdal\\.so" opened "${loader}")
+  string(FIND "${opened}" "calling init: ${prefix}/bin/" at)
+  if(NOT rc EQUAL 0 OR NOT at EQUAL 0)
+    message(FATAL_ERROR "installed uavplan on a raster: exit ${rc}, opened '${opened}'")
+  endif()
+else()
+  message(STATUS "${dem} missing: the installed CLI's raster run is skipped")
+endif()
+
 set(args -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
     -DCMAKE_PREFIX_PATH=${prefix} -DUAVPLAN_EXPECTED_PREFIX=${prefix}
     -DUAVPLAN_EXAMPLE=${SOURCE_DIR}/examples/paper_planners.cpp

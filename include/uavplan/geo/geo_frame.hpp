@@ -1,7 +1,7 @@
 // The local metric frame of a geo-referenced scenario: a transverse-Mercator projection (WGS 84,
-// through GDAL/PROJ) centred on the midpoint of S and T, optionally rotated about that centre so
-// that the local x axis runs from S to T. Inside the model everything stays in km in this frame;
-// this class is the one place where longitudes, latitudes and metres meet it
+// through GDAL/PROJ, loaded on first use) centred on the midpoint of S and T, optionally rotated
+// about that centre so that the local x axis runs from S to T. Inside the model everything stays in
+// km in this frame; this class is the one place where longitudes, latitudes and metres meet it
 // (docs/real-terrain.md).
 #pragma once
 
@@ -9,10 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-class OGRSpatialReference;
-class OGRCoordinateTransformation;
-
 namespace uavplan {
+
+namespace detail {
+class GdalCrs;
+class GdalTransform;
+}  // namespace detail
 
 class GeoFrame {
  public:
@@ -47,8 +49,9 @@ class GeoFrame {
   const std::string& proj() const { return proj_; }
   // One line for humans: the PROJ string and the rotation.
   std::string describe() const;
-  // The projection as a spatial reference (traditional GIS axis order: easting, northing).
-  const OGRSpatialReference& projected_srs() const { return *projected_; }
+  // The projection as a CRS of the GDAL backend (src/terrain/detail/gdal_backend.hpp; easting,
+  // northing order), to build transformations from the frame into a raster's CRS.
+  const detail::GdalCrs& projected_crs() const { return *projected_; }
 
  private:
   double lon0_;
@@ -59,10 +62,9 @@ class GeoFrame {
   double cos_;
   double sin_;
   std::string proj_;
-  std::unique_ptr<OGRSpatialReference> projected_;
-  std::unique_ptr<OGRSpatialReference> wgs84_;
-  std::unique_ptr<OGRCoordinateTransformation> to_projected_;
-  std::unique_ptr<OGRCoordinateTransformation> to_wgs84_;
+  std::unique_ptr<detail::GdalCrs> projected_;
+  std::unique_ptr<detail::GdalTransform> to_projected_;
+  std::unique_ptr<detail::GdalTransform> to_wgs84_;
 };
 
 }  // namespace uavplan

@@ -18,9 +18,11 @@
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/terrain/raster_terrain.hpp"
 
-class OGRCoordinateTransformation;
-
 namespace uavplan {
+
+namespace detail {
+class GdalTransform;  // src/terrain/detail/gdal_backend.hpp
+}  // namespace detail
 
 // fill_border: each void (4-connected no-data cells) takes the highest valid cell bordering it
 // (8-neighbourhood), the conservative choice; fill_min / fill_nearest / fill_value as before.
@@ -72,7 +74,7 @@ struct GeoRasterInfo {
 // Thread-safe: the PROJ transform is serialised.
 class SourceRaster {
  public:
-  SourceRaster(const GeoFrame& frame, std::unique_ptr<OGRCoordinateTransformation> to_source,
+  SourceRaster(const GeoFrame& frame, std::unique_ptr<detail::GdalTransform> to_source,
                const double inv_geotransform[6], int x0, int y0, int cols, int rows,
                std::vector<double> heights_km, std::vector<std::int32_t> void_id,
                std::vector<long> void_cells, double cell_area_m2, std::string source);
@@ -95,7 +97,7 @@ class SourceRaster {
 
  private:
   double cos_, sin_;  // the frame's rotation (GeoFrame::local_km_to_projected_m)
-  std::unique_ptr<OGRCoordinateTransformation> to_source_;
+  std::unique_ptr<detail::GdalTransform> to_source_;
   mutable std::mutex mutex_;
   double inv_[6];
   int x0_, y0_, cols_, rows_;  // window origin and size in source pixels

@@ -3,7 +3,8 @@
 // an empty reason. The handler is pushed on the calling thread's stack (CPLPushErrorHandlerEx)
 // and popped on destruction, so a host program's own handler (CPLSetErrorHandler) is never
 // replaced and other threads are not affected. GDAL registration lives here too, the one place
-// every GDAL user of the library calls first.
+// every GDAL user of the module calls first. Part of libuavplan_gdal.so only: the library sees it
+// as a GdalErrorScope (terrain/detail/gdal_backend.hpp).
 #pragma once
 
 #include <cpl_error.h>
@@ -13,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "terrain/detail/gdal_backend.hpp"
+
 namespace uavplan::detail {
 
 inline void register_gdal_drivers_once() {
@@ -20,22 +23,19 @@ inline void register_gdal_drivers_once() {
   std::call_once(flag, [] { GDALAllRegister(); });
 }
 
-class GdalErrorCapture {
+class GdalErrorCapture final : public GdalErrorScope {
  public:
   GdalErrorCapture() {
     register_gdal_drivers_once();
     CPLErrorReset();
     CPLPushErrorHandlerEx(&GdalErrorCapture::handle, this);
   }
-  ~GdalErrorCapture() { CPLPopErrorHandler(); }
+  ~GdalErrorCapture() override { CPLPopErrorHandler(); }
   GdalErrorCapture(const GdalErrorCapture&) = delete;
   GdalErrorCapture& operator=(const GdalErrorCapture&) = delete;
 
-  // Whether GDAL said anything (a failure or a warning) since construction.
-  bool any() const { return !failures_.empty() || !warnings_.empty(); }
-  // GDAL's failure messages since construction, joined by "; " (its warnings when it gave no
-  // failure); a fixed text when it said nothing at all, so a message never ends empty.
-  std::string reason() const {
+  bool any() const override { return !failures_.empty() || !warnings_.empty(); }
+  std::string reason() const override {
     const std::vector<std::string>& list = failures_.empty() ? warnings_ : failures_;
     if (list.empty()) return "GDAL gave no reason";
     std::string out;

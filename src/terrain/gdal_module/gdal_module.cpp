@@ -1,0 +1,287 @@
+// libuavplan_gdal.so: the GDAL/OGR/OSR/CPL implementation of GdalBackend
+// (terrain/detail/gdal_backend.hpp), and its one exported entry. Built as a CMake MODULE that
+// links GDAL and not libuavplan (no library code is duplicated in it, and nothing in it throws a
+// library type); the library opens it with dlopen on first use, so that GDAL's dependency tree
+// is loaded only by programs that read a raster, transform a CRS or write/read an OGR file. The
+// calls are those the library made directly before the module existed, in the same order and
+// with the same options, so results and messages are unchanged.
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
+#include <memory>
+
+#include "terrain/detail/gdal_backend.hpp"
+#include "terrain/gdal_module/gdal_errors.hpp"
+
+namespace uavplan::detail {
+
+namespace {
+
+class OgrCrs final : public GdalCrs {
+ public:
+  explicit OgrCrs(const OGRSpatialReference& srs) : srs_(srs) {
+    srs_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  }
+  bool is_geographic() const override { return srs_.IsGeographic(); }
+  double linear_units_m() const override { return srs_.GetLinearUnits(); }
+  std::string proj4() const override {
+    char* text = nullptr;
+    srs_.exportToProj4(&text);
+    std::string out = text ? text : "";
+    CPLFree(text);
+    return out;
+  }
+  bool same_as(const GdalCrs& other) const override {
+    const char* const options[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES",
+                                   "CRITERION=EQUIVALENT_EXCEPT_AXIS_ORDER_GEOGCRS", nullptr};
+    return srs_.IsSame(&static_cast<const OgrCrs&>(other).srs_, options);
+  }
+  const OGRSpatialReference& srs() const { return srs_; }
+
+ private:
+  OGRSpatialReference srs_;
+};
+
+class OgrTransform final : public GdalTransform {
+ public:
+  explicit OgrTransform(OGRCoordinateTransformation* ct) : ct_(ct) {}
+  bool transform(int n, double* x, double* y) const override {
+    return ct_->Transform(n, x, y) != 0;
+  }
+
+ private:
+  std::unique_ptr<OGRCoordinateTransformation> ct_;
+};
+
+// Keeps GDAL from writing .aux.xml side files next to (or into the zip of) read-only data.
+struct NoPam {
+  NoPam() { CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "NO"); }
+  ~NoPam() { CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr); }
+};
+
+class Dataset final : public GdalRaster {
+ public:
+  // no_pam is set before the dataset opens and is released after it closes (member order).
+  Dataset(std::unique_ptr<NoPam> no_pam, GDALDataset* ds) : no_pam_(std::move(no_pam)), ds_(ds) {}
+  ~Dataset() override {
+    GDALClose(ds_);
+    no_pam_.reset();
+  }
+  std::string driver() const override {
+    return ds_->GetDriver() ? ds_->GetDriver()->GetDescription() : "?";
+  }
+  int cols() const override { return ds_->GetRasterXSize(); }
+  int rows() const override { return ds_->GetRasterYSize(); }
+  int band_count() const override { return ds_->GetRasterCount(); }
+  bool geotransform(std::array<double, 6>& gt) const override {
+    return ds_->GetGeoTransform(gt.data()) == CE_None;
+  }
+  std::unique_ptr<GdalCrs> crs() const override {
+    const OGRSpatialReference* srs = ds_->GetSpatialRef();
+    if (srs == nullptr || srs->IsEmpty()) return nullptr;
+    return std::make_unique<OgrCrs>(*srs);
+  }
+  std::string band_unit() const override {
+    const char* unit = ds_->GetRasterBand(1)->GetUnitType();
+    return unit ? unit : "";
+  }
+  bool nodata(double& value) const override {
+    int has = 0;
+    value = ds_->GetRasterBand(1)->GetNoDataValue(&has);
+    return has != 0;
+  }
+  bool read(int x0, int y0, int w, int h, double* out) const override {
+    return ds_->GetRasterBand(1)->RasterIO(GF_Read, x0, y0, w, h, out, w, h, GDT_Float64, 0, 0,
+                                           nullptr) == CE_None;
+  }
+
+ private:
+  std::unique_ptr<NoPam> no_pam_;
+  GDALDataset* ds_;
+};
+
+CPLStringList string_list(const GdalOptions& options) {
+  CPLStringList list;
+  for (const auto& [name, value] : options) list.SetNameValue(name.c_str(), value.c_str());
+  return list;
+}
+
+// The feature's fields and line, into a layer created for them.
+std::string write_feature(OGRLayer& layer, const GdalLineFeature& f) {
+  for (const char* name : {"Name", "Description", "status"}) {
+    OGRFieldDefn field(name, OFTString);
+    layer.CreateField(&field);
+  }
+  OGRFieldDefn feasible("feasible", OFTInteger);
+  feasible.SetSubType(OFSTBoolean);
+  layer.CreateField(&feasible);
+  OGRFeature feature(layer.GetLayerDefn());
+  feature.SetField("Name", f.name.c_str());
+  feature.SetField("Description", f.description.c_str());
+  feature.SetField("status", f.status.c_str());
+  feature.SetField("feasible", f.feasible ? 1 : 0);
+  OGRLineString line;
+  for (const auto& p : f.points) line.addPoint(p[0], p[1], p[2]);
+  feature.SetGeometry(&line);
+  return layer.CreateFeature(&feature) == OGRERR_NONE ? "" : "cannot write feature";
+}
+
+// The GeoJSON reader's findings after a successful open, in the order they are checked.
+void describe_layer(GDALDataset& ds, GdalGeojsonLine& out) {
+  out.layer_count = ds.GetLayerCount();
+  if (out.layer_count != 1) return;
+  OGRLayer* layer = ds.GetLayer(0);
+  const OGRSpatialReference* srs = layer->GetSpatialRef();
+  out.crs_geographic = srs == nullptr || srs->IsGeographic();
+  if (!out.crs_geographic) return;
+  out.feature_count = layer->GetFeatureCount();
+  if (out.feature_count != 1) return;
+  layer->ResetReading();
+  std::unique_ptr<OGRFeature> feature(layer->GetNextFeature());
+  const OGRGeometry* g = feature ? feature->GetGeometryRef() : nullptr;
+  out.has_geometry = g != nullptr;
+  if (g == nullptr) return;
+  out.geometry_name = g->getGeometryName();
+  out.is_line_string = wkbFlatten(g->getGeometryType()) == wkbLineString;
+  out.is_3d = g->Is3D();
+  if (!out.is_line_string || !out.is_3d) return;
+  const OGRLineString* line = g->toLineString();
+  for (int i = 0; i < line->getNumPoints(); ++i) {
+    out.points.push_back({line->getX(i), line->getY(i), line->getZ(i)});
+  }
+}
+
+class Backend final : public GdalBackend {
+ public:
+  std::unique_ptr<GdalErrorScope> capture_errors() const override {
+    return std::make_unique<GdalErrorCapture>();
+  }
+
+  std::unique_ptr<GdalRaster> open_raster(const std::string& path, bool verbose_errors,
+                                          bool pam) const override {
+    register_gdal_drivers_once();
+    auto no_pam = pam ? nullptr : std::make_unique<NoPam>();
+    const unsigned flags =
+        GDAL_OF_RASTER | GDAL_OF_READONLY | (verbose_errors ? GDAL_OF_VERBOSE_ERROR : 0);
+    auto* ds =
+        static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), flags, nullptr, nullptr, nullptr));
+    if (ds == nullptr) return nullptr;
+    return std::make_unique<Dataset>(std::move(no_pam), ds);
+  }
+
+  std::vector<std::string> read_dir(const std::string& path) const override {
+    std::vector<std::string> out;
+    char** list = VSIReadDir(path.c_str());
+    for (int i = 0; list != nullptr && list[i] != nullptr; ++i) out.emplace_back(list[i]);
+    CSLDestroy(list);
+    return out;
+  }
+
+  std::unique_ptr<GdalCrs> wgs84() const override {
+    OGRSpatialReference srs;
+    srs.SetWellKnownGeogCS("WGS84");
+    return std::make_unique<OgrCrs>(srs);
+  }
+
+  std::unique_ptr<GdalCrs> crs_from_proj4(const std::string& text) const override {
+    OGRSpatialReference srs;
+    if (srs.importFromProj4(text.c_str()) != OGRERR_NONE) return nullptr;
+    return std::make_unique<OgrCrs>(srs);
+  }
+
+  std::unique_ptr<GdalCrs> crs_from_user_input(const std::string& text) const override {
+    OGRSpatialReference srs;
+    if (srs.SetFromUserInput(text.c_str(),
+                             OGRSpatialReference::SET_FROM_USER_INPUT_LIMITATIONS_get()) !=
+            OGRERR_NONE ||
+        srs.IsEmpty()) {
+      return nullptr;
+    }
+    return std::make_unique<OgrCrs>(srs);
+  }
+
+  std::unique_ptr<GdalTransform> transformation(const GdalCrs& from,
+                                                const GdalCrs& to) const override {
+    OGRCoordinateTransformation* ct = OGRCreateCoordinateTransformation(
+        &static_cast<const OgrCrs&>(from).srs(), &static_cast<const OgrCrs&>(to).srs());
+    if (ct == nullptr) return nullptr;
+    return std::make_unique<OgrTransform>(ct);
+  }
+
+  bool invert_geotransform(const std::array<double, 6>& gt,
+                           std::array<double, 6>& inv) const override {
+    double in[6], out[6];
+    std::copy(gt.begin(), gt.end(), in);
+    if (!GDALInvGeoTransform(in, out)) return false;
+    std::copy(out, out + 6, inv.begin());
+    return true;
+  }
+
+  bool has_vector_driver(const std::string& driver) const override {
+    register_gdal_drivers_once();
+    return GetGDALDriverManager()->GetDriverByName(driver.c_str()) != nullptr;
+  }
+
+  std::string write_line(const std::string& driver_name, const std::string& path,
+                         const GdalOptions& dataset_options, const GdalOptions& layer_options,
+                         const GdalLineFeature& feature) const override;
+  GdalGeojsonLine read_geojson_line(const std::string& path) const override;
+};
+
+std::string Backend::write_line(const std::string& driver_name, const std::string& path,
+                                const GdalOptions& dataset_options,
+                                const GdalOptions& layer_options,
+                                const GdalLineFeature& feature) const {
+  const GdalErrorCapture errors;  // GDAL's reasons; the host's handler stays
+  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(driver_name.c_str());
+  if (driver == nullptr) return "GDAL has no " + driver_name + " driver";
+  CPLStringList dataset_list = string_list(dataset_options);
+  CPLStringList layer_list = string_list(layer_options);
+  std::unique_ptr<GDALDataset> ds(
+      driver->Create(path.c_str(), 0, 0, 0, GDT_Unknown, dataset_list.List()));
+  if (!ds) return "cannot create: " + errors.reason();
+  OGRSpatialReference wgs;
+  wgs.SetWellKnownGeogCS("WGS84");
+  wgs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  OGRLayer* layer = ds->CreateLayer("trajectory", &wgs, wkbLineString25D, layer_list.List());
+  if (layer == nullptr) return "cannot create layer";
+  if (std::string why = write_feature(*layer, feature); !why.empty()) return why;
+  // GDAL 3.6 reports a failed flush only through its error state.
+  CPLErrorReset();
+  ds->FlushCache();
+  if (CPLGetLastErrorType() >= CE_Failure) return "write failed: " + errors.reason();
+  ds.reset();  // close
+  return "";
+}
+
+GdalGeojsonLine Backend::read_geojson_line(const std::string& path) const {
+  register_gdal_drivers_once();
+  // Errors go to the message, not to stderr; the handler is this call's only.
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  CPLErrorReset();
+  const char* const drivers[] = {"GeoJSON", nullptr};
+  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(
+      GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, drivers, nullptr, nullptr)));
+  GdalGeojsonLine out;
+  if (!ds) {
+    out.open_error = CPLGetLastErrorMsg();
+    return out;
+  }
+  out.opened = true;
+  describe_layer(*ds, out);
+  return out;
+}
+
+}  // namespace
+
+}  // namespace uavplan::detail
+
+extern "C" __attribute__((visibility("default"))) const uavplan::detail::GdalBackend*
+uavplan_gdal_backend(int abi) {
+  static const uavplan::detail::Backend backend;
+  return abi == uavplan::detail::kGdalBackendAbi ? &backend : nullptr;
+}
