@@ -191,6 +191,67 @@ struct NodataFill {
   long filled = 0;
 };
 
+// Voids: 4-connected components of no-data cells (valid[i] == 0), labelled in scan order
+// (deterministic) into out.void_id / out.void_cells. Returns per void the highest valid cell
+// 8-bordering it, its conservative fill: bilinear heights inside the void then never drop below
+// the rim the data does show (-inf for a void with no valid neighbour in the window).
+std::vector<double> label_voids(const std::vector<double>& win, int ww, int wh,
+                                const std::vector<std::uint8_t>& valid, NodataFill& out) {
+  std::vector<double> border_max;
+  std::vector<std::size_t> stack;
+  for (std::size_t seed = 0; seed < win.size(); ++seed) {
+    if (valid[seed] || out.void_id[seed] >= 0) continue;
+    const auto id = static_cast<std::int32_t>(out.void_cells.size());
+    out.void_cells.push_back(0);
+    border_max.push_back(-std::numeric_limits<double>::infinity());
+    out.void_id[seed] = id;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      ++out.void_cells[id];
+      const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int nc = c + dc, nr = r + dr;
+          if ((dc == 0 && dr == 0) || nc < 0 || nc >= ww || nr < 0 || nr >= wh) continue;
+          const std::size_t j = static_cast<std::size_t>(nr) * ww + nc;
+          if (valid[j]) {
+            border_max[id] = std::max(border_max[id], win[j]);
+          } else if ((dc == 0 || dr == 0) && out.void_id[j] < 0) {
+            out.void_id[j] = id;
+            stack.push_back(j);
+          }
+        }
+      }
+    }
+  }
+  return border_max;
+}
+
+// Nearest valid cell in grid steps: a breadth-first sweep from every valid cell at once
+// (4-neighbourhood); ties go to the cell reached first, so the fill is deterministic.
+void fill_nearest(std::vector<double>& win, int ww, int wh, std::vector<std::uint8_t> valid) {
+  std::deque<std::size_t> queue;
+  for (std::size_t i = 0; i < win.size(); ++i) {
+    if (valid[i]) queue.push_back(i);
+  }
+  while (!queue.empty()) {
+    const std::size_t i = queue.front();
+    queue.pop_front();
+    const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
+    const int nc[4] = {c - 1, c + 1, c, c}, nr[4] = {r, r, r - 1, r + 1};
+    for (int k = 0; k < 4; ++k) {
+      if (nc[k] < 0 || nc[k] >= ww || nr[k] < 0 || nr[k] >= wh) continue;
+      const std::size_t j = static_cast<std::size_t>(nr[k]) * ww + nc[k];
+      if (valid[j]) continue;
+      valid[j] = 1;
+      win[j] = win[i];
+      queue.push_back(j);
+    }
+  }
+}
+
 // Applies the scenario's no-data policy to the window (ww x wh, origin wx0, wy0 in the raster)
 // in place. Refuses the first no-data cell under NodataPolicy::error, a window of nothing but
 // no-data under every policy.
@@ -223,39 +284,7 @@ NodataFill fill_nodata(std::vector<double>& win, int ww, int wh, int wx0, int wy
   }
   if (out.filled == 0) return out;
 
-  // Voids: 4-connected components of no-data cells, labelled in scan order (deterministic). The
-  // highest valid cell 8-bordering each void is its conservative fill: bilinear heights inside
-  // the void then never drop below the rim the data does show.
-  std::vector<double> border_max;
-  std::vector<std::size_t> stack;
-  for (std::size_t seed = 0; seed < win.size(); ++seed) {
-    if (valid[seed] || out.void_id[seed] >= 0) continue;
-    const auto id = static_cast<std::int32_t>(out.void_cells.size());
-    out.void_cells.push_back(0);
-    border_max.push_back(-std::numeric_limits<double>::infinity());
-    out.void_id[seed] = id;
-    stack.assign(1, seed);
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      ++out.void_cells[id];
-      const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
-      for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) {
-          const int nc = c + dc, nr = r + dr;
-          if ((dc == 0 && dr == 0) || nc < 0 || nc >= ww || nr < 0 || nr >= wh) continue;
-          const std::size_t j = static_cast<std::size_t>(nr) * ww + nc;
-          if (valid[j]) {
-            border_max[id] = std::max(border_max[id], win[j]);
-          } else if ((dc == 0 || dr == 0) && out.void_id[j] < 0) {
-            out.void_id[j] = id;
-            stack.push_back(j);
-          }
-        }
-      }
-    }
-  }
-
+  const std::vector<double> border_max = label_voids(win, ww, wh, valid, out);
   if (options.nodata == NodataPolicy::fill_border) {
     for (std::size_t i = 0; i < win.size(); ++i) {
       // A void whose cells touch no valid cell inside the window (it fills a window edge) takes
@@ -273,26 +302,7 @@ NodataFill fill_nodata(std::vector<double>& win, int ww, int wh, int wx0, int wy
       if (!valid[i]) win[i] = fill;
     }
   } else {
-    // Nearest valid cell in grid steps: a breadth-first sweep from every valid cell at once
-    // (4-neighbourhood); ties go to the cell reached first, so the fill is deterministic.
-    std::deque<std::size_t> queue;
-    for (std::size_t i = 0; i < win.size(); ++i) {
-      if (valid[i]) queue.push_back(i);
-    }
-    while (!queue.empty()) {
-      const std::size_t i = queue.front();
-      queue.pop_front();
-      const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
-      const int nc[4] = {c - 1, c + 1, c, c}, nr[4] = {r, r, r - 1, r + 1};
-      for (int k = 0; k < 4; ++k) {
-        if (nc[k] < 0 || nc[k] >= ww || nr[k] < 0 || nr[k] >= wh) continue;
-        const std::size_t j = static_cast<std::size_t>(nr[k]) * ww + nc[k];
-        if (valid[j]) continue;
-        valid[j] = 1;
-        win[j] = win[i];
-        queue.push_back(j);
-      }
-    }
+    fill_nearest(win, ww, wh, std::move(valid));
   }
   return out;
 }
