@@ -45,7 +45,7 @@ def functions(path):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--max-lines", type=int, default=120)
+    ap.add_argument("--max-lines", type=int, default=100)
     ap.add_argument("--top", type=int, default=0, help="print the K longest bodies")
     args = ap.parse_args()
     found = []

@@ -108,7 +108,7 @@ find_program(UAVPLAN_CLANG_FORMAT NAMES clang-format clang-format-14 REQUIRED)
 add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 set_tests_properties(style.clang_format PROPERTIES ENVIRONMENT "CLANG_FORMAT=${UAVPLAN_CLANG_FORMAT}")
 add_test(NAME style.function_size
-         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function_sizes.py --max-lines 320)
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function_sizes.py --max-lines 100)
 
 # The include layers (docs/architecture.md): no include against core <- terrain <- geo <- model
 # <- planners <- refine <- io <- experiment <- apps, no private header in a public one, no include

@@ -253,6 +253,126 @@ void check_mission_altitude(MissionFormat format, MissionAltitude altitude) {
   }
 }
 
+namespace {
+
+// What the text formats share: the nodes, home (the ground under S, where the vehicle arms, the
+// reference of relative altitudes), the vehicle and the verdict the file carries.
+struct MissionText {
+  const json& result;
+  const std::string& source;
+  const std::vector<MissionNode>& nodes;
+  MissionNode home;
+  bool relative;
+  VehicleSpec vehicle;
+  bool feasible;
+  std::string warning;
+  double alt(const MissionNode& n) const {
+    return relative ? n.alt_amsl_m - home.ground_m : n.alt_amsl_m;
+  }
+};
+
+std::string qgc_text(const MissionText& m) {
+  const std::vector<MissionNode>& nodes = m.nodes;
+  const VehicleSpec& vehicle = m.vehicle;
+  const MissionNode& home = m.home;
+  const json& result = m.result;
+  const std::string& source = m.source;
+  const bool relative = m.relative;
+  auto alt = [&](const MissionNode& n) { return m.alt(n); };
+  std::ostringstream f;
+  json items = json::array();
+  const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
+  const int altitude_mode = relative ? kQgcAltitudeRelative : kQgcAltitudeAmsl;
+  auto item = [&](int command, const MissionNode& n) {
+    items.push_back({{"type", "SimpleItem"},
+                     {"autoContinue", true},
+                     {"command", command},
+                     {"doJumpId", static_cast<int>(items.size()) + 1},
+                     {"frame", frame},
+                     {"params", json::array({0, 0, 0, nullptr, n.lat_deg, n.lon_deg, alt(n)})},
+                     {"Altitude", alt(n)},
+                     {"AltitudeMode", altitude_mode},
+                     {"AMSLAltAboveTerrain", nullptr}});
+  };
+  // Take-off from home straight up to S's altitude over S; S itself follows as the first
+  // waypoint, so the planned legs are the waypoints' and nothing else.
+  if (vehicle.takeoff) item(kMavCmdNavTakeoff, nodes.front());
+  for (const MissionNode& n : nodes) item(kMavCmdNavWaypoint, n);
+  const bool multirotor = vehicle.type == VehicleType::multirotor;
+  json plan = {
+      {"fileType", "Plan"},
+      {"version", 1},
+      {"groundStation", "QGroundControl"},
+      {"mission",
+       {{"version", 2},
+        {"firmwareType",
+         vehicle.firmware == Firmware::px4 ? kMavAutopilotPx4 : kMavAutopilotArdupilot},
+        {"vehicleType", multirotor ? kMavTypeQuadrotor : kMavTypeFixedWing},
+        {"cruiseSpeed", vehicle.cruise_speed_mps},
+        {"hoverSpeed", vehicle.hover_speed_mps.value_or(5.0)},
+        {"globalPlanAltitudeMode", altitude_mode},
+        {"plannedHomePosition", json::array({home.lat_deg, home.lon_deg, home.ground_m})},
+        {"items", items}}},
+      {"geoFence",
+       {{"version", 2}, {"circles", fence_circles(result, source)}, {"polygons", json::array()}}},
+      {"rallyPoints", {{"version", 2}, {"points", json::array()}}}};
+  // QGroundControl checks the keys it knows and ignores others, so the verdict travels in
+  // a key of our own.
+  json ours = {{"status", string_at(result, "status")},
+               {"feasible", m.feasible},
+               {"reported_trajectory", string_at(result, "reported_trajectory")}};
+  if (!m.warning.empty()) ours["warning"] = m.warning;
+  plan["uavplan"] = ours;
+  f << plan.dump(4) << '\n';
+  return f.str();
+}
+
+std::string wpl_text(const MissionText& m) {
+  const std::vector<MissionNode>& nodes = m.nodes;
+  const bool relative = m.relative;
+  std::ostringstream f;
+  // QGC WPL 110: INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON ALT AUTOCONTINUE, tab
+  // separated; line 0 is home (AMSL, frame 0), the waypoints follow. The grammar has no
+  // comment or name, so a forced export cannot say it is not flyable.
+  f << "QGC WPL 110\n";
+  int index = 0;
+  auto line = [&](int current, int frame, int command, const MissionNode& n, double a) {
+    f << index++ << '\t' << current << '\t' << frame << '\t' << command << "\t0\t0\t0\t0\t"
+      << num(n.lat_deg, 10) << '\t' << num(n.lon_deg, 10) << '\t' << num(a, 4) << "\t1\n";
+  };
+  line(1, kMavFrameGlobal, kMavCmdNavWaypoint, m.home, m.home.ground_m);
+  const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
+  if (m.vehicle.takeoff) line(0, frame, kMavCmdNavTakeoff, nodes.front(), m.alt(nodes.front()));
+  for (const MissionNode& n : nodes) line(0, frame, kMavCmdNavWaypoint, n, m.alt(n));
+  return f.str();
+}
+
+std::string csv_text(const MissionText& m) {
+  const std::vector<MissionNode>& nodes = m.nodes;
+  std::ostringstream f;
+  // Column names QGIS's delimited-text import recognises as coordinates (lon, lat). No comment
+  // line: CSV has no portable one, so a forced export cannot say it is not flyable.
+  const json& km = m.result["nodes"];
+  f << "lon,lat,alt_amsl_m,agl_m,heading_deg,leg_length_m\n";
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const MissionNode& n = nodes[i];
+    f << num(n.lon_deg, 10) << ',' << num(n.lat_deg, 10) << ',' << num(n.alt_amsl_m, 4) << ','
+      << num(n.alt_amsl_m - n.ground_m, 4) << ',';
+    if (i + 1 < nodes.size()) {
+      const Vec3 a{km[i][0].get<double>(), km[i][1].get<double>(), km[i][2].get<double>()};
+      const Vec3 b{km[i + 1][0].get<double>(), km[i + 1][1].get<double>(),
+                   km[i + 1][2].get<double>()};
+      f << num(bearing_deg(n, nodes[i + 1]), 3) << ',' << num(distance(a, b) * 1e3, 3);
+    } else {
+      f << ',';  // the last node has no leg leaving it
+    }
+    f << '\n';
+  }
+  return f.str();
+}
+
+}  // namespace
+
 MissionExportInfo export_mission(const json& result, const std::string& source,
                                  MissionFormat format, const std::string& out,
                                  const MissionExportOptions& options) {
@@ -276,14 +396,9 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
       result["scenario"].contains("vehicle")) {
     vehicle = vehicle_from_json(result["scenario"]["vehicle"], source + ": scenario.vehicle");
   }
-  // Home: the ground under S (where the vehicle arms), the reference of relative altitudes.
-  const MissionNode home{nodes.front().lon_deg, nodes.front().lat_deg, nodes.front().ground_m,
-                         nodes.front().ground_m};
-  const bool relative = options.altitude == MissionAltitude::relative;
-  auto alt = [&](const MissionNode& n) {
-    return relative ? n.alt_amsl_m - home.ground_m : n.alt_amsl_m;
-  };
   check_output_file(out, "--out");
+  info.marked =
+      !info.refusal.empty() && format != MissionFormat::wpl && format != MissionFormat::csv;
   if (format == MissionFormat::kml || format == MissionFormat::geojson) {
     const LineLabel label{name, string_at(result, "status"), info.refusal.empty(), warning};
     if (format == MissionFormat::kml) {
@@ -294,91 +409,20 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
       write_ogr_line(nodes, out, "GeoJSON", {}, {{"RFC7946", "YES"}, {"COORDINATE_PRECISION", "9"}},
                      label);
     }
-    info.marked = !info.refusal.empty();
     return info;
   }
-  std::ostringstream f;
-  if (format == MissionFormat::qgc) {
-    json items = json::array();
-    const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
-    const int altitude_mode = relative ? kQgcAltitudeRelative : kQgcAltitudeAmsl;
-    auto item = [&](int command, const MissionNode& n) {
-      items.push_back({{"type", "SimpleItem"},
-                       {"autoContinue", true},
-                       {"command", command},
-                       {"doJumpId", static_cast<int>(items.size()) + 1},
-                       {"frame", frame},
-                       {"params", json::array({0, 0, 0, nullptr, n.lat_deg, n.lon_deg, alt(n)})},
-                       {"Altitude", alt(n)},
-                       {"AltitudeMode", altitude_mode},
-                       {"AMSLAltAboveTerrain", nullptr}});
-    };
-    // Take-off from home straight up to S's altitude over S; S itself follows as the first
-    // waypoint, so the planned legs are the waypoints' and nothing else.
-    if (vehicle.takeoff) item(kMavCmdNavTakeoff, nodes.front());
-    for (const MissionNode& n : nodes) item(kMavCmdNavWaypoint, n);
-    const bool multirotor = vehicle.type == VehicleType::multirotor;
-    json plan = {
-        {"fileType", "Plan"},
-        {"version", 1},
-        {"groundStation", "QGroundControl"},
-        {"mission",
-         {{"version", 2},
-          {"firmwareType",
-           vehicle.firmware == Firmware::px4 ? kMavAutopilotPx4 : kMavAutopilotArdupilot},
-          {"vehicleType", multirotor ? kMavTypeQuadrotor : kMavTypeFixedWing},
-          {"cruiseSpeed", vehicle.cruise_speed_mps},
-          {"hoverSpeed", vehicle.hover_speed_mps.value_or(5.0)},
-          {"globalPlanAltitudeMode", altitude_mode},
-          {"plannedHomePosition", json::array({home.lat_deg, home.lon_deg, home.ground_m})},
-          {"items", items}}},
-        {"geoFence",
-         {{"version", 2}, {"circles", fence_circles(result, source)}, {"polygons", json::array()}}},
-        {"rallyPoints", {{"version", 2}, {"points", json::array()}}}};
-    // QGroundControl checks the keys it knows and ignores others, so the verdict travels in
-    // a key of our own.
-    json ours = {{"status", string_at(result, "status")},
-                 {"feasible", info.refusal.empty()},
-                 {"reported_trajectory", string_at(result, "reported_trajectory")}};
-    if (!warning.empty()) ours["warning"] = warning;
-    plan["uavplan"] = ours;
-    f << plan.dump(4) << '\n';
-    info.marked = !info.refusal.empty();
-  } else if (format == MissionFormat::wpl) {
-    // QGC WPL 110: INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON ALT AUTOCONTINUE, tab
-    // separated; line 0 is home (AMSL, frame 0), the waypoints follow. The grammar has no
-    // comment or name, so a forced export cannot say it is not flyable.
-    f << "QGC WPL 110\n";
-    int index = 0;
-    auto line = [&](int current, int frame, int command, const MissionNode& n, double a) {
-      f << index++ << '\t' << current << '\t' << frame << '\t' << command << "\t0\t0\t0\t0\t"
-        << num(n.lat_deg, 10) << '\t' << num(n.lon_deg, 10) << '\t' << num(a, 4) << "\t1\n";
-    };
-    line(1, kMavFrameGlobal, kMavCmdNavWaypoint, home, home.ground_m);
-    const int frame = relative ? kMavFrameGlobalRelativeAlt : kMavFrameGlobal;
-    if (vehicle.takeoff) line(0, frame, kMavCmdNavTakeoff, nodes.front(), alt(nodes.front()));
-    for (const MissionNode& n : nodes) line(0, frame, kMavCmdNavWaypoint, n, alt(n));
-  } else {
-    // Column names QGIS's delimited-text import recognises as coordinates (lon, lat). No comment
-    // line: CSV has no portable one, so a forced export cannot say it is not flyable.
-    const json& km = result["nodes"];
-    f << "lon,lat,alt_amsl_m,agl_m,heading_deg,leg_length_m\n";
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const MissionNode& n = nodes[i];
-      f << num(n.lon_deg, 10) << ',' << num(n.lat_deg, 10) << ',' << num(n.alt_amsl_m, 4) << ','
-        << num(n.alt_amsl_m - n.ground_m, 4) << ',';
-      if (i + 1 < nodes.size()) {
-        const Vec3 a{km[i][0].get<double>(), km[i][1].get<double>(), km[i][2].get<double>()};
-        const Vec3 b{km[i + 1][0].get<double>(), km[i + 1][1].get<double>(),
-                     km[i + 1][2].get<double>()};
-        f << num(bearing_deg(n, nodes[i + 1]), 3) << ',' << num(distance(a, b) * 1e3, 3);
-      } else {
-        f << ',';  // the last node has no leg leaving it
-      }
-      f << '\n';
-    }
-  }
-  write_file_atomic(out, f.str());
+  const MissionText text{result,
+                         source,
+                         nodes,
+                         {nodes.front().lon_deg, nodes.front().lat_deg, nodes.front().ground_m,
+                          nodes.front().ground_m},
+                         options.altitude == MissionAltitude::relative,
+                         vehicle,
+                         info.refusal.empty(),
+                         warning};
+  write_file_atomic(out, format == MissionFormat::qgc   ? qgc_text(text)
+                         : format == MissionFormat::wpl ? wpl_text(text)
+                                                        : csv_text(text));
   return info;
 }
 

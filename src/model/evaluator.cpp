@@ -131,145 +131,222 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
   }
 }
 
-}  // namespace
-
-Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
-                    const EvaluateOptions& options) {
+// One evaluation in progress: the verdict being filled and the rule for adding a violation (kept
+// up to options.max_violations; any violation makes the trajectory infeasible).
+struct EvaluationRun {
+  const Problem& problem;
+  const Trajectory& nodes;
+  const EvaluateOptions& options;
+  const Constraints& c;
   Evaluation ev;
-  const Scenario& sc = problem.scenario();
-  const Constraints& c = sc.constraints;
-  const Terrain& terrain = problem.terrain();
-  const Extent extent = terrain.extent();
-  const double max_turn = deg_to_rad(c.max_turn_deg);
-  const double step =
-      options.sampling_step_km > 0.0 ? options.sampling_step_km : c.sampling_step_km;
-  const ClimbLimit climb_limit(c);
-  const std::vector<NoFlyCylinder>& cylinders = sc.threats.no_fly_cylinders;
   bool feasible = true;
-  auto add = [&](Violation v) {
+  std::vector<bool> sampled_bad;  // per segment: the sampled clearance check failed
+
+  void add(Violation v) {
     feasible = false;
     if (ev.violations.size() < options.max_violations) ev.violations.push_back(std::move(v));
-  };
-
-  if (nodes.size() < 2) {
-    add({ConstraintKind::endpoint, -1, -1, static_cast<double>(nodes.size()), 2.0,
-         "a trajectory needs at least its two endpoints"});
-    ev.feasible = false;
-    return ev;
   }
-  const int count = static_cast<int>(nodes.size());
-  const Vec3 s = problem.start(), t = problem.target();
+  int count() const { return static_cast<int>(nodes.size()); }
+};
+
+// Endpoints at S and T, every node in the altitude band and on the map. Returns false when a
+// node is off the map (no terrain to check against).
+bool check_nodes(EvaluationRun& run, const Extent& extent) {
+  const Trajectory& nodes = run.nodes;
+  const Constraints& c = run.c;
   auto check_endpoint = [&](int i, const Vec3& want, const char* name) {
     const double err = distance(nodes[i], want);
-    if (err > options.endpoint_tolerance_km) {
-      add({ConstraintKind::endpoint, i, -1, err, options.endpoint_tolerance_km,
-           std::string("node ") + std::to_string(i) + " must be " + name + " (" + fmt(want.x) +
-               ", " + fmt(want.y) + ", " + fmt(want.z) + "), is " + fmt(err) + " km away"});
+    if (err > run.options.endpoint_tolerance_km) {
+      run.add({ConstraintKind::endpoint, i, -1, err, run.options.endpoint_tolerance_km,
+               std::string("node ") + std::to_string(i) + " must be " + name + " (" + fmt(want.x) +
+                   ", " + fmt(want.y) + ", " + fmt(want.z) + "), is " + fmt(err) + " km away"});
     }
   };
-  check_endpoint(0, s, "S");
-  check_endpoint(count - 1, t, "T");
-
+  check_endpoint(0, run.problem.start(), "S");
+  check_endpoint(run.count() - 1, run.problem.target(), "T");
   bool off_map = false;
-  for (int i = 0; i < count; ++i) {
+  for (int i = 0; i < run.count(); ++i) {
     const Vec3& p = nodes[i];
-    ev.min_altitude_km = std::min(ev.min_altitude_km, p.z);
-    ev.max_altitude_km = std::max(ev.max_altitude_km, p.z);
+    run.ev.min_altitude_km = std::min(run.ev.min_altitude_km, p.z);
+    run.ev.max_altitude_km = std::max(run.ev.max_altitude_km, p.z);
     // The boundary rule (model/boundary.hpp): the lattice admits and snaps with the same one.
     if (!within_bounds(p.z, 0.0, c.z_max_km)) {
-      add({ConstraintKind::altitude, i, -1, p.z, p.z < 0.0 ? 0.0 : c.z_max_km,
-           "node " + std::to_string(i) + " altitude " + fmt(p.z) + " km outside [0, " +
-               fmt(c.z_max_km) + "]"});
+      run.add({ConstraintKind::altitude, i, -1, p.z, p.z < 0.0 ? 0.0 : c.z_max_km,
+               "node " + std::to_string(i) + " altitude " + fmt(p.z) + " km outside [0, " +
+                   fmt(c.z_max_km) + "]"});
     }
     if (!within_bounds(p.x, extent.x_min_km, extent.x_max_km) ||
         !within_bounds(p.y, extent.y_min_km, extent.y_max_km)) {
       off_map = true;
-      add({ConstraintKind::off_map, i, -1, 0.0, 0.0,
+      run.add(
+          {ConstraintKind::off_map, i, -1, 0.0, 0.0,
            "node " + std::to_string(i) + " (" + fmt(p.x) + ", " + fmt(p.y) + ") is off the map"});
     }
   }
-  // Off-map nodes have no terrain to check against.
-  if (off_map) {
-    ev.feasible = false;
-    return ev;
-  }
+  return !off_map;
+}
 
-  std::vector<double> ground;
-  std::vector<bool> sampled_bad(static_cast<std::size_t>(count), false);
-  double cost = 0.0;
-  for (int i = 0; i + 1 < count; ++i) {
-    const Vec3& a = nodes[i];
-    const Vec3& b = nodes[i + 1];
-    const double len = distance(a, b);
-    ev.length_km += len;
-    ev.min_segment_km = std::min(ev.min_segment_km, len);
-    cost += segment_cost(a, b, sc.cost);
-    if (len < c.min_segment_km) {
-      add({ConstraintKind::min_segment, i, -1, len, c.min_segment_km,
-           "segment " + std::to_string(i) + " length " + fmt(len) + " km < L_min " +
-               fmt(c.min_segment_km)});
-    }
-    const double climb = climb_angle_rad(a, b);
-    ev.max_climb_deg = std::max(ev.max_climb_deg, rad_to_deg(climb));
-    if (!climb_limit.allows(a, b)) {
-      if (c.max_dive_deg && b.z < a.z) {
-        add({ConstraintKind::max_dive, i, -1, rad_to_deg(climb), *c.max_dive_deg,
-             "segment " + std::to_string(i) + " dive " + fmt(rad_to_deg(climb)) + " deg > " +
-                 fmt(*c.max_dive_deg)});
-      } else {
-        add({ConstraintKind::max_climb, i, -1, rad_to_deg(climb), c.max_climb_deg,
-             "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) + " deg > " +
-                 fmt(c.max_climb_deg)});
-      }
-    }
-    // No-fly cylinders: the exact segment-circle interval, not samples (model/segment.hpp).
-    for (std::size_t z = 0; z < cylinders.size(); ++z) {
-      double t0, t1;
-      if (segment_hits_cylinder(a, b, cylinders[z]) &&
-          cylinder_interval(a, b, cylinders[z], t0, t1)) {
-        add({ConstraintKind::no_fly, i, static_cast<int>(z), t1 - t0, 0.0,
-             "segment " + std::to_string(i) + " enters no-fly cylinder " + std::to_string(z) +
-                 " over t in [" + fmt(t0) + ", " + fmt(t1) + "]"});
-      }
-    }
-    const int m = sample_intervals(horizontal_distance(a, b), step);
-    // A node the boundary rule accepted just outside the map reads the terrain on its edge.
-    terrain_profile(terrain, snap_into(a.x, extent.x_min_km, extent.x_max_km),
-                    snap_into(a.y, extent.y_min_km, extent.y_max_km),
-                    snap_into(b.x, extent.x_min_km, extent.x_max_km),
-                    snap_into(b.y, extent.y_min_km, extent.y_max_km), m, ground);
-    const SampleRange samples = clearance_samples(i == 0, i + 2 == count, m);
-    int worst = -1;
-    double worst_margin = std::numeric_limits<double>::infinity();
-    for (int k = samples.first; k <= samples.last; ++k) {
-      const double z = sample_altitude(a.z, b.z, k, m);
-      const double need = ground[k] + c.clearance_km;
-      ev.min_clearance_km = std::min(ev.min_clearance_km, z - ground[k]);
-      ++ev.samples_checked;
-      if (!(z >= need)) {
-        if (worst < 0 || z - need < worst_margin) {
-          worst = k;
-          worst_margin = z - need;
-        }
-      }
-    }
-    if (worst >= 0) {
-      sampled_bad[static_cast<std::size_t>(i)] = true;
-      add({ConstraintKind::clearance, i, worst, worst_margin + c.clearance_km, c.clearance_km,
-           "segment " + std::to_string(i) + " sample " + std::to_string(worst) + "/" +
-               std::to_string(m) + " is " + fmt(worst_margin + c.clearance_km) +
-               " km above terrain, clearance " + fmt(c.clearance_km) + " km required"});
+// Segment i's length, climb or dive, no-fly cylinders (the exact segment-circle interval, not
+// samples: model/segment.hpp) and the spec's sampled clearance; returns its eq. 4 cost.
+double check_segment(EvaluationRun& run, int i, const Extent& extent, double step,
+                     const ClimbLimit& climb_limit, std::vector<double>& ground) {
+  const Scenario& sc = run.problem.scenario();
+  const Constraints& c = run.c;
+  const Vec3& a = run.nodes[i];
+  const Vec3& b = run.nodes[i + 1];
+  const double len = distance(a, b);
+  run.ev.length_km += len;
+  run.ev.min_segment_km = std::min(run.ev.min_segment_km, len);
+  if (len < c.min_segment_km) {
+    run.add({ConstraintKind::min_segment, i, -1, len, c.min_segment_km,
+             "segment " + std::to_string(i) + " length " + fmt(len) + " km < L_min " +
+                 fmt(c.min_segment_km)});
+  }
+  const double climb = climb_angle_rad(a, b);
+  run.ev.max_climb_deg = std::max(run.ev.max_climb_deg, rad_to_deg(climb));
+  if (!climb_limit.allows(a, b)) {
+    if (c.max_dive_deg && b.z < a.z) {
+      run.add({ConstraintKind::max_dive, i, -1, rad_to_deg(climb), *c.max_dive_deg,
+               "segment " + std::to_string(i) + " dive " + fmt(rad_to_deg(climb)) + " deg > " +
+                   fmt(*c.max_dive_deg)});
+    } else {
+      run.add({ConstraintKind::max_climb, i, -1, rad_to_deg(climb), c.max_climb_deg,
+               "segment " + std::to_string(i) + " climb/dive " + fmt(rad_to_deg(climb)) +
+                   " deg > " + fmt(c.max_climb_deg)});
     }
   }
-  for (int i = 1; i + 1 < count; ++i) {
-    const double turn = turn_angle_rad(nodes[i - 1], nodes[i], nodes[i + 1]);
-    ev.max_turn_deg = std::max(ev.max_turn_deg, rad_to_deg(turn));
+  const std::vector<NoFlyCylinder>& cylinders = sc.threats.no_fly_cylinders;
+  for (std::size_t z = 0; z < cylinders.size(); ++z) {
+    double t0, t1;
+    if (segment_hits_cylinder(a, b, cylinders[z]) &&
+        cylinder_interval(a, b, cylinders[z], t0, t1)) {
+      run.add({ConstraintKind::no_fly, i, static_cast<int>(z), t1 - t0, 0.0,
+               "segment " + std::to_string(i) + " enters no-fly cylinder " + std::to_string(z) +
+                   " over t in [" + fmt(t0) + ", " + fmt(t1) + "]"});
+    }
+  }
+  const int m = sample_intervals(horizontal_distance(a, b), step);
+  // A node the boundary rule accepted just outside the map reads the terrain on its edge.
+  terrain_profile(run.problem.terrain(), snap_into(a.x, extent.x_min_km, extent.x_max_km),
+                  snap_into(a.y, extent.y_min_km, extent.y_max_km),
+                  snap_into(b.x, extent.x_min_km, extent.x_max_km),
+                  snap_into(b.y, extent.y_min_km, extent.y_max_km), m, ground);
+  const SampleRange samples = clearance_samples(i == 0, i + 2 == run.count(), m);
+  int worst = -1;
+  double worst_margin = std::numeric_limits<double>::infinity();
+  for (int k = samples.first; k <= samples.last; ++k) {
+    const double z = sample_altitude(a.z, b.z, k, m);
+    const double need = ground[k] + c.clearance_km;
+    run.ev.min_clearance_km = std::min(run.ev.min_clearance_km, z - ground[k]);
+    ++run.ev.samples_checked;
+    if (!(z >= need) && (worst < 0 || z - need < worst_margin)) {
+      worst = k;
+      worst_margin = z - need;
+    }
+  }
+  if (worst >= 0) {
+    run.sampled_bad[static_cast<std::size_t>(i)] = true;
+    run.add({ConstraintKind::clearance, i, worst, worst_margin + c.clearance_km, c.clearance_km,
+             "segment " + std::to_string(i) + " sample " + std::to_string(worst) + "/" +
+                 std::to_string(m) + " is " + fmt(worst_margin + c.clearance_km) +
+                 " km above terrain, clearance " + fmt(c.clearance_km) + " km required"});
+  }
+  return segment_cost(a, b, sc.cost);
+}
+
+void check_turns(EvaluationRun& run) {
+  const double max_turn = deg_to_rad(run.c.max_turn_deg);
+  for (int i = 1; i + 1 < run.count(); ++i) {
+    const double turn = turn_angle_rad(run.nodes[i - 1], run.nodes[i], run.nodes[i + 1]);
+    run.ev.max_turn_deg = std::max(run.ev.max_turn_deg, rad_to_deg(turn));
     if (turn > max_turn) {
-      add({ConstraintKind::max_turn, i, -1, rad_to_deg(turn), c.max_turn_deg,
-           "node " + std::to_string(i) + " turn " + fmt(rad_to_deg(turn)) + " deg > " +
-               fmt(c.max_turn_deg)});
+      run.add({ConstraintKind::max_turn, i, -1, rad_to_deg(turn), run.c.max_turn_deg,
+               "node " + std::to_string(i) + " turn " + fmt(rad_to_deg(turn)) + " deg > " +
+                   fmt(run.c.max_turn_deg)});
     }
   }
+}
+
+// The certified rule as the verdict: every segment the sampled check passed must be proven clear.
+void apply_certified_rule(EvaluationRun& run, const TrajectoryCertificate& cert) {
+  const Constraints& c = run.c;
+  run.ev.certified_rule = true;
+  for (int i = 0; i + 1 < run.count(); ++i) {
+    const SegmentCertificate& sc_i = cert.segments[static_cast<std::size_t>(i)];
+    if (sc_i.verdict == CertifiedVerdict::clear || run.sampled_bad[static_cast<std::size_t>(i)]) {
+      continue;  // a sampled violation already names this segment
+    }
+    const double above = sc_i.upper_km + c.clearance_km - kClearanceRoundingKm;
+    run.add({ConstraintKind::clearance, i, -1, above, c.clearance_km,
+             "segment " + std::to_string(i) + " is " + fmt(above) + " km above terrain at t = " +
+                 fmt(sc_i.t_min) + " (certified check: " + to_string(sc_i.verdict) +
+                 "), clearance " + fmt(c.clearance_km) + " km required along the whole segment"});
+  }
+}
+
+// The certificate's figures in the evaluation, and a note where it and the sampled check
+// disagree (only when the sampled rule is the verdict).
+void report_certificate(EvaluationRun& run, TrajectoryCertificate cert) {
+  Evaluation& ev = run.ev;
+  const EvaluateOptions& options = run.options;
+  if (run.c.certified_clearance) {
+    // The certificate's margins are reported against the clearance itself.
+    cert.lower_km -= kClearanceRoundingKm;
+    cert.upper_km -= kClearanceRoundingKm;
+  }
+  ev.certified_checked = true;
+  ev.certified_verdict = cert.verdict;
+  ev.certified_min_margin_km = cert.lower_km;
+  ev.certified_attained_margin_km = cert.upper_km;
+  ev.certified_worst_segment = cert.worst_segment;
+  ev.certified_worst_t = cert.worst_t;
+  ev.certified_evaluations = cert.evaluations;
+  // With the certified rule the verdict already is the certified one: nothing to disagree with.
+  if (run.c.certified_clearance) return;
+  bool sampled_clear = true;
+  for (const Violation& v : ev.violations) {
+    sampled_clear = sampled_clear && v.kind != ConstraintKind::clearance;
+  }
+  if (ev.violations.size() >= options.max_violations) sampled_clear = false;  // unknown
+  if (sampled_clear && cert.verdict != CertifiedVerdict::clear) {
+    ev.certified_note =
+        "sampled clearance passes but the certified check says " +
+        std::string(to_string(cert.verdict)) + ": segment " + std::to_string(cert.worst_segment) +
+        " at t = " + fmt(cert.worst_t) + " is " + fmt(cert.upper_km) +
+        " km from terrain + clearance (certified lower bound " + fmt(cert.lower_km) + ")";
+  } else if (!sampled_clear && cert.verdict == CertifiedVerdict::clear &&
+             ev.violations.size() < options.max_violations) {
+    ev.certified_note = "sampled clearance fails but the certified check proves it clear";
+  }
+}
+
+}  // namespace
+
+Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
+                    const EvaluateOptions& options) {
+  const Constraints& c = problem.scenario().constraints;
+  EvaluationRun run{problem, nodes, options, c, {}, true, {}};
+  if (nodes.size() < 2) {
+    run.add({ConstraintKind::endpoint, -1, -1, static_cast<double>(nodes.size()), 2.0,
+             "a trajectory needs at least its two endpoints"});
+    run.ev.feasible = false;
+    return run.ev;
+  }
+  const Extent extent = problem.terrain().extent();
+  if (!check_nodes(run, extent)) {
+    run.ev.feasible = false;
+    return run.ev;
+  }
+  const double step =
+      options.sampling_step_km > 0.0 ? options.sampling_step_km : c.sampling_step_km;
+  const ClimbLimit climb_limit(c);
+  std::vector<double> ground;
+  run.sampled_bad.assign(nodes.size(), false);
+  double cost = 0.0;
+  for (int i = 0; i + 1 < run.count(); ++i) {
+    cost += check_segment(run, i, extent, step, climb_limit, ground);
+  }
+  check_turns(run);
   // The certified rule: the whole closed segments, S and T included (placement puts them at or
   // above terrain + clearance, up to kClearanceRoundingKm), proven clear over the terrain.
   std::optional<TrajectoryCertificate> cert;
@@ -278,62 +355,17 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
     if (!options.certified) certify.verdict_only = true;
     const double need =
         c.certified_clearance ? c.clearance_km - kClearanceRoundingKm : c.clearance_km;
-    cert = certify_trajectory(terrain, nodes, need, certify);
+    cert = certify_trajectory(problem.terrain(), nodes, need, certify);
   }
-  if (c.certified_clearance) {
-    ev.certified_rule = true;
-    for (int i = 0; i + 1 < count; ++i) {
-      const SegmentCertificate& sc_i = cert->segments[static_cast<std::size_t>(i)];
-      if (sc_i.verdict == CertifiedVerdict::clear || sampled_bad[static_cast<std::size_t>(i)]) {
-        continue;  // a sampled violation already names this segment
-      }
-      const double above = sc_i.upper_km + c.clearance_km - kClearanceRoundingKm;
-      add({ConstraintKind::clearance, i, -1, above, c.clearance_km,
-           "segment " + std::to_string(i) + " is " + fmt(above) + " km above terrain at t = " +
-               fmt(sc_i.t_min) + " (certified check: " + to_string(sc_i.verdict) + "), clearance " +
-               fmt(c.clearance_km) + " km required along the whole segment"});
-    }
-  }
+  if (c.certified_clearance) apply_certified_rule(run, *cert);
   if (options.source_check && problem.source_raster() != nullptr) {
-    source_check(problem, nodes, options, ev, add);
+    source_check(problem, nodes, options, run.ev, [&](Violation v) { run.add(std::move(v)); });
   }
-  ev.raw_cost = cost;
-  ev.feasible = feasible;
-  ev.cost = feasible ? cost : std::numeric_limits<double>::quiet_NaN();
-  if (options.certified) {
-    if (c.certified_clearance) {
-      // The certificate's margins are reported against the clearance itself.
-      cert->lower_km -= kClearanceRoundingKm;
-      cert->upper_km -= kClearanceRoundingKm;
-    }
-    const TrajectoryCertificate& cert_ref = *cert;
-    ev.certified_checked = true;
-    ev.certified_verdict = cert_ref.verdict;
-    ev.certified_min_margin_km = cert_ref.lower_km;
-    ev.certified_attained_margin_km = cert_ref.upper_km;
-    ev.certified_worst_segment = cert_ref.worst_segment;
-    ev.certified_worst_t = cert_ref.worst_t;
-    ev.certified_evaluations = cert_ref.evaluations;
-    bool sampled_clear = true;
-    for (const Violation& v : ev.violations) {
-      sampled_clear = sampled_clear && v.kind != ConstraintKind::clearance;
-    }
-    if (ev.violations.size() >= options.max_violations) sampled_clear = false;  // unknown
-    if (c.certified_clearance) {
-      // The verdict above already is the certified one; there is nothing to disagree with.
-    } else if (sampled_clear && cert_ref.verdict != CertifiedVerdict::clear) {
-      ev.certified_note = "sampled clearance passes but the certified check says " +
-                          std::string(to_string(cert_ref.verdict)) + ": segment " +
-                          std::to_string(cert_ref.worst_segment) +
-                          " at t = " + fmt(cert_ref.worst_t) + " is " + fmt(cert_ref.upper_km) +
-                          " km from terrain + clearance (certified lower bound " +
-                          fmt(cert_ref.lower_km) + ")";
-    } else if (!sampled_clear && cert_ref.verdict == CertifiedVerdict::clear &&
-               ev.violations.size() < options.max_violations) {
-      ev.certified_note = "sampled clearance fails but the certified check proves it clear";
-    }
-  }
-  return ev;
+  run.ev.raw_cost = cost;
+  run.ev.feasible = run.feasible;
+  run.ev.cost = run.feasible ? cost : std::numeric_limits<double>::quiet_NaN();
+  if (options.certified) report_certificate(run, std::move(*cert));
+  return run.ev;
 }
 
 }  // namespace uavplan
