@@ -22,7 +22,10 @@ void reject_unknown(const nlohmann::json& options, const std::string& planner,
   }
   std::string list;
   for (const OptionInfo& a : allowed) list += (list.empty() ? "" : ", ") + a.name;
-  for (const auto& [key, value] : options.items()) {
+  for (auto it = options.begin(); it != options.end(); ++it) {
+    // Named, not a structured binding: clang 14 (the sanitizer build) cannot capture one.
+    const std::string& key = it.key();
+    const nlohmann::json& value = it.value();
     const bool ok = std::any_of(allowed.begin(), allowed.end(),
                                 [&](const OptionInfo& a) { return a.name == key; });
     if (!ok) {
