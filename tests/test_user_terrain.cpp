@@ -147,7 +147,11 @@ TEST(UserTerrain, ScenarioPeaksAreFoldedInOverIt) {
 // `declares` choosing whether the curvature capability is declared at all.
 class MySine final : public Terrain {
  public:
-  explicit MySine(bool declares) : declares_(declares) {}
+  // The coefficients come in at run time, as a user's would from their own configuration: bounds
+  // computed from literals may be folded at compile time with another libm rounding (clang
+  // folds cos(5.0) and hypot), and the comparisons below are bit for bit.
+  explicit MySine(bool declares, const SineTerrainParams& p = Scenario::paper().terrain.sine)
+      : declares_(declares), p_(p) {}
   double height_km(double x, double y) const override {
     const double r = std::sqrt(x * x + y * y);
     const double cos_y = std::cos(y);
@@ -156,20 +160,21 @@ class MySine final : public Terrain {
   }
   Extent extent() const override { return {0.0, 100.0, 0.0, 100.0}; }
   double slope_bound() const override {
-    const double a = std::sqrt(std::max(0.0, 1.0 + 0.2 * 0.2 + 2.0 * 0.2 * std::cos(5.0)));
-    return std::hypot(a, 1.0 + 0.1) + (std::abs(0.1 * 0.3) + 0.1 * 0.1);
+    const double a = std::sqrt(std::max(0.0, 1.0 + p_.b * p_.b + 2.0 * p_.b * std::cos(p_.a)));
+    return std::hypot(a, p_.e + p_.g) + (std::abs(p_.c * p_.d) + p_.f * p_.f);
   }
   double curvature_bound(double r_min_km) const override {
     if (!declares_) return kInf;
-    const double f2 = 0.1 * 0.1;
-    const double radial = r_min_km > 0.0 ? std::max(std::abs(0.1) * f2, f2 / r_min_km) : kInf;
-    return std::max(1.0 + std::abs(0.2), std::abs(1.0) + std::abs(0.1)) +
-           std::abs(0.1) * 0.3 * 0.3 + radial;
+    const double f2 = p_.f * p_.f;
+    const double radial = r_min_km > 0.0 ? std::max(std::abs(p_.f) * f2, f2 / r_min_km) : kInf;
+    return std::max(1.0 + std::abs(p_.b), std::abs(p_.e) + std::abs(p_.g)) +
+           std::abs(p_.c) * p_.d * p_.d + radial;
   }
   std::string describe() const override { return "eq. 1 written by a user"; }
 
  private:
   bool declares_;
+  SineTerrainParams p_;
 };
 
 // A raster of the library's own, wrapped by a user class that forwards height, extent, slope
