@@ -209,6 +209,7 @@ struct Rounds {
 
 // The NLopt solver of one round over the model's variables, bounds and constraints.
 nlopt::opt make_solver(const RefineModel& model, const RefineOptions& options, Search& search,
+                       const std::vector<double>& lo, const std::vector<double>& hi,
                        double remaining_s) {
   nlopt::opt opt(nlopt_algorithm(options.algorithm), model.variables());
   if (options.algorithm == RefineAlgorithm::auglag) {
@@ -216,8 +217,6 @@ nlopt::opt make_solver(const RefineModel& model, const RefineOptions& options, S
     local.set_ftol_rel(options.relative_tolerance);
     opt.set_local_optimizer(local);
   }
-  std::vector<double> lo, hi;
-  model.bounds(lo, hi);
   opt.set_lower_bounds(lo);
   opt.set_upper_bounds(hi);
   opt.set_min_objective(objective_cb, &search);
@@ -269,9 +268,9 @@ bool refine_round(const Problem& problem, const RefineOptions& options, const St
                           options.screen_km, options.angle_margin_deg);
   // Only points strictly better than the best verified one are candidates.
   Search search{&model, {}, {}, st.current, st.best_cost, 0, &watch, options.time_limit_s};
-  nlopt::opt opt = make_solver(model, options, search, remaining);
   std::vector<double> lo, hi, x;
   model.bounds(lo, hi);
+  nlopt::opt opt = make_solver(model, options, search, lo, hi, remaining);
   model.pack(st.current, x);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
   double f = 0.0;
