@@ -10,6 +10,7 @@ UAVPLAN_PACKAGES_BUILD=(
   nlohmann-json3-dev   # JSON scenarios and results
   libcli11-dev         # command line
   libgdal-dev          # raster elevation models
+  libzip-dev           # zip archives checked before GDAL reads them (the GDAL module)
   libnlopt-cxx-dev     # continuous refinement (SLSQP)
   python3-matplotlib   # figures of `uavplan experiment` / `uavplan plot` (scripts/plots)
   libjs-three          # three.js inlined into the page of `uavplan view` (docs/view.md)

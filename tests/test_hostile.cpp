@@ -183,6 +183,54 @@ TEST(Archives, OneChangedHeaderByteInAnHgtZipIsBadInputOrReadsNotACrash) {
   EXPECT_GT(refused, 0);
 }
 
+// The central directory and its end record, every byte set to 0xff, in both layouts. Before
+// the zip was checked with libzip, a central-directory entry whose extra-field length overran
+// the archive (byte 31 of the entry) made GDAL scan the archive a byte at a time: a minute for
+// this 180 kB tile in the geo layout, and read in the end. Now that entry is refused at once.
+TEST(Archives, ACentralDirectoryThatOverrunsTheArchiveIsRefusedNamingIt) {
+  UAVPLAN_REQUIRE_DATA();
+  TempDir dir("hgt_zip_cd");
+  const std::string intact = read_text(geo_test::data_file("N22W160v2.3a.hgt.zip"));
+  const std::size_t cd = intact.rfind(std::string("PK\x01\x02", 4));
+  ASSERT_NE(cd, std::string::npos);
+  const std::string path = dir.file("N22W160.hgt.zip");
+  uavplan::RasterOptions options;
+  options.z_to_km = 0.001;
+  int refused = 0;
+  for (std::size_t at = cd; at < intact.size(); ++at) {
+    std::string bytes = intact;
+    bytes[at] = static_cast<char>(0xff);
+    if (bytes == intact) continue;
+    write_text(path, bytes);
+    try {
+      const uavplan::RasterTerrain t = uavplan::RasterTerrain::load(path, options);
+      EXPECT_TRUE(std::isfinite(t.height_km(t.extent().x_min_km, t.extent().y_min_km))) << at;
+    } catch (const uavplan::InputError& e) {
+      EXPECT_EQ(e.field(), "terrain.path") << at << ": " << e.what();
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 0);
+  // The overrunning extra-field length, in the geo layout too.
+  std::string bytes = intact;
+  bytes[cd + 31] = static_cast<char>(0xff);
+  write_text(path, bytes);
+  try {
+    (void)uavplan::RasterTerrain::load(path, options);
+    ADD_FAILURE() << "a central directory overrunning the archive was read";
+  } catch (const uavplan::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("directory does not match its contents"),
+              std::string::npos)
+        << e.what();
+  }
+  const json sc = geo_test::geo_scenario(path, -159.62, 22.03, -159.58, 22.06, 2300);
+  const std::string scenario = dir.file("geo.json");
+  write_text(scenario, sc.dump());
+  const CliRun r = run_cli(dir, "plan --quiet --scenario " + quote(scenario), "timeout 30");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("directory does not match its contents"), std::string::npos) << r.err;
+}
+
 // ------------------------------------------------------------------------------------------
 // Rasters that name other files
 

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "terrain/detail/gdal_backend.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/input_file.hpp"
 
@@ -77,9 +78,23 @@ void refuse_system_file(const std::string& local, const std::string& path) {
   }
 }
 
+// A zip whose directory disagrees with its contents is refused before GDAL reads it (see
+// GdalBackend::zip_inconsistency: GDAL would scan it a byte at a time).
+void check_zip(const std::string& archive, const std::string& path) {
+  const std::string why = detail::gdal_backend().zip_inconsistency(archive);
+  if (why.empty()) return;
+  throw InputError(kField, printable(path),
+                   "is a zip archive whose directory does not match its contents (libzip: " + why +
+                       "); re-create the archive, or give the raster unzipped");
+}
+
+bool is_zip_name(const std::string& path) {
+  return path.size() > 4 && (path.ends_with(".zip") || path.ends_with(".ZIP"));
+}
+
 // The archive inside a /vsizip/, /vsigzip/ or /vsitar/ path: the longest leading part that is
 // a local regular file ("{...}" braces allowed, as GDAL does).
-void check_archive(std::string inner, const std::string& path, bool allow_remote) {
+void check_archive(std::string inner, const std::string& path, bool allow_remote, bool zip) {
   if (inner.rfind("/vsi", 0) == 0) {
     check_raster_source(inner, allow_remote);
     return;
@@ -94,7 +109,11 @@ void check_archive(std::string inner, const std::string& path, bool allow_remote
   std::filesystem::path p;
   for (const auto& part : std::filesystem::path(inner)) {
     p /= part;
-    if (is_regular(p.string())) return refuse_system_file(p.string(), path);
+    if (is_regular(p.string())) {
+      refuse_system_file(p.string(), path);
+      if (zip) check_zip(p.string(), path);
+      return;
+    }
   }
   throw InputError(kField, printable(path), "no local archive file found in the path");
 }
@@ -107,7 +126,7 @@ void check_raster_source(const std::string& path, bool allow_remote) {
     const auto slash = path.find('/', 4);
     const std::string prefix = path.substr(0, slash == std::string::npos ? path.size() : slash + 1);
     if (prefix == "/vsizip/" || prefix == "/vsigzip/" || prefix == "/vsitar/") {
-      check_archive(path.substr(prefix.size()), path, allow_remote);
+      check_archive(path.substr(prefix.size()), path, allow_remote, prefix == "/vsizip/");
       return;
     }
     throw InputError(kField, printable(path),
@@ -132,6 +151,7 @@ void check_raster_source(const std::string& path, bool allow_remote) {
   }
   refuse_system_file(path, path);
   require_regular_file(path, kField);
+  if (is_zip_name(path)) check_zip(path, path);
   check_esri_ascii_size(path);
 }
 

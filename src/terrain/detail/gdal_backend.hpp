@@ -23,7 +23,7 @@ namespace uavplan::detail {
 
 // Bumped whenever a class below changes; the loader refuses a module built with another value
 // (a stale build tree or install), so a mismatched vtable is never called.
-inline constexpr int kGdalBackendAbi = 2;
+inline constexpr int kGdalBackendAbi = 3;
 // The module's one exported symbol: extern "C" const GdalBackend* uavplan_gdal_backend(int abi),
 // null when abi differs from the module's kGdalBackendAbi.
 inline constexpr const char* kGdalModuleEntry = "uavplan_gdal_backend";
@@ -136,6 +136,11 @@ class GdalBackend {
   // check made on the path.
   virtual std::unique_ptr<GdalRaster> open_raster(const std::string& path, bool verbose_errors,
                                                   bool pam, bool any_driver) const = 0;
+  // Why libzip's consistency check (ZIP_CHECKCONS) refuses the local zip file `archive`, or ""
+  // when it passes. GDAL's own zip reader, handed a central directory whose lengths overrun it,
+  // falls back to scanning the archive a byte at a time (six system calls a byte: a minute for a
+  // 180 kB tile), so archives are checked before GDAL sees them.
+  virtual std::string zip_inconsistency(const std::string& archive) const = 0;
   // The entries of a directory of GDAL's virtual file system (e.g. a /vsizip/ archive).
   virtual std::vector<std::string> read_dir(const std::string& path) const = 0;
   virtual std::unique_ptr<GdalCrs> wgs84() const = 0;

@@ -11,6 +11,7 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
+#include <zip.h>
 
 #include <memory>
 
@@ -249,6 +250,19 @@ class Backend final : public GdalBackend {
       return nullptr;
     }
     return std::make_unique<Dataset>(std::move(no_pam), ds);
+  }
+
+  std::string zip_inconsistency(const std::string& archive) const override {
+    int code = 0;
+    if (zip_t* z = zip_open(archive.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &code)) {
+      zip_discard(z);
+      return "";
+    }
+    zip_error_t error;
+    zip_error_init_with_code(&error, code);
+    std::string why = zip_error_strerror(&error);
+    zip_error_fini(&error);
+    return why;
   }
 
   std::vector<std::string> read_dir(const std::string& path) const override {
