@@ -382,6 +382,10 @@ TEST_F(ResultFiles, ImplausibleNodesAreRefused) {
 TEST(ExperimentInterrupt, SigtermLeavesCompleteFilesMarkedInterrupted) {
   TempDir dir("interrupt");
   const std::string out = dir.file("exp");
+  // A data file of an earlier run into the same folder (table2 writes none of its own): both
+  // the in-progress report and the final one must say it is not this run's.
+  fs::create_directories(out + "/data");
+  write_text(out + "/data/fig7_trajectories.json", "{}");
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -402,7 +406,11 @@ TEST(ExperimentInterrupt, SigtermLeavesCompleteFilesMarkedInterrupted) {
     have_run = std::count(text.begin(), text.end(), '\n') >= 2;
   }
   ASSERT_TRUE(have_run) << "no run finished within 60 s";
-  EXPECT_NE(read_text(out + "/report.md").find("in progress"), std::string::npos);
+  const std::string progress = read_text(out + "/report.md");
+  EXPECT_NE(progress.find("in progress"), std::string::npos);
+  EXPECT_NE(progress.find("`fig7_trajectories.json` in data/ are from an earlier run"),
+            std::string::npos)
+      << progress;
   ::kill(pid, SIGTERM);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
@@ -412,6 +420,8 @@ TEST(ExperimentInterrupt, SigtermLeavesCompleteFilesMarkedInterrupted) {
   const std::string report = read_text(out + "/report.md");
   EXPECT_NE(report.find("(INTERRUPTED)"), std::string::npos) << report.substr(0, 300);
   EXPECT_NE(report.find("interrupted by signal 15"), std::string::npos);
+  EXPECT_NE(report.find("data/ also holds `fig7_trajectories.json`, from an earlier run"),
+            std::string::npos);
   const json summary = json::parse(read_text(out + "/summary.json"));
   EXPECT_EQ(summary["interrupted_by_signal"], SIGTERM);
   // runs.csv: the header and whole rows only, fewer than the 2000 asked for.

@@ -114,6 +114,11 @@ class IndependentDem {
   double ground_m(double lon, double lat) const {
     double x = lon, y = lat;
     ct_->Transform(1, &x, &y);
+    // A geographic raster across the antimeridian (lon 179.9 .. 180.1) holds -179.95 as 180.05.
+    if (srs_.IsGeographic()) {
+      while (x < gt_[0]) x += 360.0;
+      while (x >= gt_[0] + 360.0) x -= 360.0;
+    }
     // Inverse of a north-up geotransform (every DEM here has gt[2] = gt[4] = 0).
     const double p = (x - gt_[0]) / gt_[1], l = (y - gt_[3]) / gt_[5];
     const double fx = p - 0.5, fy = l - 0.5;
@@ -167,12 +172,18 @@ struct ReaderResult {
   long void_samples = 0;  // over no-data cells: the reader has no ground there
 };
 
+// The longitude difference b - a the short way round (a leg across the antimeridian).
+double lon_step(double a, double b) {
+  const double d = b - a;
+  return d - 360.0 * std::round(d / 360.0);
+}
+
 // Local east/north metres of b relative to a (WGS 84 radii at the mean latitude).
 void east_north_m(const LonLatAlt& a, const LonLatAlt& b, double& e, double& n) {
   const double ra = 6378137.0, e2 = 6.69437999014e-3;
   const double phi = 0.5 * (a.lat + b.lat) * kPi / 180.0, s2 = std::sin(phi) * std::sin(phi);
   const double m = ra * (1 - e2) / std::pow(1 - e2 * s2, 1.5), nn = ra / std::sqrt(1 - e2 * s2);
-  e = (b.lon - a.lon) * kPi / 180.0 * nn * std::cos(phi);
+  e = lon_step(a.lon, b.lon) * kPi / 180.0 * nn * std::cos(phi);
   n = (b.lat - a.lat) * kPi / 180.0 * m;
 }
 
@@ -203,7 +214,7 @@ ReaderResult check_mission(const std::vector<LonLatAlt>& wp, const IndependentDe
     const int m = std::max(1, static_cast<int>(std::ceil(h / 1.0)));
     for (int k = 0; k <= m; ++k) {
       const double t = static_cast<double>(k) / m;
-      const double lon = a.lon + (b.lon - a.lon) * t, lat = a.lat + (b.lat - a.lat) * t;
+      const double lon = a.lon + lon_step(a.lon, b.lon) * t, lat = a.lat + (b.lat - a.lat) * t;
       const double ground = dem.ground_m(lon, lat);
       ++r.samples;
       if (std::isnan(ground)) {
@@ -291,6 +302,56 @@ TEST_P(SourceTruth, ExportedMissionsClearTheSourceDem) {
 
 INSTANTIATE_TEST_SUITE_P(RealData, SourceTruth, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return std::string(info.param.label); });
+
+// ---- A route across the antimeridian. ----
+
+// A geographic GeoTIFF from lon 179.9 to 180.1 (as GDAL allows: one continuous longitude), smooth
+// hills of 0-150 m. A route written as the user would, S at 179.96 and T at -179.96, 8.5 km
+// apart, used to be refused ("14861 m beyond its west edge"); it must plan, export and clear the
+// source for the independent reader, which wraps longitudes itself.
+TEST(Antimeridian, ARouteAcrossItPlansAndClearsTheSource) {
+  uavplan_test::TempDir dir("antimeridian");
+  const std::string tif = dir.file("dateline.tif");
+  {
+    GDALAllRegister();
+    GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
+    const int n = 400;
+    std::unique_ptr<GDALDataset> ds(gtiff->Create(tif.c_str(), n, n, 1, GDT_Float32, nullptr));
+    double gt[6] = {179.9, 0.2 / n, 0.0, -16.9, 0.0, -0.2 / n};
+    ds->SetGeoTransform(gt);
+    OGRSpatialReference wgs;
+    wgs.SetWellKnownGeogCS("WGS84");
+    ds->SetSpatialRef(&wgs);
+    std::vector<float> z(static_cast<std::size_t>(n) * n);
+    for (int r = 0; r < n; ++r) {
+      for (int c = 0; c < n; ++c) {
+        const double u = static_cast<double>(c) / n, v = static_cast<double>(r) / n;
+        z[static_cast<std::size_t>(r) * n + c] =
+            static_cast<float>(75.0 + 75.0 * std::sin(9.0 * u) * std::cos(7.0 * v));
+      }
+    }
+    ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, n, n, z.data(), n, n, GDT_Float32, 0,
+                                             0, nullptr),
+              CE_None);
+  }
+  const json j = geo_scenario(tif, 179.96, -17.0, -179.96, -17.0, 1000, 50);
+  const Problem problem = Problem::build(scenario_from_json(j));
+  PlanRequest req;
+  const PlanResult r = make_planner("astar")->plan(problem, req);
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  ASSERT_TRUE(r.evaluation.source_checked);
+  const std::vector<LonLatAlt> wp = read_geojson_line(export_geojson(problem, r, dir, "am"));
+  ASSERT_EQ(wp.size(), r.nodes.size());
+  // The route does cross: some waypoints east of 180 (written as negative longitudes).
+  int west = 0, east = 0;
+  for (const LonLatAlt& p : wp) (p.lon > 0 ? west : east) += 1;
+  EXPECT_GT(west, 0);
+  EXPECT_GT(east, 0);
+  const Limits lim{50, 30, 25, 50, 200};
+  const ReaderResult rr = check_mission(wp, IndependentDem(tif), lim, "antimeridian");
+  EXPECT_GT(rr.samples, 8000);  // every metre of the 8.5 km route
+  EXPECT_NEAR(rr.min_clearance_m, r.evaluation.source_min_clearance_km * 1e3, 0.01);
+}
 
 // ---- Refinement on real terrain. ----
 

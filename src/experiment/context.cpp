@@ -115,18 +115,43 @@ Context::Context(const ExperimentOptions& options, std::vector<std::string> expe
   // finish() replaces it.
   std::error_code ec;
   fs::remove(fs::path(out_dir_) / "summary.json", ec);
+  for (fs::directory_iterator it(fs::path(out_dir_) / "data", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    if (it->is_regular_file(ec)) earlier_data_.insert(it->path().filename().string());
+  }
   std::string names;
   for (const std::string& e : experiments_) names += (names.empty() ? "" : ", ") + e;
+  std::string earlier;
+  if (!earlier_data_.empty()) {
+    earlier = "\nThe files " + earlier_data_list() +
+              " in data/ are from an earlier run into this folder; this run replaces those it "
+              "writes again.\n";
+  }
   write_file_atomic((fs::path(out_dir_) / "report.md").string(),
                     "# uavplan experiments: " + names +
                         " (in progress)\n\nThis run has not finished. If this is still the "
                         "report after the command has exited, the run was killed before it "
                         "could write its report (SIGKILL, a crash, a power loss): runs.csv "
-                        "holds the runs completed up to at most 10 s before that.\n");
+                        "holds the runs completed up to at most 10 s before that.\n" +
+                        earlier);
   checkpoint(true);
 }
 
+std::string Context::earlier_data_list() const {
+  std::string out;
+  std::size_t shown = 0;
+  for (const std::string& name : earlier_data_) {
+    if (shown == 20) {
+      out += " and " + std::to_string(earlier_data_.size() - shown) + " more";
+      break;
+    }
+    out += (shown++ == 0 ? "" : ", ") + ("`" + name + "`");
+  }
+  return out;
+}
+
 std::string Context::data_path(const std::string& file) const {
+  earlier_data_.erase(file);
   return (fs::path(out_dir_) / "data" / file).string();
 }
 
@@ -292,6 +317,10 @@ void Context::write_ompl_logs() const {
 }
 
 ExperimentOutput Context::finish() {
+  if (!earlier_data_.empty()) {
+    add_warning("data/ also holds " + earlier_data_list() +
+                ", from an earlier run into this folder: this run did not write them.");
+  }
   write_file_atomic((fs::path(out_dir_) / "runs.csv").string(), table_.csv_text());
   write_ompl_logs();
   return report_.write(options_, experiments_, clock_.seconds());

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,7 @@ class Context {
   const ExperimentOptions& options() const { return options_; }
   const std::string& out_dir() const { return out_dir_; }
   std::string data_path(const std::string& file) const;
+  std::string earlier_data_list() const;  // the names in earlier_data_, `quoted`, at most 20
   std::string figure_base(const std::string& stem) const;  // without extension
 
   std::uint64_t run_seed(int run) const;
@@ -93,6 +95,10 @@ class Context {
   const ExperimentOptions& options_;
   std::vector<std::string> experiments_;
   std::string out_dir_;
+  // Files in data/ that an earlier run into this folder left and this run has not (yet) written
+  // (data_path removes a name as this run claims it): the reports name them, so that a run killed
+  // over an old folder does not pass the old data off as its own.
+  mutable std::set<std::string> earlier_data_;
   PlanRunner runner_;
   RunTable table_;
   ExperimentReport report_;

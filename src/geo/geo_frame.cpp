@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "terrain/detail/gdal_backend.hpp"
 #include "uavplan/core/error.hpp"
@@ -44,8 +45,9 @@ GeoFrame::GeoFrame(double lon0_deg, double lat0_deg, double rotation_deg, double
   projected_ = gdal.crs_from_proj4(proj_);
   const std::unique_ptr<detail::GdalCrs> wgs84 = gdal.wgs84();
   if (!projected_) throw std::runtime_error("PROJ rejected the local frame " + proj_);
-  to_projected_ = gdal.transformation(*wgs84, *projected_);
-  to_wgs84_ = gdal.transformation(*projected_, *wgs84);
+  const double no_wrap = std::numeric_limits<double>::quiet_NaN();  // lon/lat in [-180, 180]
+  to_projected_ = gdal.transformation(*wgs84, *projected_, no_wrap);
+  to_wgs84_ = gdal.transformation(*projected_, *wgs84, no_wrap);
   if (!to_projected_ || !to_wgs84_) {
     throw std::runtime_error("PROJ cannot transform between WGS 84 and " + proj_);
   }
@@ -56,8 +58,14 @@ GeoFrame::~GeoFrame() = default;
 std::unique_ptr<GeoFrame> GeoFrame::through(double lon_a, double lat_a, double lon_b, double lat_b,
                                             bool align_x) {
   // The midpoint in degrees is as good a centre as any for a few hundred km: the projection is
-  // exact in angle and its scale error grows with the square of the distance from lon_0.
-  const double lon0 = 0.5 * (lon_a + lon_b), lat0 = 0.5 * (lat_a + lat_b);
+  // exact in angle and its scale error grows with the square of the distance from lon_0. The
+  // longitude midpoint is taken the short way round, so that S at 179.96 and T at -179.96 (across
+  // the antimeridian) centre the frame on 180, not on 0.
+  auto wrap180 = [](double lon) { return lon - 360.0 * std::round(lon / 360.0); };
+  const double lon0 = std::abs(lon_b - lon_a) <= 180.0
+                          ? 0.5 * (lon_a + lon_b)
+                          : wrap180(lon_a + 0.5 * wrap180(lon_b - lon_a));
+  const double lat0 = 0.5 * (lat_a + lat_b);
   GeoFrame plain(lon0, lat0, 0.0);
   double xa, ya, xb, yb;
   plain.to_local_km(lon_a, lat_a, xa, ya);

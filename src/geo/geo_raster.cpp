@@ -137,6 +137,17 @@ struct OpenRaster {
   CrsPtr crs;
 };
 
+constexpr double kNoWrap = std::numeric_limits<double>::quiet_NaN();
+
+// A geographic raster's centre longitude, around which longitudes into it are wrapped: a tile
+// that spans the antimeridian (lon 179.9 .. 180.1, or -180.1 .. -179.9) then receives a point
+// written as -179.95 at 180.05, its own longitude of it. NaN for a projected raster.
+double wrap_longitude(const OpenRaster& r) {
+  if (!r.crs->is_geographic()) return kNoWrap;
+  const double p = 0.5 * r.ds->cols(), l = 0.5 * r.ds->rows();
+  return r.gt[0] + p * r.gt[1] + l * r.gt[2];
+}
+
 OpenRaster open_geo_raster(const std::string& path, const GeoRasterOptions& options,
                            GeoRasterInfo& info) {
   check_raster_path(path, options.allow_remote);
@@ -157,8 +168,8 @@ void check_points_on_raster(const std::string& path, const GeoRasterOptions& opt
   GeoRasterInfo info;
   const OpenRaster r = open_geo_raster(path, options, info);
   const CrsPtr wgs84 = r.gdal->wgs84();
-  const auto to_src = r.gdal->transformation(*wgs84, *r.crs);
-  const auto to_wgs = r.gdal->transformation(*r.crs, *wgs84);
+  const auto to_src = r.gdal->transformation(*wgs84, *r.crs, wrap_longitude(r));
+  const auto to_wgs = r.gdal->transformation(*r.crs, *wgs84, kNoWrap);
   if (!to_src || !to_wgs) fail(path, "PROJ cannot transform lon/lat into the raster's CRS");
   Geotransform inv;
   if (!r.gdal->invert_geotransform(r.gt, inv)) fail(path, "raster geotransform is not invertible");
@@ -560,7 +571,7 @@ void locate_voids(std::vector<VoidInfo>& voids, const detail::GdalBackend& gdal,
                   const Geotransform& gt, double cell_area_m2) {
   if (voids.empty()) return;
   const CrsPtr wgs84 = gdal.wgs84();
-  const auto to_wgs = gdal.transformation(crs, *wgs84);
+  const auto to_wgs = gdal.transformation(crs, *wgs84, kNoWrap);
   for (VoidInfo& v : voids) {
     v.area_m2 = static_cast<double>(v.cells) * cell_area_m2;
     double xs[4], ys[4];
@@ -733,7 +744,7 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
   const double cell_area_m2 = source_cell_size(*r.crs, r.gt, frame, info);
   const PlanningGrid grid = planning_grid(region, options, path, info);
   std::unique_ptr<detail::GdalTransform> to_src =
-      r.gdal->transformation(frame.projected_crs(), *r.crs);
+      r.gdal->transformation(frame.projected_crs(), *r.crs, wrap_longitude(r));
   if (!to_src) fail(path, "PROJ cannot transform the local frame into the raster's CRS");
   Geotransform inv;
   if (!r.gdal->invert_geotransform(r.gt, inv)) fail(path, "raster geotransform is not invertible");

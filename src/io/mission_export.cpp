@@ -628,8 +628,12 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
       // Altitudes above mean sea level.
       write_ogr_line(nodes, out, "KML", {{"AltitudeMode", "absolute"}}, {}, label);
     } else {
-      // RFC 7946: WGS 84 lon/lat order, as the standard requires.
-      write_ogr_line(nodes, out, "GeoJSON", {}, {{"RFC7946", "YES"}, {"COORDINATE_PRECISION", "9"}},
+      // RFC 7946: WGS 84 lon/lat order, as the standard requires. WRAPDATELINE=NO: a route across
+      // the antimeridian stays one LineString of its own waypoints (lon 179.98 then -179.98);
+      // GDAL's default would cut it into a MultiLineString with a vertex added at +-180, which
+      // is not the mission's path (an extra waypoint, a leg shorter than min_segment).
+      write_ogr_line(nodes, out, "GeoJSON", {},
+                     {{"RFC7946", "YES"}, {"COORDINATE_PRECISION", "9"}, {"WRAPDATELINE", "NO"}},
                      label);
     }
     return info;

@@ -149,9 +149,12 @@ class GdalBackend {
   // What GDAL tools accept from a user (EPSG code, WKT, PROJ string), without file or network
   // access; null when OGR cannot read it or it is empty.
   virtual std::unique_ptr<GdalCrs> crs_from_user_input(const std::string& text) const = 0;
-  // Null when PROJ cannot transform between the two.
-  virtual std::unique_ptr<GdalTransform> transformation(const GdalCrs& from,
-                                                        const GdalCrs& to) const = 0;
+  // Null when PROJ cannot transform between the two. When `to` is geographic and
+  // wrap_lon_deg is finite, output longitudes are wrapped into wrap_lon_deg +- 180 (OGR's target
+  // centre longitude): a raster that spans the antimeridian (e.g. lon 179.9 .. 180.1) is then
+  // addressed by one continuous longitude. NaN: PROJ's own [-180, 180].
+  virtual std::unique_ptr<GdalTransform> transformation(const GdalCrs& from, const GdalCrs& to,
+                                                        double wrap_lon_deg) const = 0;
   // GDALInvGeoTransform; false when the geotransform is not invertible.
   virtual bool invert_geotransform(const std::array<double, 6>& gt,
                                    std::array<double, 6>& inv) const = 0;

@@ -13,6 +13,7 @@
 #include <ogrsf_frmts.h>
 #include <zip.h>
 
+#include <cmath>
 #include <memory>
 
 #include "terrain/detail/gdal_backend.hpp"
@@ -296,10 +297,13 @@ class Backend final : public GdalBackend {
     return std::make_unique<OgrCrs>(srs);
   }
 
-  std::unique_ptr<GdalTransform> transformation(const GdalCrs& from,
-                                                const GdalCrs& to) const override {
+  std::unique_ptr<GdalTransform> transformation(const GdalCrs& from, const GdalCrs& to,
+                                                double wrap_lon_deg) const override {
+    OGRCoordinateTransformationOptions options;
+    if (std::isfinite(wrap_lon_deg) && to.is_geographic())
+      options.SetTargetCenterLong(wrap_lon_deg);
     OGRCoordinateTransformation* ct = OGRCreateCoordinateTransformation(
-        &static_cast<const OgrCrs&>(from).srs(), &static_cast<const OgrCrs&>(to).srs());
+        &static_cast<const OgrCrs&>(from).srs(), &static_cast<const OgrCrs&>(to).srs(), options);
     if (ct == nullptr) return nullptr;
     return std::make_unique<OgrTransform>(ct);
   }
