@@ -513,12 +513,12 @@ TEST(ProcessLimits, UlimitVBoundsTheDefaultMemoryLimitAndTheThreads) {
 #endif
   TempDir dir("ulimit");
   const std::string limit = "ulimit -v 4194304;";  // 4 GiB of address space
-  const auto t0 = std::chrono::steady_clock::now();
+  // Refused by the estimate, before the build (the time it takes is measured, not asserted:
+  // scripts/measure/oversized.sh, docs/reliability.md).
   CliRun r = run_cli(dir, "plan --quiet --n 1000000 --threads 1", limit);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("lattice tables: needs about"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("over the memory limit"), std::string::npos) << r.err;
-  EXPECT_LT(s, 5.0) << "refused only after " << s << " s";
   // 512 threads of 8 MiB stacks do not fit in 4 GiB: refused before the parallel region
   // (dpga's stage runs failed in libgomp with "Thread creation failed", exit 1).
   r = run_cli(dir, "plan --quiet --algo dpga --threads 512", limit);
