@@ -17,6 +17,7 @@
 #include "uavplan/model/evaluator.hpp"
 #include "uavplan/model/lattice.hpp"
 #include "uavplan/model/problem.hpp"
+#include "uavplan/planners/dpga_planner.hpp"
 #include "uavplan/planners/ga_planner.hpp"
 #include "uavplan/planners/registry.hpp"
 
@@ -143,6 +144,32 @@ TEST(GaPlanner, FeasibleCostMatchesEvaluatorAndElitismKeepsTheBest) {
     EXPECT_EQ(r.evaluations, 30 + 40 * 29);
     // Never below the lattice optimum.
     EXPECT_GE(r.cost, 235.3961052632 - 1e-9);
+  }
+}
+
+// Options by composition: the structs are aggregates, so designated initialisers reach the
+// operators too, and the JSON keys stay flat.
+TEST(GaPlanner, OptionsAreAggregatesWithTheOperatorsAsAMember) {
+  const GaOptions o{
+      .population = 30, .generations = 5, .operators = {.tournament_size = 2, .elites = 3}};
+  o.validate();
+  const nlohmann::json j = o.to_json();
+  EXPECT_EQ(j.at("population"), 30);
+  EXPECT_EQ(j.at("tournament_size"), 2);
+  EXPECT_EQ(j.at("elites"), 3);
+  EXPECT_FALSE(j.contains("operators"));
+  const GaOptions back = GaOptions::from_json(j);
+  EXPECT_EQ(back.operators.elites, 3);
+  EXPECT_EQ(back.operators.crossover_probability, GaOperatorOptions{}.crossover_probability);
+  const DpgaOptions d{.q = 2, .operators = {.mutation_probability = 0.5}};
+  EXPECT_EQ(d.to_json().at("mutation_probability"), 0.5);
+  EXPECT_EQ(DpgaOptions::from_json(d.to_json()).operators.mutation_probability, 0.5);
+  // A rule on an operator names its flat key.
+  try {
+    (void)GaOptions::from_json({{"elites", 0}});
+    ADD_FAILURE() << "elites = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "options.elites");
   }
 }
 

@@ -575,7 +575,7 @@ PlanResult DpgaPlanner::solve(const Problem& problem, const PlanRequest& request
   used.stage_generations = size.generations;
   used.validate();
   result.options = used.to_json();
-  const detail::GaParams params{used, size.population, size.generations};
+  const detail::GaParams params{used.operators, size.population, size.generations};
   const int threads = std::max(1, request.threads);
   const std::vector<int> b = stage_boundaries(n, q);
   check_memory(dpga_memory(used, lat, b, params, threads), request.max_memory_bytes,

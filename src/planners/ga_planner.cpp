@@ -64,7 +64,7 @@ PlanResult GaPlanner::solve(const Problem& problem, const PlanRequest& request,
                "and reachability tables",
                "options.population, options.generations (or the lattice's size)");
   const detail::ReachMask mask(lat, 0, n - 1, {0}, nullptr);
-  const detail::GaParams params{options_, options_.population, options_.generations};
+  const detail::GaParams params{options_.operators, options_.population, options_.generations};
   detail::Segment seg;
   seg.k0 = 0;
   seg.k1 = n - 1;

@@ -25,8 +25,8 @@ struct StageGaSize {
   int generations = 0;
 };
 
-// Inherits the stage GA's operators (p_c, p_m, tournament, elites) from the GA's.
-struct DpgaOptions : GaOperatorOptions {
+// The stage GA's operators (p_c, p_m, tournament, elites) are the GA's (`operators`).
+struct DpgaOptions {
   int q = 4;  // stages (eq. 11); 1 <= q <= n - 1
   // M1 and N1 of each stage GA run; unset: sized from the lattice by stage_ga_size().
   std::optional<int> stage_population;
@@ -37,8 +37,9 @@ struct DpgaOptions : GaOperatorOptions {
   int population = 100;   // M of the GA whose budget eq. 18 splits (equal_effort only)
   int generations = 200;  // N of that GA
   Screening screening = Screening::bound;
-  int max_states = 4;   // boundary states kept as GA sources per stage
-  int max_targets = 8;  // boundary nodes kept as GA targets per stage
+  int max_states = 4;           // boundary states kept as GA sources per stage
+  int max_targets = 8;          // boundary nodes kept as GA targets per stage
+  GaOperatorOptions operators;  // of every stage GA (flat keys in JSON)
 
   void validate() const;
   nlohmann::json to_json() const;

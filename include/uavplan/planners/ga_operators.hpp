@@ -1,6 +1,8 @@
 // The GA's operator options, shared by the `ga` planner, DPGA's stage GA and the segment GA that
 // both run (src/planners/detail/segment_ga.hpp): the same keys and rules everywhere. A header of
-// its own so that the segment GA can use it without including a planner.
+// its own so that the segment GA can use it without including a planner. Held as a member
+// (`operators`), not inherited, so that GaOptions and DpgaOptions stay aggregates:
+// `GaOptions{.operators = {.elites = 2}, .population = 50}`.
 #pragma once
 
 namespace uavplan {

@@ -13,9 +13,10 @@
 
 namespace uavplan {
 
-struct GaOptions : GaOperatorOptions {
-  int population = 100;   // M
-  int generations = 200;  // N
+struct GaOptions {
+  int population = 100;         // M
+  int generations = 200;        // N
+  GaOperatorOptions operators;  // p_c, p_m, tournament, elites (flat keys in JSON)
 
   // Throws InputError("options.<field>", value, rule) on the first bad field.
   void validate() const;

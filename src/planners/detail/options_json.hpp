@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/planners/ga_operators.hpp"
 #include "uavplan/planners/planner.hpp"
 #include "uavplan/planners/screening.hpp"
 
@@ -29,11 +30,36 @@ namespace uavplan::detail {
 int operator_population(const GaOptions& o);
 int operator_population(const DpgaOptions& o);
 
+// A member of a section held by O (O::operators): C++ has no member pointer through two levels.
+template <class O, class S, class T>
+struct Nested {
+  S O::*section;
+  T S::*member;
+};
+
+template <class O, class T>
+T& field_ref(O& o, T O::*member) {
+  return o.*member;
+}
+template <class O, class T>
+const T& field_ref(const O& o, T O::*member) {
+  return o.*member;
+}
+template <class O, class S, class T>
+T& field_ref(O& o, const Nested<O, S, T>& n) {
+  return (o.*n.section).*n.member;
+}
+template <class O, class S, class T>
+const T& field_ref(const O& o, const Nested<O, S, T>& n) {
+  return (o.*n.section).*n.member;
+}
+
 template <class O>
 struct OptionField {
   // std::optional<int>: an integer or "auto" (unset: the planner derives it).
   using Member =
-      std::variant<int O::*, double O::*, bool O::*, Screening O::*, std::optional<int> O::*>;
+      std::variant<int O::*, double O::*, bool O::*, Screening O::*, std::optional<int> O::*,
+                   Nested<O, GaOperatorOptions, int>, Nested<O, GaOperatorOptions, double>>;
   const char* name;
   Member member;
   bool (*ok)(const O&);  // the rule; null: every value of the type
@@ -104,7 +130,11 @@ void read_fields(const std::vector<OptionField<O>>& fields, const nlohmann::json
   reject_unknown_options(j, planner, describe_fields(fields));
   for (const OptionField<O>& f : fields) {
     if (!j.contains(f.name)) continue;
-    std::visit([&](auto member) { ReadValue{j.at(f.name), f.name}(o.*member); }, f.member);
+    std::visit(
+        [&](const auto& member) {
+          ReadValue{j.at(f.name), f.name}(field_ref(o, member));
+        },
+        f.member);
   }
 }
 
@@ -112,7 +142,8 @@ template <class O>
 nlohmann::json write_fields(const std::vector<OptionField<O>>& fields, const O& o) {
   nlohmann::json j = nlohmann::json::object();
   for (const OptionField<O>& f : fields) {
-    j[f.name] = std::visit([&](auto member) { return write_value(o.*member); }, f.member);
+    j[f.name] =
+        std::visit([&](const auto& member) { return write_value(field_ref(o, member)); }, f.member);
   }
   return j;
 }
@@ -123,7 +154,7 @@ void check_fields(const std::vector<OptionField<O>>& fields, const O& o) {
   for (const OptionField<O>& f : fields) {
     if (f.ok == nullptr || f.ok(o)) continue;
     const nlohmann::json v =
-        std::visit([&](auto member) { return write_value(o.*member); }, f.member);
+        std::visit([&](const auto& member) { return write_value(field_ref(o, member)); }, f.member);
     throw InputError(option_field(f.name), shown_value(v), f.rule);
   }
 }
@@ -138,26 +169,35 @@ std::vector<OptionInfo> describe_fields(const std::vector<OptionField<O>>& field
   return out;
 }
 
-// The GA operator rows, shared by `ga` and `dpga` (O derives from GaOperatorOptions). The
+// The GA operator rows, shared by `ga` and `dpga` (O holds GaOperatorOptions as `operators`). The
 // population they act on is operator_population(o): the GA's M, or a DPGA stage's M1 when it is
 // known before the lattice (given, or eq. 18), else the smallest size the lattice rule gives.
 template <class O>
 std::vector<OptionField<O>> operator_fields() {
+  using G = GaOperatorOptions;
   return {
-      {"crossover_probability", &O::crossover_probability,
-       [](const O& o) { return o.crossover_probability >= 0.0 && o.crossover_probability <= 1.0; },
-       "must be in [0, 1]", "p_c, probability that a child is a crossover of its two parents"},
-      {"mutation_probability", &O::mutation_probability,
-       [](const O& o) { return o.mutation_probability >= 0.0 && o.mutation_probability <= 1.0; },
-       "must be in [0, 1]", "p_m, probability that a child has one node moved"},
-      {"tournament_size", &O::tournament_size,
+      {"crossover_probability", Nested<O, G, double>{&O::operators, &G::crossover_probability},
        [](const O& o) {
-         return o.tournament_size >= 1 && o.tournament_size <= operator_population(o);
+         return o.operators.crossover_probability >= 0.0 &&
+                o.operators.crossover_probability <= 1.0;
+       },
+       "must be in [0, 1]", "p_c, probability that a child is a crossover of its two parents"},
+      {"mutation_probability", Nested<O, G, double>{&O::operators, &G::mutation_probability},
+       [](const O& o) {
+         return o.operators.mutation_probability >= 0.0 && o.operators.mutation_probability <= 1.0;
+       },
+       "must be in [0, 1]", "p_m, probability that a child has one node moved"},
+      {"tournament_size", Nested<O, G, int>{&O::operators, &G::tournament_size},
+       [](const O& o) {
+         return o.operators.tournament_size >= 1 &&
+                o.operators.tournament_size <= operator_population(o);
        },
        "must be in [1, population] (the GA's or a DPGA stage's)",
        "individuals per selection tournament (selection pressure)"},
-      {"elites", &O::elites,
-       [](const O& o) { return o.elites >= 1 && o.elites < operator_population(o); },
+      {"elites", Nested<O, G, int>{&O::operators, &G::elites},
+       [](const O& o) {
+         return o.operators.elites >= 1 && o.operators.elites < operator_population(o);
+       },
        "must be in [1, population - 1] (elitism keeps the best, Theorem 1)",
        "best individuals copied unchanged into the next generation"},
   };

@@ -120,7 +120,7 @@ class SegmentGa {
 
   int tournament(Rng& rng, const std::vector<Fitness>& fit) const {
     int best = static_cast<int>(rng.below(static_cast<std::uint32_t>(fit.size())));
-    for (int t = 1; t < p_.tournament_size; ++t) {
+    for (int t = 1; t < p_.operators.tournament_size; ++t) {
       const int c = static_cast<int>(rng.below(static_cast<std::uint32_t>(fit.size())));
       if (better(fit[c], fit[best]) || (!better(fit[best], fit[c]) && c < best)) best = c;
     }
@@ -216,7 +216,7 @@ class SegmentGa {
     res.history.push_back(best_of(fit).cost);
 
     std::vector<int> order(m);
-    const int elites = std::min(p_.elites, m);
+    const int elites = std::min(p_.operators.elites, m);
     for (int g = 1; g <= p_.generations; ++g) {
       if (control.deadline_passed()) {
         res.stopped = true;
@@ -241,12 +241,12 @@ class SegmentGa {
           const int pb = tournament(rng, fit);
           int* child = &next_pop[static_cast<std::size_t>(c) * len_];
           const int* a = &pop[static_cast<std::size_t>(pa) * len_];
-          if (rng.uniform() < p_.crossover_probability) {
+          if (rng.uniform() < p_.operators.crossover_probability) {
             crossover(rng, a, &pop[static_cast<std::size_t>(pb) * len_], child);
           } else {
             std::copy_n(a, len_, child);
           }
-          if (rng.uniform() < p_.mutation_probability) mutate(rng, child);
+          if (rng.uniform() < p_.operators.mutation_probability) mutate(rng, child);
           next_fit[c] = evaluate(child);
         });
       }

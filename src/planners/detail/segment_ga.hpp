@@ -56,7 +56,8 @@ class ReachMask {
 };
 
 // One run's operators and size (the GA's M x N, or a DPGA stage's M1 x N1).
-struct GaParams : GaOperatorOptions {
+struct GaParams {
+  GaOperatorOptions operators;
   int population = 100;
   int generations = 200;
 };
