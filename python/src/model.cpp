@@ -2,6 +2,7 @@
 // refinement and mission export, bound over the library's public API. Every judgement is the
 // library's: the module converts values and calls, it does not compute a clearance or a cost.
 #include <cmath>
+#include <limits>
 
 #include "bindings.hpp"
 #include "uavplan/core/error.hpp"
@@ -46,6 +47,101 @@ std::shared_ptr<Terrain> grid_terrain(const py::handle& heights, double x0_km, d
   }
   return std::make_shared<RasterTerrain>(static_cast<int>(a.shape(1)), static_cast<int>(a.shape(0)),
                                          x0_km, y0_km, cell_x_km, cy, std::move(z), "numpy grid");
+}
+
+// A terrain given as Python callables. The library calls height_km from its worker threads with
+// the GIL released (Problem and plan release it), so each call takes the GIL; a Python exception
+// becomes a C++ error carrying its text while the GIL is held (nothing Python crosses a thread
+// without it). The declared bounds are the user's statement about the function, as for a C++
+// Terrain (docs/library.md): slope_bound is required (certified clearance rests on it),
+// curvature_bound tightens the certificate between samples, gradient lets refinement run.
+class CallableTerrain final : public Terrain {
+ public:
+  CallableTerrain(py::object height, Extent extent, double slope_bound, double curvature_bound,
+                  py::object gradient)
+      : height_(hold(std::move(height))),
+        gradient_(gradient.is_none() ? nullptr : hold(std::move(gradient))),
+        extent_(extent),
+        slope_bound_(slope_bound),
+        curvature_bound_(curvature_bound) {}
+
+  double height_km(double x_km, double y_km) const override {
+    py::gil_scoped_acquire gil;
+    try {
+      const double z = (*height_)(x_km, y_km).cast<double>();
+      if (!std::isfinite(z)) {
+        throw InputError("height", format_number(z),
+                         "the terrain function must return a finite height (km) at (" +
+                             format_number(x_km) + ", " + format_number(y_km) + ")");
+      }
+      return z;
+    } catch (py::error_already_set& e) {
+      throw std::runtime_error(std::string("the terrain function raised: ") + e.what());
+    } catch (const py::cast_error&) {
+      throw InputError("height", "", "the terrain function must return a number (km)");
+    }
+  }
+  Extent extent() const override { return extent_; }
+  double slope_bound() const override { return slope_bound_; }
+  double curvature_bound(double) const override { return curvature_bound_; }
+  bool gradient(double x_km, double y_km, double& gx, double& gy) const override {
+    if (!gradient_) return Terrain::gradient(x_km, y_km, gx, gy);
+    py::gil_scoped_acquire gil;
+    try {
+      const auto g = (*gradient_)(x_km, y_km).cast<std::pair<double, double>>();
+      gx = g.first;
+      gy = g.second;
+      return std::isfinite(gx) && std::isfinite(gy);
+    } catch (py::error_already_set& e) {
+      throw std::runtime_error(std::string("the gradient function raised: ") + e.what());
+    }
+  }
+  std::string describe() const override { return "Python callable terrain"; }
+
+ private:
+  using Held = std::shared_ptr<py::object>;
+  // Dropped with the GIL held, whichever thread drops the last reference.
+  static Held hold(py::object o) {
+    return Held(new py::object(std::move(o)), [](py::object* p) {
+      py::gil_scoped_acquire gil;
+      delete p;
+    });
+  }
+  Held height_, gradient_;
+  Extent extent_;
+  double slope_bound_, curvature_bound_;
+};
+
+std::shared_ptr<Terrain> function_terrain(py::object height, py::tuple extent, double slope_bound,
+                                          std::optional<double> curvature_bound,
+                                          py::object gradient) {
+  if (!PyCallable_Check(height.ptr())) {
+    throw InputError("height", text(height.get_type()), "must be callable as height(x_km, y_km)");
+  }
+  if (!gradient.is_none() && !PyCallable_Check(gradient.ptr())) {
+    throw InputError("gradient", text(gradient.get_type()),
+                     "must be callable as gradient(x_km, y_km) -> (dz/dx, dz/dy), or None");
+  }
+  if (py::len(extent) != 4) {
+    throw InputError("extent", std::to_string(py::len(extent)) + " values",
+                     "must be (x_min_km, x_max_km, y_min_km, y_max_km)");
+  }
+  const Extent e{extent[0].cast<double>(), extent[1].cast<double>(), extent[2].cast<double>(),
+                 extent[3].cast<double>()};
+  if (!(std::isfinite(e.x_min_km) && std::isfinite(e.x_max_km) && std::isfinite(e.y_min_km) &&
+        std::isfinite(e.y_max_km) && e.x_min_km < e.x_max_km && e.y_min_km < e.y_max_km)) {
+    throw InputError("extent", "", "must be finite with x_min < x_max and y_min < y_max");
+  }
+  if (!(slope_bound >= 0.0 && std::isfinite(slope_bound))) {
+    throw InputError("slope_bound", format_number(slope_bound),
+                     "must be a finite Lipschitz bound >= 0 of height over the extent (km per km)");
+  }
+  const double h = curvature_bound.value_or(std::numeric_limits<double>::infinity());
+  if (!(h >= 0.0)) {
+    throw InputError("curvature_bound", format_number(h), "must be >= 0 (or None: unknown)");
+  }
+  return std::make_shared<CallableTerrain>(std::move(height), e, slope_bound, h,
+                                           std::move(gradient));
 }
 
 std::shared_ptr<Problem> build_problem(const Scenario& scenario, std::shared_ptr<Terrain> terrain,
@@ -112,6 +208,16 @@ void bind_terrain(py::module_& m) {
         "Bilinear between grid points, with the raster's declared slope bound and exact "
         "per-cell clearance, so certified clearance and refinement work over it. Its extent "
         "is the grid's bounds: S and T must lie inside.");
+  m.def("function_terrain", &function_terrain, py::arg("height"), py::arg("extent"),
+        py::arg("slope_bound"), py::arg("curvature_bound") = py::none(),
+        py::arg("gradient") = py::none(),
+        "A terrain given as a Python callable height(x_km, y_km) -> km over extent = (x_min_km, "
+        "x_max_km, y_min_km, y_max_km), with the bounds you state about it: slope_bound (a "
+        "Lipschitz constant of height over the extent, km per km; required, certified clearance "
+        "rests on it), curvature_bound (|d2z/ds2| along any line, 1/km; tightens the "
+        "certificate), gradient(x_km, y_km) -> (dz/dx, dz/dy) (lets refine() run). Called "
+        "from the library's threads with the GIL taken per call: correct, but slower than "
+        "grid_terrain; an exception in it stops the plan with its message.");
 }
 
 void bind_lattice(py::module_& m) {

@@ -83,6 +83,7 @@ def test_time_limit_is_a_result_not_an_exception():
 
 
 def test_help_texts():
-    for obj in (uavplan.plan, uavplan.Problem, uavplan.grid_terrain, uavplan.Planner,
+    for obj in (uavplan.plan, uavplan.Problem, uavplan.grid_terrain, uavplan.function_terrain,
+                uavplan.Planner,
                 uavplan.register_planner, uavplan.evaluate, uavplan.PlanResult):
         assert obj.__doc__ and len(obj.__doc__) > 40, obj

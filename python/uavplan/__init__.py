@@ -37,6 +37,7 @@ from ._uavplan import (  # noqa: F401  (the public names)
     check_contract,
     diagnose_infeasible,
     evaluate,
+    function_terrain,
     grid_terrain,
     planners,
     unregister_planner,
