@@ -203,3 +203,20 @@ add_test(NAME figures.paper_sizes
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_figures.py
                  $<TARGET_FILE:uavplan_cli> ${CMAKE_CURRENT_BINARY_DIR}/figures_pdf)
 set_tests_properties(figures.paper_sizes PROPERTIES TIMEOUT 1800)
+# A geo result's figures in its user's terms (tests/check_geo_figures.py): `plot` of the Boulder
+# example draws lon/lat north up and metres over the relief's range, checked from the figures'
+# artist trees against the DEM read with numpy. numpy: the interpreter the view test found.
+add_test(NAME figures.geo_boulder
+         COMMAND ${UAVPLAN_VIEW_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_geo_figures.py
+                 $<TARGET_FILE:uavplan_cli> ${PROJECT_SOURCE_DIR}/examples/boulder_geo.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/figures_geo)
+set_tests_properties(figures.geo_boulder PROPERTIES TIMEOUT 600)
+# `plan` on a terminal shows its progress with the time left; off a terminal it prints none
+# (tests/progress_tty_test.py, through a pseudo-terminal). A GA of many generations makes a run
+# of some seconds, long enough for the estimate (it starts after 1 s and 2 % of the work); only
+# the line's presence and format are checked, never a duration.
+add_test(NAME progress.plan_tty
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/progress_tty_test.py
+                 $<TARGET_FILE:uavplan_cli> plan --preset paper --algo ga --seed 1
+                 --opt population=200 --opt generations=40000 --threads 1)
+set_tests_properties(progress.plan_tty PROPERTIES TIMEOUT 600)

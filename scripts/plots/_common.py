@@ -84,6 +84,29 @@ def text_sizes(fig):
     return sizes, clipped
 
 
+def axes_summary(fig):
+    """Per axes of the figure its labels, limits and aspect as drawn (colour bars included, with
+    the scale's range as their limits): what tests check the units and ranges of a figure by."""
+    out = []
+    every = []
+    for ax in fig.axes:
+        every += [ax] + list(ax.child_axes)  # inset axes (a colour bar beside a map) too
+    for ax in every:
+        item = {"title": " ".join(t.get_text() for t in (ax.title, ax._left_title, ax._right_title)
+                                  if t.get_text()),
+                "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
+                "xlim": [float(v) for v in ax.get_xlim()],
+                "ylim": [float(v) for v in ax.get_ylim()],
+                "aspect": ax.get_aspect() if isinstance(ax.get_aspect(), str)
+                else float(ax.get_aspect()),
+                "colorbar": getattr(ax, "_colorbar", None) is not None}
+        if hasattr(ax, "get_zlim"):
+            item["zlabel"] = ax.get_zlabel()
+            item["zlim"] = [float(v) for v in ax.get_zlim()]
+        out.append(item)
+    return out
+
+
 def save(fig, base):
     """Writes base.<format> for every format asked for, each atomically, at the figure's own
     size (no tight bounding box, so the stated size is the size on paper), and base.figure.json
@@ -101,7 +124,7 @@ def save(fig, base):
                    if t.get_text()]
     meta = {"titles": titles, "width_in": round(float(w), 3), "height_in": round(float(h), 3),
             "min_font_pt": smallest[0], "min_font_text": smallest[1], "texts": len(sizes), "clipped_texts": clipped,
-            "files": [os.path.basename(f) for f in written]}
+            "axes": axes_summary(fig), "files": [os.path.basename(f) for f in written]}
     tmp = base + ".figure.json.tmp-%d" % os.getpid()
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(meta, f, indent=1)

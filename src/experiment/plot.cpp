@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "experiment/map_parts.hpp"
 #include "experiment/share_dirs.hpp"
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_file.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -48,6 +50,158 @@ bool is_scripts_dir(const fs::path& dir) {
 json point(const Vec3& p) { return json::array({p.x, p.y, p.z}); }
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// Metres with 0.1 m kept, degrees with 1e-7 (about 1 cm): what a figure can show, written short.
+double metres(double km) { return std::round(km * 1e4) / 10.0; }
+double degrees(double deg) { return std::round(deg * 1e7) / 1e7; }
+
+json lon_lat(const GeoFrame& f, double x_km, double y_km) {
+  double lon = 0.0, lat = 0.0;
+  f.to_geo(x_km, y_km, lon, lat);
+  return json::array({degrees(lon), degrees(lat)});
+}
+
+// The corridor's rectangle of the local frame as a closed lon/lat outline; its edges are
+// sampled, since the frame's projection bends them slightly in lon/lat.
+json lon_lat_rect(const GeoFrame& f, const detail::MapRect& r) {
+  const double c[5][2] = {{r.x0_km, r.y0_km},
+                          {r.x1_km, r.y0_km},
+                          {r.x1_km, r.y1_km},
+                          {r.x0_km, r.y1_km},
+                          {r.x0_km, r.y0_km}};
+  json out = json::array();
+  for (int k = 0; k < 4; ++k) {
+    for (int s = 0; s < 16; ++s) {
+      const double t = s / 16.0;
+      out.push_back(
+          lon_lat(f, c[k][0] + (c[k + 1][0] - c[k][0]) * t, c[k][1] + (c[k + 1][1] - c[k][1]) * t));
+    }
+  }
+  out.push_back(out.front());
+  return out;
+}
+
+json no_fly_json(const Problem& problem, const GeoFrame& f) {
+  json list = json::array();
+  for (const NoFlyCylinder& c : problem.scenario().threats.no_fly_cylinders) {
+    json outline = json::array();
+    for (int k = 0; k <= 72; ++k) {
+      const double a = 2.0 * kPi * k / 72.0;
+      outline.push_back(
+          lon_lat(f, c.x_km + c.radius_km * std::cos(a), c.y_km + c.radius_km * std::sin(a)));
+    }
+    list.push_back(
+        {{"outline", outline},
+         {"centre", lon_lat(f, c.x_km, c.y_km)},
+         {"radius_m", metres(c.radius_km)},
+         {"floor_m", std::isfinite(c.floor_km) ? json(metres(c.floor_km)) : json()},
+         {"ceiling_m", std::isfinite(c.ceiling_km) ? json(metres(c.ceiling_km)) : json()}});
+  }
+  return list;
+}
+
+// The map of a geo scenario in its user's terms: the source DEM (what the aircraft flies over;
+// the planning grid is an upper envelope of it) in metres AMSL on a grid of lon/lat points, its
+// voids, the corridor, the no-fly cylinders, S and T. The relief's range excludes voids, whose
+// cells hold a stated bound or a placeholder, not ground.
+json geo_map_json(const Problem& problem, int samples) {
+  const GeoFrame& f = *problem.geo_frame();
+  const Extent e = problem.terrain().extent();
+  const std::size_t n = static_cast<std::size_t>(samples) * samples;
+  std::vector<double> xs(n), ys(n), zs(n);
+  std::vector<std::int32_t> voids(n, -1);
+  for (int j = 0; j < samples; ++j) {
+    for (int i = 0; i < samples; ++i) {
+      xs[j * samples + i] = e.x_min_km + (e.x_max_km - e.x_min_km) * i / (samples - 1);
+      ys[j * samples + i] = e.y_min_km + (e.y_max_km - e.y_min_km) * j / (samples - 1);
+    }
+  }
+  const SourceRaster* src = problem.source_raster();
+  if (src) {
+    src->sample(static_cast<int>(n), xs.data(), ys.data(), zs.data(), voids.data());
+  } else {
+    for (std::size_t k = 0; k < n; ++k) zs[k] = problem.terrain().height_km(xs[k], ys[k]);
+  }
+  json lon = json::array(), lat = json::array(), z = json::array(), vd = json::array();
+  double lo = INFINITY, hi = -INFINITY;
+  long void_samples = 0;
+  for (int j = 0; j < samples; ++j) {
+    json rlon = json::array(), rlat = json::array(), rz = json::array(), rv = json::array();
+    for (int i = 0; i < samples; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * samples + i;
+      const json ll = lon_lat(f, xs[k], ys[k]);
+      rlon.push_back(ll[0]);
+      rlat.push_back(ll[1]);
+      rz.push_back(metres(zs[k]));
+      rv.push_back(voids[k] >= 0);
+      if (voids[k] >= 0) {
+        ++void_samples;
+      } else {
+        lo = std::min(lo, zs[k]);
+        hi = std::max(hi, zs[k]);
+      }
+    }
+    lon.push_back(std::move(rlon));
+    lat.push_back(std::move(rlat));
+    z.push_back(std::move(rz));
+    vd.push_back(std::move(rv));
+  }
+  const auto endpoint = [&](const Vec3& p) {
+    json ll = lon_lat(f, p.x, p.y);
+    ll.push_back(metres(p.z));
+    return ll;
+  };
+  return {{"units", "m"},
+          {"source", src ? "source DEM " + src->source() : problem.terrain().describe()},
+          {"frame", f.describe()},
+          {"lon0_deg", f.lon0_deg()},
+          {"lat0_deg", f.lat0_deg()},
+          {"lon", lon},
+          {"lat", lat},
+          {"z_m", z},
+          {"void", vd},
+          {"void_samples", void_samples},
+          {"z_min_m", finite_or_null(metres(lo))},
+          {"z_max_m", finite_or_null(metres(hi))},
+          {"corridor", lon_lat_rect(f, detail::corridor_rect(problem))},
+          {"no_fly", no_fly_json(problem, f)},
+          {"start", endpoint(problem.start())},
+          {"target", endpoint(problem.target())},
+          {"clearance_m", metres(problem.scenario().constraints.clearance_km)},
+          {"z_max_allowed_m", metres(problem.scenario().constraints.z_max_km)}};
+}
+
+struct Profile {
+  std::vector<double> x, y, d, z, terrain;  // km: local x, y, distance along the path, altitude
+};
+
+// The profile in the user's terms: distance and altitude AMSL in metres, the source DEM under
+// each sample (the ground the evaluator's source_clearance is judged on) with its voids, the
+// planning grid's envelope, and each sample's lon/lat.
+json geo_profile_json(const Problem& problem, const Profile& p) {
+  const int n = static_cast<int>(p.x.size());
+  std::vector<double> ground(p.x.size());
+  std::vector<std::int32_t> voids(p.x.size(), -1);
+  if (const SourceRaster* src = problem.source_raster()) {
+    src->sample(n, p.x.data(), p.y.data(), ground.data(), voids.data());
+  } else {
+    ground = p.terrain;
+  }
+  json d = json::array(), alt = json::array(), g = json::array(), env = json::array(),
+       vd = json::array(), lon = json::array(), lat = json::array();
+  for (std::size_t k = 0; k < p.x.size(); ++k) {
+    d.push_back(metres(p.d[k]));
+    alt.push_back(metres(p.z[k]));
+    g.push_back(metres(ground[k]));
+    env.push_back(metres(p.terrain[k]));
+    vd.push_back(voids[k] >= 0);
+    const json ll = lon_lat(*problem.geo_frame(), p.x[k], p.y[k]);
+    lon.push_back(ll[0]);
+    lat.push_back(ll[1]);
+  }
+  return {{"distance_m", d}, {"alt_m", alt}, {"ground_m", g}, {"planning_ground_m", env},
+          {"void", vd},      {"lon", lon},   {"lat", lat}};
+}
 
 }  // namespace
 
@@ -149,28 +303,35 @@ nlohmann::json terrain_grid_json(const Problem& problem, int samples) {
     peaks.push_back(
         {{"x0", p.x0_km}, {"y0", p.y0_km}, {"h", p.h_km}, {"x1", p.x1_km}, {"y1", p.y1_km}});
   }
-  return {{"scenario", problem.scenario().name},
-          {"terrain", t.describe()},
-          {"x", xs},
-          {"y", ys},
-          {"z", z},
-          {"peaks", peaks},
-          {"start", point(problem.start())},
-          {"target", point(problem.target())},
-          {"clearance_km", problem.scenario().constraints.clearance_km}};
+  json out = {{"scenario", problem.scenario().name},
+              {"terrain", t.describe()},
+              {"x", xs},
+              {"y", ys},
+              {"z", z},
+              {"peaks", peaks},
+              {"start", point(problem.start())},
+              {"target", point(problem.target())},
+              {"clearance_km", problem.scenario().constraints.clearance_km}};
+  if (problem.geo_frame()) out["geo"] = geo_map_json(problem, samples);
+  return out;
 }
 
 nlohmann::json trajectory_plot_json(const Problem& problem,
                                     const std::vector<NamedTrajectory>& trajectories,
                                     double step_km) {
+  // A geo profile shows the ground at the evaluator's own sampling step (30 m in the examples),
+  // so that a ridge between two 100 m samples is not missed.
+  const double step =
+      problem.geo_frame()
+          ? std::min(step_km, std::max(1e-3, problem.scenario().constraints.sampling_step_km))
+          : step_km;
   // The profile's size follows the path's length (a node 1e6 km away is 2e7 samples): said
   // before it is built. Five JSON numbers per sample, each up to twice its size while the
   // arrays grow.
   double samples = 0.0;
   for (const NamedTrajectory& tr : trajectories) {
     for (std::size_t i = 0; i + 1 < tr.nodes.size(); ++i) {
-      samples +=
-          std::max(1.0, std::ceil(horizontal_distance(tr.nodes[i], tr.nodes[i + 1]) / step_km));
+      samples += std::max(1.0, std::ceil(horizontal_distance(tr.nodes[i], tr.nodes[i + 1]) / step));
     }
   }
   check_memory(MemoryEstimate{}.add(samples, 5.0 * 2.0 * sizeof(json)), 0,
@@ -187,31 +348,40 @@ nlohmann::json trajectory_plot_json(const Problem& problem,
     for (const Vec3& p : tr.nodes) nodes.push_back(point(p));
     // The profile follows the path segment by segment, sampled densely enough that the terrain
     // line between two nodes is the real ground under the path, not a chord.
-    json px = json::array(), py = json::array(), pd = json::array(), pz = json::array(),
-         pt = json::array();
+    Profile prof;
     double dist = 0.0;
     for (std::size_t i = 0; i + 1 < tr.nodes.size(); ++i) {
       const Vec3& a = tr.nodes[i];
       const Vec3& b = tr.nodes[i + 1];
       const double h = horizontal_distance(a, b);
-      const int m = static_cast<int>(std::max(1.0, std::ceil(h / step_km)));  // checked above
+      const int m = static_cast<int>(std::max(1.0, std::ceil(h / step)));  // checked above
       for (int s = (i == 0 ? 0 : 1); s <= m; ++s) {
         const double u = static_cast<double>(s) / m;
         const Vec3 p = a + (b - a) * u;
-        px.push_back(p.x);
-        py.push_back(p.y);
-        pd.push_back(dist + h * u);
-        pz.push_back(p.z);
-        pt.push_back(problem.terrain().height_km(p.x, p.y));
+        prof.x.push_back(p.x);
+        prof.y.push_back(p.y);
+        prof.d.push_back(dist + h * u);
+        prof.z.push_back(p.z);
+        prof.terrain.push_back(problem.terrain().height_km(p.x, p.y));
       }
       dist += h;
     }
-    list.push_back(
-        {{"label", tr.label},
-         {"cost", finite_or_null(tr.cost)},
-         {"nodes", nodes},
-         {"profile",
-          {{"x", px}, {"y", py}, {"distance_km", pd}, {"z_path", pz}, {"z_terrain", pt}}}});
+    json item = {{"label", tr.label},
+                 {"cost", finite_or_null(tr.cost)},
+                 {"nodes", nodes},
+                 {"profile",
+                  {{"x", prof.x},
+                   {"y", prof.y},
+                   {"distance_km", prof.d},
+                   {"z_path", prof.z},
+                   {"z_terrain", prof.terrain}}}};
+    if (problem.geo_frame()) {
+      item["geo_profile"] = geo_profile_json(problem, prof);
+      json ll = json::array();
+      for (const Vec3& p : tr.nodes) ll.push_back(lon_lat(*problem.geo_frame(), p.x, p.y));
+      item["nodes_lon_lat"] = ll;
+    }
+    list.push_back(std::move(item));
   }
   out["trajectories"] = list;
   return out;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "experiment/map_parts.hpp"
 #include "experiment/share_dirs.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/geo/geo_frame.hpp"
@@ -55,12 +56,7 @@ struct Units {
   double of(double km) const { return rounded(km * per_km, digits); }
 };
 
-// The ground the aircraft flies over: the source DEM of a geo scenario (the planning grid is an
-// upper envelope of it), the problem's terrain otherwise.
-double ground_km(const Problem& problem, double x_km, double y_km) {
-  if (const SourceRaster* src = problem.source_raster()) return src->height_km(x_km, y_km);
-  return problem.terrain().height_km(x_km, y_km);
-}
+using detail::ground_km;
 
 json terrain_json(const Problem& problem, const Units& u, int samples) {
   const Extent e = problem.terrain().extent();
@@ -175,19 +171,9 @@ json draped_loop(const Problem& problem, const Units& u, double x0, double x1, d
   return pts;
 }
 
-// The band the lattice spans: the planes from S to T and, for a geo scenario, the corridor's
-// half width either side of the S-T line; the paper's rows cover the whole map.
 json corridor_json(const Problem& problem, const Units& u, double lift_km) {
-  const Extent e = problem.terrain().extent();
-  const double x0 = std::min(problem.start().x, problem.target().x);
-  const double x1 = std::max(problem.start().x, problem.target().x);
-  double y0 = e.y_min_km, y1 = e.y_max_km;
-  if (problem.scenario().geo) {
-    const double half = problem.scenario().geo->corridor_half_width_m * 1e-3;
-    y0 = std::max(e.y_min_km, std::min(problem.start().y, problem.target().y) - half);
-    y1 = std::min(e.y_max_km, std::max(problem.start().y, problem.target().y) + half);
-  }
-  return draped_loop(problem, u, x0, x1, y0, y1, lift_km);
+  const detail::MapRect r = detail::corridor_rect(problem);
+  return draped_loop(problem, u, r.x0_km, r.x1_km, r.y0_km, r.y1_km, lift_km);
 }
 
 json threats_json(const Problem& problem, const Units& u, double z_top_km) {
