@@ -11,7 +11,9 @@
 * the profile is distance along the route against altitude in m AMSL, its y range the relief
   under the route plus the path (it neither starts at 0 nor reaches 6000 m);
 * the terrain figure's 3-D surface has its z axis in metres over the relief's range;
-* both fit the paper style (no text under 8 pt, none past the figure's edge).
+* both fit the paper style (no text under 8 pt, none past the figure's edge);
+* with a no-fly cylinder and a DEM void added to the scenario the plan view marks both (and
+  marks neither for the plain Boulder example).
 
 Usage: check_geo_figures.py UAVPLAN SCENARIO.json OUT_DIR
 """
@@ -191,7 +193,65 @@ def main():
     check_plan_view(terrain, scenario, dem)
     check_colour_bar(terrain, dem_lo, dem_hi)
     check_terrain_figure(terrain, dem_lo, dem_hi)
+    for meta in (meta, terrain):
+        marks = plan_marks(meta)
+        if "no-fly cylinder" in marks or "DEM void" in marks:
+            fail("%s marks what the scenario does not have: %s" % (meta["_name"], marks))
+    check_marks(uavplan, scenario_path, scenario, out)
     print("PASS")
+
+
+def plan_marks(meta):
+    plan = find_axes(meta, "plan view in lon/lat", lambda a: "longitude" in a["xlabel"])
+    return plan["artist_labels"]
+
+
+def check_marks(uavplan, scenario_path, scenario, out):
+    """The same scenario with a no-fly cylinder on the route and a void in the DEM (a copy with
+    3 x 3 cells set to its no-data value, 700 m off the S-T line at its middle): the plan view
+    marks both, and the Boulder figures without them mark neither."""
+    src = os.path.join(os.path.dirname(os.path.abspath(scenario_path)), scenario["terrain"]["path"])
+    with open(src, encoding="ascii") as f:
+        head = [f.readline() for _ in range(6)]
+        rows = [line.split() for line in f]
+    header = {line.split()[0].lower(): float(line.split()[1]) for line in head}
+    s, t = scenario["start"], scenario["target"]
+    mid_lon, mid_lat = 0.5 * (s["lon_deg"] + t["lon_deg"]), 0.5 * (s["lat_deg"] + t["lat_deg"])
+    lat0 = math.radians(mid_lat)
+    dx = (t["lon_deg"] - s["lon_deg"]) * math.cos(lat0)
+    dy = t["lat_deg"] - s["lat_deg"]
+    norm = math.hypot(dx, dy)
+    off_deg = 700.0 / 111320.0  # 700 m to the left of the S-T line
+    void_lon = mid_lon - dy / norm * off_deg / math.cos(lat0)
+    void_lat = mid_lat + dx / norm * off_deg
+    col = int((void_lon - header["xllcorner"]) / header["cellsize"])
+    row = int(header["nrows"]) - 1 - int((void_lat - header["yllcorner"]) / header["cellsize"])
+    nodata = "%g" % header["nodata_value"]
+    for r in range(row - 1, row + 2):
+        for c in range(col - 1, col + 2):
+            rows[r][c] = nodata
+    dem = os.path.join(out, "dem_with_void.asc")
+    with open(dem, "w", encoding="ascii") as f:
+        f.write("".join(head))
+        f.write("".join(" ".join(r) + "\n" for r in rows))
+    marked = json.loads(json.dumps(scenario))
+    marked["terrain"] = {"kind": "geo_raster", "path": dem, "nodata": "unknown"}
+    marked["threats"]["no_fly_cylinders"] = [
+        {"lon_deg": s["lon_deg"] + 0.3 * (t["lon_deg"] - s["lon_deg"]),
+         "lat_deg": s["lat_deg"] + 0.3 * (t["lat_deg"] - s["lat_deg"]), "radius_m": 150.0}]
+    path = os.path.join(out, "marked.json")
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(marked, f)
+    result = os.path.join(out, "marked_result.json")
+    run([uavplan, "plan", "--scenario", path, "--out", result])
+    run([uavplan, "plot", result, "--out", os.path.join(out, "marked_figs")])
+    for name in ("marked_result", "marked_result_terrain"):
+        meta = load_meta(os.path.join(out, "marked_figs", name + ".figure.json"))
+        marks = plan_marks(meta)
+        print("%s plan view marks: %s" % (name, marks))
+        for want in ("no-fly cylinder", "DEM void", "corridor", "S", "T"):
+            if want not in marks:
+                fail("%s: the plan view does not mark the %s (marks %s)" % (name, want, marks))
 
 
 if __name__ == "__main__":

@@ -86,7 +86,8 @@ def text_sizes(fig):
 
 def axes_summary(fig):
     """Per axes of the figure its labels, limits and aspect as drawn (colour bars included, with
-    the scale's range as their limits): what tests check the units and ranges of a figure by."""
+    the scale's range as their limits) and the labels of the artists it holds (what a legend
+    would list): what tests check the units, ranges and marks of a figure by."""
     out = []
     every = []
     for ax in fig.axes:
@@ -99,7 +100,8 @@ def axes_summary(fig):
                 "ylim": [float(v) for v in ax.get_ylim()],
                 "aspect": ax.get_aspect() if isinstance(ax.get_aspect(), str)
                 else float(ax.get_aspect()),
-                "colorbar": getattr(ax, "_colorbar", None) is not None}
+                "colorbar": getattr(ax, "_colorbar", None) is not None,
+                "artist_labels": ax.get_legend_handles_labels()[1]}
         if hasattr(ax, "get_zlim"):
             item["zlabel"] = ax.get_zlabel()
             item["zlim"] = [float(v) for v in ax.get_zlim()]

@@ -46,7 +46,7 @@ def draw_plan_view(ax, geo, trajectories=(), colorbar=True):
     ax.plot(corridor[:, 0], corridor[:, 1], "--", color="k", linewidth=0.8, label="corridor")
     for i, c in enumerate(geo.get("no_fly", [])):
         ax.add_patch(Polygon(np.asarray(c["outline"], dtype=float), closed=True,
-                             facecolor="red", edgecolor="darkred", alpha=0.3, linewidth=0.8,
+                             facecolor=(1.0, 0.0, 0.0, 0.3), edgecolor="darkred", linewidth=1.0,
                              label="no-fly cylinder" if i == 0 else None))
     for tr in trajectories:
         p = tr["geo_profile"]
