@@ -12,8 +12,8 @@
   under the route plus the path (it neither starts at 0 nor reaches 6000 m);
 * the terrain figure's 3-D surface has its z axis in metres over the relief's range;
 * both fit the paper style (no text under 8 pt, none past the figure's edge);
-* with a no-fly cylinder and a DEM void added to the scenario the plan view marks both (and
-  marks neither for the plain Boulder example).
+* with no-fly cylinders and a DEM void added to the scenario the plan view marks both and the
+  profile the cylinder under the route (and neither is marked for the plain Boulder example).
 
 Usage: check_geo_figures.py UAVPLAN SCENARIO.json OUT_DIR
 """
@@ -207,9 +207,9 @@ def plan_marks(meta):
 
 
 def check_marks(uavplan, scenario_path, scenario, out):
-    """The same scenario with a no-fly cylinder on the route and a void in the DEM (a copy with
-    3 x 3 cells set to its no-data value, 700 m off the S-T line at its middle): the plan view
-    marks both, and the Boulder figures without them mark neither."""
+    """The same scenario with two no-fly cylinders and a void in the DEM (a copy with 3 x 3
+    cells set to its no-data value, 700 m off the S-T line at its middle): the plan view marks
+    both, the profile the cylinder the route flies over."""
     src = os.path.join(os.path.dirname(os.path.abspath(scenario_path)), scenario["terrain"]["path"])
     with open(src, encoding="ascii") as f:
         head = [f.readline() for _ in range(6)]
@@ -236,9 +236,17 @@ def check_marks(uavplan, scenario_path, scenario, out):
         f.write("".join(" ".join(r) + "\n" for r in rows))
     marked = json.loads(json.dumps(scenario))
     marked["terrain"] = {"kind": "geo_raster", "path": dem, "nodata": "unknown"}
+    # One cylinder the route must go round, and one it flies over: centred on the middle of the
+    # plain plan's route, 60 m wide, its ceiling 10 m over the ground there (the route keeps at
+    # least 60 m above the ground), so that its column shows in the profile.
+    plain = json.load(open(os.path.join(out, "figs", "boulder_data.json"), encoding="utf-8"))
+    prof = plain["trajectories"][0]["geo_profile"]
+    mid = len(prof["lon"]) // 2
     marked["threats"]["no_fly_cylinders"] = [
         {"lon_deg": s["lon_deg"] + 0.3 * (t["lon_deg"] - s["lon_deg"]),
-         "lat_deg": s["lat_deg"] + 0.3 * (t["lat_deg"] - s["lat_deg"]), "radius_m": 150.0}]
+         "lat_deg": s["lat_deg"] + 0.3 * (t["lat_deg"] - s["lat_deg"]), "radius_m": 150.0},
+        {"lon_deg": prof["lon"][mid], "lat_deg": prof["lat"][mid], "radius_m": 60.0,
+         "ceiling_m": prof["ground_m"][mid] + 10.0}]
     path = os.path.join(out, "marked.json")
     with open(path, "w", encoding="utf-8") as f:
         json.dump(marked, f)
@@ -252,6 +260,12 @@ def check_marks(uavplan, scenario_path, scenario, out):
         for want in ("no-fly cylinder", "DEM void", "corridor", "S", "T"):
             if want not in marks:
                 fail("%s: the plan view does not mark the %s (marks %s)" % (name, want, marks))
+        if name == "marked_result":
+            prof_axes = find_axes(meta, "profile", lambda a: "AMSL" in a["ylabel"]
+                                  and not a["colorbar"])
+            print("profile marks: %s" % prof_axes["artist_labels"])
+            if "no-fly cylinder" not in prof_axes["artist_labels"]:
+                fail("the profile does not show the no-fly cylinder the route flies over")
 
 
 if __name__ == "__main__":

@@ -109,7 +109,8 @@ def profile_range(geo, trajectories):
 
 def draw_profile(ax, geo, tr, z_range, x_range_km):
     """Distance along the route (km) against altitude (m AMSL): the source DEM under the path,
-    the clearance floor (ground + clearance) and the path; voids under the path hatched."""
+    the clearance floor (ground + clearance) and the path; voids under the path hatched, the
+    columns of no-fly cylinders the route passes through (its horizontal track) shaded."""
     p = tr["geo_profile"]
     d_km = np.asarray(p["distance_m"], dtype=float) / 1e3
     ground = np.asarray(p["ground_m"], dtype=float)
@@ -124,6 +125,15 @@ def draw_profile(ax, geo, tr, z_range, x_range_km):
     if voids.any():
         ax.fill_between(d_km, z_range[0], z_range[1], where=voids, facecolor="none",
                         edgecolor="0.3", hatch="///", linewidth=0, label="DEM void under path")
+    inside = np.asarray(p.get("no_fly", [-1] * len(d_km)), dtype=int)
+    for i, c in enumerate(geo.get("no_fly", [])):
+        where = inside == i
+        if where.any():
+            bottom = z_range[0] if c["floor_m"] is None else c["floor_m"]
+            top = z_range[1] if c["ceiling_m"] is None else c["ceiling_m"]
+            ax.fill_between(d_km, bottom, top, where=where, color="red", alpha=0.25, linewidth=0,
+                            label="no-fly cylinder" if not ax.get_legend_handles_labels()[1]
+                            .count("no-fly cylinder") else None)
     nodes_d = _node_distances(tr)
     ax.plot(nodes_d, np.asarray(tr["nodes"], dtype=float)[:, 2] * 1e3, "o", color="red",
             markersize=2)

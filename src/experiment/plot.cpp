@@ -188,8 +188,17 @@ json geo_profile_json(const Problem& problem, const Profile& p) {
     ground = p.terrain;
   }
   json d = json::array(), alt = json::array(), g = json::array(), env = json::array(),
-       vd = json::array(), lon = json::array(), lat = json::array();
+       vd = json::array(), lon = json::array(), lat = json::array(), nf = json::array();
+  const std::vector<NoFlyCylinder>& cylinders = problem.scenario().threats.no_fly_cylinders;
   for (std::size_t k = 0; k < p.x.size(); ++k) {
+    // The first cylinder whose footprint holds the sample (-1: none), so that the profile can
+    // draw the column the path must keep out of.
+    int inside = -1;
+    for (std::size_t c = 0; c < cylinders.size() && inside < 0; ++c) {
+      const double dx = p.x[k] - cylinders[c].x_km, dy = p.y[k] - cylinders[c].y_km;
+      if (std::hypot(dx, dy) <= cylinders[c].radius_km) inside = static_cast<int>(c);
+    }
+    nf.push_back(inside);
     d.push_back(metres(p.d[k]));
     alt.push_back(metres(p.z[k]));
     g.push_back(metres(ground[k]));
@@ -200,7 +209,7 @@ json geo_profile_json(const Problem& problem, const Profile& p) {
     lat.push_back(ll[1]);
   }
   return {{"distance_m", d}, {"alt_m", alt}, {"ground_m", g}, {"planning_ground_m", env},
-          {"void", vd},      {"lon", lon},   {"lat", lat}};
+          {"void", vd},      {"lon", lon},   {"lat", lat},    {"no_fly", nf}};
 }
 
 }  // namespace
