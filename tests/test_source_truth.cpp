@@ -7,6 +7,7 @@
 // that the former bilinear warp copy would have let the plan cut through it, and that the
 // upper-envelope planning grid does not.
 #include <gdal_priv.h>
+#include <gdal_utils.h>
 #include <gdalwarper.h>
 #include <gtest/gtest.h>
 #include <ogr_spatialref.h>
@@ -302,6 +303,129 @@ TEST_P(SourceTruth, ExportedMissionsClearTheSourceDem) {
 
 INSTANTIATE_TEST_SUITE_P(RealData, SourceTruth, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return std::string(info.param.label); });
+
+// ---- A route across a tile seam. ----
+
+// Two geographic tiles that abut at lon 7.05 (0.05 x 0.05 degrees, 300 x 300 cells each), given
+// to uavplan as a GDAL VRT mosaic. Tile A is low hills; tile B holds a 250 m ridge a few cells
+// past the seam. The independent reader opens each tile on its own and joins their cells itself
+// (the tiles share a grid: it checks that), so the bilinear support across the seam mixes
+// cells of both tiles exactly as the mosaic defines them.
+void write_tile(const std::string& path, double lon0, bool ridge) {
+  GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
+  const int n = 300;
+  std::unique_ptr<GDALDataset> ds(gtiff->Create(path.c_str(), n, n, 1, GDT_Float32, nullptr));
+  double gt[6] = {lon0, 0.05 / n, 0.0, 46.05, 0.0, -0.05 / n};
+  ds->SetGeoTransform(gt);
+  OGRSpatialReference wgs;
+  wgs.SetWellKnownGeogCS("WGS84");
+  ds->SetSpatialRef(&wgs);
+  std::vector<float> z(static_cast<std::size_t>(n) * n);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      double h = 400.0 + 40.0 * std::sin(0.05 * c) * std::cos(0.04 * r);
+      if (ridge && c >= 3 && c < 9) h += 250.0;
+      z[static_cast<std::size_t>(r) * n + c] = static_cast<float>(h);
+    }
+  }
+  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, n, n, z.data(), n, n, GDT_Float32, 0, 0,
+                                           nullptr),
+            CE_None);
+}
+
+// The two tiles side by side as one array, read with GDAL tile by tile (the reader's own join).
+class JoinedTiles {
+ public:
+  JoinedTiles(const std::string& west, const std::string& east) {
+    std::unique_ptr<GDALDataset> a(static_cast<GDALDataset*>(GDALOpen(west.c_str(), GA_ReadOnly)));
+    std::unique_ptr<GDALDataset> b(static_cast<GDALDataset*>(GDALOpen(east.c_str(), GA_ReadOnly)));
+    double gb[6];
+    a->GetGeoTransform(gt_);
+    b->GetGeoTransform(gb);
+    rows_ = a->GetRasterYSize();
+    const int ca = a->GetRasterXSize(), cb = b->GetRasterXSize();
+    EXPECT_EQ(b->GetRasterYSize(), rows_);
+    EXPECT_NEAR(gb[0], gt_[0] + ca * gt_[1], 1e-12);  // B starts where A ends: one grid
+    EXPECT_EQ(gb[1], gt_[1]);
+    EXPECT_EQ(gb[3], gt_[3]);
+    cols_ = ca + cb;
+    z_.resize(static_cast<std::size_t>(cols_) * rows_);
+    std::vector<double> ta(static_cast<std::size_t>(ca) * rows_),
+        tb(static_cast<std::size_t>(cb) * rows_);
+    EXPECT_EQ(a->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, ca, rows_, ta.data(), ca, rows_,
+                                            GDT_Float64, 0, 0, nullptr),
+              CE_None);
+    EXPECT_EQ(b->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, cb, rows_, tb.data(), cb, rows_,
+                                            GDT_Float64, 0, 0, nullptr),
+              CE_None);
+    for (int r = 0; r < rows_; ++r) {
+      for (int c = 0; c < ca; ++c) at(c, r) = ta[static_cast<std::size_t>(r) * ca + c];
+      for (int c = 0; c < cb; ++c) at(ca + c, r) = tb[static_cast<std::size_t>(r) * cb + c];
+    }
+  }
+  double ground_m(double lon, double lat) const {
+    const double fx = (lon - gt_[0]) / gt_[1] - 0.5, fy = (lat - gt_[3]) / gt_[5] - 0.5;
+    const int c = static_cast<int>(std::floor(fx)), r = static_cast<int>(std::floor(fy));
+    EXPECT_TRUE(c >= 0 && r >= 0 && c + 1 < cols_ && r + 1 < rows_) << lon << ", " << lat;
+    const double tx = fx - c, ty = fy - r;
+    const double a = at(c, r) + (at(c + 1, r) - at(c, r)) * tx;
+    const double b = at(c, r + 1) + (at(c + 1, r + 1) - at(c, r + 1)) * tx;
+    return a + (b - a) * ty;
+  }
+
+ private:
+  double& at(int c, int r) { return z_[static_cast<std::size_t>(r) * cols_ + c]; }
+  double at(int c, int r) const { return z_[static_cast<std::size_t>(r) * cols_ + c]; }
+  double gt_[6];
+  int cols_ = 0, rows_ = 0;
+  std::vector<double> z_;
+};
+
+TEST(TileSeam, ARouteAcrossASeamIsClearOverBothTiles) {
+  uavplan_test::TempDir dir("seam");
+  GDALAllRegister();
+  const std::string west = dir.file("west.tif"), east = dir.file("east.tif");
+  write_tile(west, 7.0, false);
+  write_tile(east, 7.05, true);
+  const std::string vrt = dir.file("mosaic.vrt");
+  const char* tiles[] = {west.c_str(), east.c_str()};
+  GDALDatasetH v = GDALBuildVRT(vrt.c_str(), 2, nullptr, tiles, nullptr, nullptr);
+  ASSERT_NE(v, nullptr);
+  GDALClose(v);
+  json j = geo_scenario(vrt, 7.02, 46.025, 7.08, 46.025, 1500, 50);
+  j["terrain"]["allow_remote"] = true;  // a VRT names other files: opened only when allowed
+  const Problem problem = Problem::build(scenario_from_json(j));
+  PlanRequest req;
+  const PlanResult r = make_planner("astar")->plan(problem, req);
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  const std::vector<LonLatAlt> wp = read_geojson_line(export_geojson(problem, r, dir, "seam"));
+  ASSERT_EQ(wp.size(), r.nodes.size());
+  const JoinedTiles ground(west, east);
+  double over_ridge = std::numeric_limits<double>::infinity();
+  double lowest = std::numeric_limits<double>::infinity();
+  long samples = 0;
+  for (std::size_t i = 0; i + 1 < wp.size(); ++i) {
+    double e, n;
+    east_north_m(wp[i], wp[i + 1], e, n);
+    const int m = std::max(1, static_cast<int>(std::ceil(std::hypot(e, n))));
+    for (int k = 0; k <= m; ++k, ++samples) {
+      const double t = static_cast<double>(k) / m;
+      const double lon = wp[i].lon + (wp[i + 1].lon - wp[i].lon) * t;
+      const double lat = wp[i].lat + (wp[i + 1].lat - wp[i].lat) * t;
+      const double above = wp[i].alt + (wp[i + 1].alt - wp[i].alt) * t - ground.ground_m(lon, lat);
+      lowest = std::min(lowest, above);
+      // The ridge: cells 3..8 of the east tile (centres 7.05 + (c + 0.5) * 0.05 / 300).
+      if (lon > 7.05 + 3.5 * 0.05 / 300 && lon < 7.05 + 7.5 * 0.05 / 300) {
+        over_ridge = std::min(over_ridge, above);
+      }
+    }
+  }
+  EXPECT_GT(samples, 4500);  // the 4.6 km route, every metre
+  EXPECT_LT(over_ridge, std::numeric_limits<double>::infinity())
+      << "the route never crossed the ridge";
+  EXPECT_GE(lowest, 50.0 - 1e-3);
+  EXPECT_NEAR(lowest, r.evaluation.source_min_clearance_km * 1e3, 0.01);
+}
 
 // ---- A route across the antimeridian. ----
 
