@@ -90,7 +90,11 @@ nlohmann::json route(const std::string& vrt, double length_km) {
   const double half_deg_lat = length_km / 2 / 111.32 / std::sqrt(2.0);
   const double half_deg_lon = half_deg_lat / std::cos(46.0 * M_PI / 180.0);
   return {{"name", "synthetic-" + std::to_string(static_cast<int>(length_km)) + "km"},
-          {"terrain", {{"kind", "geo_raster"}, {"path", vrt}, {"nodata", "error"}}},
+          {"terrain",
+           {{"kind", "geo_raster"},
+            {"path", vrt},
+            {"nodata", "error"},
+            {"allow_remote", true}}},  // a VRT names its tiles: opened when allowed
           {"frame", {{"stage_axis", "s_to_t"}, {"corridor_half_width_m", 600}, {"margin_m", 200}}},
           {"threats",
            {{"gaussian_peaks", nlohmann::json::array()},
