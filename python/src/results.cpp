@@ -1,10 +1,14 @@
 // A plan's result as Python sees it (arrays, dicts, the problem it belongs to), refinement,
 // mission export and the experiments' runner.
 #include <cmath>
+#include <limits>
 
 #include "bindings.hpp"
 #include "uavplan/core/error.hpp"
+#include "uavplan/experiment/experiment.hpp"
+#include "uavplan/experiment/ompl_log.hpp"
 #include "uavplan/experiment/runner.hpp"
+#include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/mission_export.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/model/certified.hpp"
@@ -192,12 +196,77 @@ void bind_runner(py::module_& m) {
           "Plans `problem` with the registry planner `algo` (made once per options, reused).");
 }
 
+// Runs collected from Python (PlanRunner.run or plan) into one OMPL benchmark log: the
+// experiments' own writer (experiment/ompl_log.hpp), so Planner Arena and OMPL's
+// ompl_benchmark_statistics.py read a Python study as they read `uavplan experiment`.
+struct PyBenchmarkLog {
+  OmplLogHeader header;
+  std::vector<RunRecord> records;
+};
+
+void bind_benchmark_log(py::module_& m) {
+  py::class_<PyBenchmarkLog>(
+      m, "BenchmarkLog",
+      "Results gathered into one OMPL benchmark log (the format of ompl::tools::Benchmark): "
+      "add() each run, then write(path) or text(). Each (label, variant) is one OMPL planner.")
+      .def(py::init([](const std::string& experiment, std::uint64_t seed,
+                       const std::vector<std::string>& setup) {
+             PyBenchmarkLog log;
+             log.header.experiment = experiment;
+             log.header.host = "python";
+             log.header.seed = seed;
+             log.header.setup = setup;
+             log.header.setup.push_back("machine " + machine_description());
+             log.header.time_limit_s = std::numeric_limits<double>::infinity();
+             return log;
+           }),
+           py::arg("experiment") = "python", py::arg("seed") = 0,
+           py::arg("setup") = std::vector<std::string>{})
+      .def(
+          "add",
+          [](PyBenchmarkLog& log, const PyPlanResult& r, const std::string& label,
+             const std::string& variant, int run) {
+            RunRecord rec;
+            rec.experiment = log.header.experiment;
+            rec.variant = variant;
+            rec.n = r.problem->n();
+            rec.config = {r.result.planner, r.result.options,
+                          label.empty() ? r.result.planner : label};
+            rec.run = run < 0 ? static_cast<int>(log.records.size()) : run;
+            rec.seed = r.result.seed;
+            rec.result = r.result;
+            rec.lattice_s = r.problem->lattice_build_seconds();
+            log.records.push_back(std::move(rec));
+            log.header.total_s += log.records.back().total_s();
+          },
+          py::arg("result"), py::arg("label") = "", py::arg("variant") = "python",
+          py::arg("run") = -1,
+          "Adds one PlanResult; label (default: the planner's name) and variant name its group.")
+      .def("__len__", [](const PyBenchmarkLog& log) { return log.records.size(); })
+      .def(
+          "text",
+          [](PyBenchmarkLog& log, const std::string& date) {
+            log.header.date = date;
+            return ompl_benchmark_log(log.header, log.records);
+          },
+          py::arg("date") = "1970-01-01T00:00:00Z", "The log as text.")
+      .def(
+          "write",
+          [](PyBenchmarkLog& log, const std::string& path, const std::string& date) {
+            log.header.date = date;
+            write_file_atomic(path, ompl_benchmark_log(log.header, log.records));
+          },
+          py::arg("path"), py::arg("date") = "1970-01-01T00:00:00Z",
+          "Writes the log (atomically: a temporary renamed into place).");
+}
+
 }  // namespace
 
 void bind_results(py::module_& m) {
   bind_plan_result(m);
   bind_refine_result(m);
   bind_runner(m);
+  bind_benchmark_log(m);
 }
 
 }  // namespace uavplan::python

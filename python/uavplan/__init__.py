@@ -18,6 +18,7 @@ import os as _os
 
 from . import _uavplan
 from ._uavplan import (  # noqa: F401  (the public names)
+    BenchmarkLog,
     CancelledError,
     Deadline,
     Error,
