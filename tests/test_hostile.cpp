@@ -605,6 +605,25 @@ TEST(Lesser, ImplausibleRasterCellsAreRefused) {
   }
 }
 
+// The km layout's no-data refusal gives remedies that exist: voids are unknown ground in the
+// geo layout (no fill), so it names the keys that bound them.
+TEST(Lesser, KmLayoutNoDataNamesTheRemedies) {
+  TempDir dir("km_nodata");
+  write_text(dir.file("d.asc"),
+             "ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 50\nNODATA_value -9999\n"
+             "1 2 3\n4 -9999 6\n7 8 9\n");
+  try {
+    (void)uavplan::RasterTerrain::load(dir.file("d.asc"), {1.0, 0.001, false});
+    FAIL() << "a no-data cell was read";
+  } catch (const uavplan::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.field(), "terrain.path");
+    EXPECT_NE(what.find("(column 1, row 1)"), std::string::npos) << what;
+    EXPECT_NE(what.find("gdal_fillnodata.py"), std::string::npos) << what;
+    EXPECT_NE(what.find("terrain.void_ground_max_m"), std::string::npos) << what;
+  }
+}
+
 TEST(Lesser, PlotOfAOneNodeResultIsBadInput) {
   TempDir dir("plot_one");
   ASSERT_EQ(run_cli(dir, "plan --quiet --n 5 --threads 1 --out " + quote(dir.file("r.json"))).code,

@@ -100,7 +100,9 @@ RasterTerrain RasterTerrain::load(const std::string& path, const RasterOptions& 
                              std::to_string(src) +
                              "); the km layout needs every cell: crop the raster to data "
                              "(gdal_translate -projwin), fill it (gdal_fillnodata.py), or use "
-                             "a geo_raster scenario, whose terrain.nodata fills voids");
+                             "a geo_raster scenario, where voids are unknown ground that legs "
+                             "avoid unless terrain.void_ground_max_m or "
+                             "terrain.void_rim_allowance_m bounds it");
       }
       const double v = band.z_m[i];
       const double z_km = v * options.z_to_km;
