@@ -1,6 +1,7 @@
 // Shared by the real-terrain tests: where the data folder is, a geo scenario JSON over one of its
-// rasters, and an independent lon/lat <-> local-frame transform (OGR from the result's PROJ
-// string plus the stated rotation), so that readers are not checked against the code under test.
+// rasters, an independent lon/lat <-> local-frame transform (OGR from the result's PROJ string
+// plus the stated rotation) and an independent reader of the source DEM (GDAL itself, bilinear),
+// so that readers are not checked against the code under test.
 #pragma once
 
 #include <gdal_priv.h>
@@ -9,9 +10,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #ifndef UAVPLAN_DATA_DIR
 #error "UAVPLAN_DATA_DIR must name the repository's data/dem folder"
@@ -173,6 +176,108 @@ inline json case_scenario(const Case& c) {
   j["constraints"]["min_segment_m"] = 100;
   j["constraints"]["sampling_step_m"] = 10;
   return j;
+}
+
+// ---- The independent reader of the source DEM: GDAL/OGR only. ----
+
+struct LonLatAlt {
+  double lon, lat, alt;
+};
+
+// The source raster as GDAL reads it (offset, scale, unit type and mask applied with GDAL's own
+// calls). ESRI ASCII grids without .prj whose corners are longitudes
+// and latitudes are geographic WGS 84 (the convention their distributors use).
+class IndependentDem {
+ public:
+  explicit IndependentDem(const std::string& path) {
+    GDALAllRegister();
+    CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "NO");
+    std::string open = path;
+    if (path.size() > 4 && path.substr(path.size() - 4) == ".zip") {
+      open = "/vsizip/" + path;
+      char** list = VSIReadDir(open.c_str());
+      EXPECT_NE(list, nullptr);
+      open += std::string("/") + list[0];
+      CSLDestroy(list);
+    }
+    ds_.reset(static_cast<GDALDataset*>(GDALOpen(open.c_str(), GA_ReadOnly)));
+    EXPECT_TRUE(ds_) << open;
+    cols_ = ds_->GetRasterXSize();
+    rows_ = ds_->GetRasterYSize();
+    ds_->GetGeoTransform(gt_);
+    GDALRasterBand* band = ds_->GetRasterBand(1);
+    z_.resize(static_cast<std::size_t>(cols_) * rows_);
+    EXPECT_EQ(band->RasterIO(GF_Read, 0, 0, cols_, rows_, z_.data(), cols_, rows_, GDT_Float64, 0,
+                             0, nullptr),
+              CE_None);
+    // Heights as GDAL defines them: the stored value times the band's scale plus its offset, in
+    // the band's unit; no data where GDAL's mask band says so or at the no-data value.
+    const std::string unit = band->GetUnitType();
+    const double unit_m = unit == "ft" || unit == "foot" ? 0.3048
+                          : unit == "US survey foot"     ? 1200.0 / 3937.0
+                                                         : 1.0;
+    const double offset = band->GetOffset(nullptr), scale = band->GetScale(nullptr);
+    int has = 0;
+    const double nodata = band->GetNoDataValue(&has);
+    std::vector<GByte> mask(z_.size(), 255);
+    if ((band->GetMaskFlags() & GMF_ALL_VALID) == 0) {
+      EXPECT_EQ(band->GetMaskBand()->RasterIO(GF_Read, 0, 0, cols_, rows_, mask.data(), cols_,
+                                              rows_, GDT_Byte, 0, 0, nullptr),
+                CE_None);
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < z_.size(); ++i) {
+      const bool void_cell = mask[i] == 0 || (has != 0 && z_[i] == nodata) || !std::isfinite(z_[i]);
+      z_[i] = void_cell ? nan : (z_[i] * scale + offset) * unit_m;
+    }
+    const OGRSpatialReference* srs = ds_->GetSpatialRef();
+    if (srs != nullptr && !srs->IsEmpty()) {
+      srs_ = *srs;
+    } else {
+      srs_.SetWellKnownGeogCS("WGS84");
+    }
+    srs_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    wgs_.SetWellKnownGeogCS("WGS84");
+    wgs_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    ct_.reset(OGRCreateCoordinateTransformation(&wgs_, &srs_));
+    EXPECT_TRUE(ct_);
+  }
+
+  // Ground in metres at lon/lat; NaN when a cell of the bilinear support is no-data.
+  double ground_m(double lon, double lat) const {
+    double x = lon, y = lat;
+    ct_->Transform(1, &x, &y);
+    // Inverse of a north-up geotransform (every DEM here has gt[2] = gt[4] = 0).
+    const double p = (x - gt_[0]) / gt_[1], l = (y - gt_[3]) / gt_[5];
+    const double fx = p - 0.5, fy = l - 0.5;
+    const int c = static_cast<int>(std::floor(fx)), r = static_cast<int>(std::floor(fy));
+    EXPECT_TRUE(c >= 0 && r >= 0 && c + 1 < cols_ && r + 1 < rows_) << lon << ", " << lat;
+    const double tx = fx - c, ty = fy - r;
+    auto at = [&](int cc, int rr) { return z_[static_cast<std::size_t>(rr) * cols_ + cc]; };
+    const double v[4] = {at(c, r), at(c + 1, r), at(c, r + 1), at(c + 1, r + 1)};
+    for (double q : v) {
+      if (std::isnan(q)) return std::numeric_limits<double>::quiet_NaN();
+    }
+    const double a = v[0] + (v[1] - v[0]) * tx, b = v[2] + (v[3] - v[2]) * tx;
+    return a + (b - a) * ty;
+  }
+
+ private:
+  std::unique_ptr<GDALDataset> ds_;
+  int cols_ = 0, rows_ = 0;
+  double gt_[6];
+  std::vector<double> z_;  // metres; NaN where there is no data
+  OGRSpatialReference srs_, wgs_;
+  std::unique_ptr<OGRCoordinateTransformation> ct_;
+};
+
+// Local east/north metres of b relative to a (WGS 84 radii at the mean latitude).
+inline void east_north_m(const LonLatAlt& a, const LonLatAlt& b, double& e, double& n) {
+  const double ra = 6378137.0, e2 = 6.69437999014e-3;
+  const double phi = 0.5 * (a.lat + b.lat) * M_PI / 180.0, s2 = std::sin(phi) * std::sin(phi);
+  const double m = ra * (1 - e2) / std::pow(1 - e2 * s2, 1.5), nn = ra / std::sqrt(1 - e2 * s2);
+  e = (b.lon - a.lon) * M_PI / 180.0 * nn * std::cos(phi);
+  n = (b.lat - a.lat) * M_PI / 180.0 * m;
 }
 
 }  // namespace geo_test

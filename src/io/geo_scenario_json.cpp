@@ -46,9 +46,30 @@ const json& array_at(const ObjectReader& r, std::string_view key) {
 
 }  // namespace
 
+namespace {
+
+FlightSpec flight_from_json(const ObjectReader& r) {
+  r.allow_only({"turn_radius_m", "bank_deg", "acceptance_radius_m", "altitude"});
+  FlightSpec f;
+  f.turn_radius_m = optional_number(r, "turn_radius_m");
+  f.bank_deg = optional_number(r, "bank_deg");
+  f.acceptance_radius_m = optional_number(r, "acceptance_radius_m");
+  const std::string alt = r.string("altitude");
+  if (alt == "linear") {
+    f.altitude = FlightAltitude::linear;
+  } else if (alt == "early") {
+    f.altitude = FlightAltitude::early;
+  } else {
+    throw InputError(r.child("altitude"), "\"" + alt + "\"", "expected \"linear\" or \"early\"");
+  }
+  return f;
+}
+
+}  // namespace
+
 VehicleSpec vehicle_from_json(const nlohmann::json& j, const std::string& path) {
   const ObjectReader r(j, path);
-  r.allow_only({"type", "firmware", "cruise_speed_mps", "hover_speed_mps", "takeoff"});
+  r.allow_only({"type", "firmware", "cruise_speed_mps", "hover_speed_mps", "takeoff", "flight"});
   VehicleSpec v;
   const std::string type = r.string("type");
   if (type == "multirotor") {
@@ -72,6 +93,9 @@ VehicleSpec vehicle_from_json(const nlohmann::json& j, const std::string& path) 
   v.cruise_speed_mps = r.number("cruise_speed_mps");
   v.hover_speed_mps = optional_number(r, "hover_speed_mps");
   v.takeoff = r.boolean("takeoff");
+  if (const json* f = r.find("flight"); f != nullptr) {
+    v.flight = flight_from_json(ObjectReader(*f, r.child("flight")));
+  }
   return v;
 }
 
@@ -333,6 +357,14 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
                     {"cruise_speed_mps", v.cruise_speed_mps}};
     if (v.hover_speed_mps) vehicle["hover_speed_mps"] = *v.hover_speed_mps;
     vehicle["takeoff"] = v.takeoff;
+    if (v.flight) {
+      const FlightSpec& f = *v.flight;
+      json flight = {{"altitude", to_string(f.altitude)}};
+      if (f.turn_radius_m) flight["turn_radius_m"] = *f.turn_radius_m;
+      if (f.bank_deg) flight["bank_deg"] = *f.bank_deg;
+      if (f.acceptance_radius_m) flight["acceptance_radius_m"] = *f.acceptance_radius_m;
+      vehicle["flight"] = flight;
+    }
     out["vehicle"] = vehicle;
   }
   return out;

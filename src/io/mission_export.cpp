@@ -22,7 +22,9 @@
 #include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/geo_frame_json.hpp"
 #include "uavplan/io/result_file.hpp"
+#include "uavplan/model/flight.hpp"
 #include "uavplan/model/problem.hpp"
+#include "uavplan/model/segment.hpp"
 
 namespace uavplan {
 
@@ -384,6 +386,32 @@ void check_mission_altitude(MissionFormat format, MissionAltitude altitude) {
 
 namespace {
 
+// MAV_CMD_NAV_WAYPOINT param 2 of each node under the scenario's flight model
+// (docs/real-terrain.md, "The path as flown"): a multirotor's acceptance radius at every waypoint;
+// a fixed wing's corner distance R tan(turn / 2) at each interior one, where its turn must begin (0
+// at S and T, the autopilot's default). Rounded down to the centimetre, so the switch never comes
+// earlier than the corner the evaluator certified. Without a flight model every param 2 stays 0.
+std::vector<double> acceptance_radii(const json& result, const VehicleSpec& vehicle) {
+  const json& km = result["nodes"];
+  std::vector<double> out(km.size(), 0.0);
+  if (!vehicle.flight) return out;
+  const double r_m = vehicle.flight_radius_m();
+  auto node = [&](std::size_t i) {
+    return Vec3{km[i][0].get<double>(), km[i][1].get<double>(), km[i][2].get<double>()};
+  };
+  auto down = [](double m) { return std::floor(m * 100.0) / 100.0; };
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (vehicle.type == VehicleType::multirotor) {
+      out[i] = down(r_m);
+    } else if (i > 0 && i + 1 < out.size()) {
+      FlightModel f;
+      f.radius_km = r_m * 1e-3;
+      out[i] = down(corner_distance_km(f, turn_angle_rad(node(i - 1), node(i), node(i + 1))) * 1e3);
+    }
+  }
+  return out;
+}
+
 // What the text formats share: the nodes, home (the ground under S, where the vehicle arms, the
 // reference of relative altitudes), the vehicle, the verdict the file carries and how it ends.
 struct MissionText {
@@ -396,8 +424,9 @@ struct MissionText {
   bool has_vehicle;  // the scenario states a vehicle section (speed items come from it)
   bool feasible;
   std::string warning;
-  MissionEnd end;                // resolved: never automatic
-  std::optional<Extent> map_km;  // the evaluator's map, for the inclusion fence
+  MissionEnd end;                    // resolved: never automatic
+  std::optional<Extent> map_km;      // the evaluator's map, for the inclusion fence
+  std::vector<double> acceptance_m;  // per node: MAV_CMD_NAV_WAYPOINT param 2 (0: default)
   // As a text format states it at `digits` decimals, rounded up: home is written rounded and a
   // relative altitude is taken from that written home, so home + altitude, as a reader adds
   // them, is never below the planned altitude.
@@ -433,8 +462,9 @@ std::vector<MavOut> flight_items(const MissionText& m) {
                                     : m.vehicle.cruise_speed_mps;
     items.push_back({kMavCmdDoChangeSpeed, multirotor ? 1.0 : 0.0, speed, -1.0, 0.0, {}});
   }
-  for (const MissionNode& n : m.nodes)
-    items.push_back({kMavCmdNavWaypoint, 0, 0, 0, std::nan(""), n});
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    items.push_back({kMavCmdNavWaypoint, 0, m.acceptance_m[i], 0, std::nan(""), m.nodes[i]});
+  }
   switch (m.end) {
     case MissionEnd::land: {
       // Straight down over T to the ground there (a multirotor's landing).
@@ -645,7 +675,8 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
                          info.refusal.empty(),
                          warning,
                          end,
-                         map_extent(result, source)};
+                         map_extent(result, source),
+                         acceptance_radii(result, vehicle)};
   write_file_atomic(out, format == MissionFormat::qgc   ? qgc_text(text)
                          : format == MissionFormat::wpl ? wpl_text(text)
                                                         : csv_text(text));

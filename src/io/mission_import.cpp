@@ -26,7 +26,9 @@
 #include "uavplan/core/input_file.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/io/scenario_json.hpp"
+#include "uavplan/model/flight.hpp"
 #include "uavplan/model/problem.hpp"
+#include "uavplan/model/segment.hpp"
 
 namespace uavplan {
 
@@ -151,18 +153,18 @@ void check_unjudged(const std::string& path, const MavItem& it) {
 
 // A waypoint's parameters that change where it is flown: an acceptance radius (param 2) lets the
 // autopilot turn that far before the point, a pass radius (param 3) flies by it at that
-// distance. eval judges straight legs through each point, so it refuses them rather than judge
-// another path; 0 (or empty) is the autopilot's default, named in the notes.
+// distance. A pass radius is refused (eval does not model it); an acceptance radius is kept and
+// judged against the scenario's flight model (mission_to_local); 0 (or empty) is the
+// autopilot's default, named in the notes.
 void check_waypoint_params(const std::string& path, const MavItem& it) {
-  const std::pair<double, const char*> radii[] = {{it.p2, "param 2 (acceptance radius)"},
-                                                  {it.p3, "param 3 (pass radius)"}};
-  for (const auto& [v, name] : radii) {
-    if (!std::isnan(v) && v != 0.0) {
-      throw InputError(path, it.where + ": " + name + " " + format_number(v),
-                       "the waypoint is not flown through, and eval judges straight legs "
-                       "through each waypoint; set it to 0 (the autopilot's default) to have "
-                       "the mission judged");
-    }
+  if (!std::isnan(it.p3) && it.p3 != 0.0) {
+    throw InputError(path, it.where + ": param 3 (pass radius) " + format_number(it.p3),
+                     "the waypoint is not flown through, and eval judges legs through each "
+                     "waypoint; set it to 0 (the autopilot's default) to have the mission judged");
+  }
+  if (!std::isnan(it.p2) && !(it.p2 >= 0.0 && std::isfinite(it.p2))) {
+    throw InputError(path, it.where + ": param 2 (acceptance radius) " + format_number(it.p2),
+                     "must be a finite number >= 0");
   }
 }
 
@@ -265,12 +267,13 @@ Mission take_items(const std::string& path, TrackFormat format, const std::vecto
                         " s at the waypoint not judged (a fixed wing circles there)");
     }
     check_lon_lat(path, it.where, it.lon, it.lat);
-    m.waypoints.push_back({it.lon, it.lat, amsl});
+    m.waypoints.push_back({it.lon, it.lat, amsl, std::isnan(it.p2) ? 0.0 : it.p2, it.where});
   }
   m.notes.push_back(
-      "the legs are judged as straight lines through each waypoint: the autopilot's default "
-      "acceptance radius (PX4 NAV_ACC_RAD, ArduPilot WPNAV_RADIUS / WP_RADIUS) and turn "
-      "radius, which round every corner, are not modelled");
+      "without vehicle.flight in the scenario the legs are judged as straight lines through each "
+      "waypoint: the autopilot's default acceptance radius (PX4 NAV_ACC_RAD, ArduPilot "
+      "WPNAV_RADIUS / WP_RADIUS) and turn radius, which round every corner, are not modelled; "
+      "with it, the corners are judged as that model flies them");
   return m;
 }
 
@@ -577,8 +580,46 @@ Mission read_mission(const std::string& path, TrackFormat format) {
     throw InputError(path, std::to_string(m.waypoints.size()) + " waypoints",
                      "a mission needs at least 2 waypoints (S and T)");
   }
+  m.source = path;
   return m;
 }
+
+namespace {
+
+// Each waypoint's acceptance radius (param 2) must be a corner the evaluator judges: none without
+// a flight model; with one, at an interior waypoint at most the model's corner distance there,
+// at S and T at most what export writes there (a multirotor's acceptance radius, a fixed wing's
+// 0), the rounding of the file's positions allowed for (5 cm).
+void check_acceptance_radii(const Problem& problem, const Mission& mission,
+                            const Trajectory& nodes) {
+  const std::optional<FlightModel>& flight = problem.scenario().constraints.flight;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const MissionWaypoint& w = mission.waypoints[i];
+    if (w.acceptance_m == 0.0) continue;
+    const std::string value =
+        w.where + ": param 2 (acceptance radius) " + format_number(w.acceptance_m);
+    if (!flight) {
+      throw InputError(mission.source, value,
+                       "the waypoint is not flown through, and without vehicle.flight in the "
+                       "scenario eval judges straight legs through each waypoint; set it to 0 "
+                       "(the autopilot's default) or state the flight model");
+    }
+    const bool end = i == 0 || i + 1 == nodes.size();
+    const bool multirotor = flight->corner == CornerRule::acceptance_radius;
+    const double d_m =
+        end ? (multirotor ? flight->radius_km * 1e3 : 0.0)
+            : corner_distance_km(*flight, turn_angle_rad(nodes[i - 1], nodes[i], nodes[i + 1])) *
+                  1e3;
+    if (!(w.acceptance_m <= d_m + 0.05)) {
+      throw InputError(mission.source, value,
+                       "exceeds the corner distance " + format_number(d_m) +
+                           " m the scenario's vehicle.flight judges at this waypoint; the "
+                           "autopilot would leave the leg before the certified corner");
+    }
+  }
+}
+
+}  // namespace
 
 Trajectory mission_to_local(const Problem& problem, const Mission& mission) {
   const GeoFrame* frame = problem.geo_frame();
@@ -595,6 +636,7 @@ Trajectory mission_to_local(const Problem& problem, const Mission& mission) {
     p.z = w.alt_amsl_m * 1e-3;
     nodes.push_back(p);
   }
+  check_acceptance_radii(problem, mission, nodes);
   return nodes;
 }
 

@@ -72,6 +72,15 @@ std::string source_check(const Evaluation& e, const std::string& label, std::siz
     out << pad(label + "dem error") << format_number(e.dem_error_km * 1e3)
         << " m (constraints.dem_error_m) added to the clearance and taken off the ceiling\n";
   }
+  if (e.flight_checked) {
+    out << pad(label + "flight") << e.flight_assumption << "; " << e.corners_checked
+        << " corners judged";
+    if (e.corner_worst >= 0) {
+      out << ", lowest corner " << format_fixed(e.corner_min_margin_km * 1e3, 2)
+          << " m above the highest ground near it + clearance (node " << e.corner_worst << ")";
+    }
+    out << '\n';
+  }
   if (e.ceiling_checked) {
     out << pad(label + "ceiling") << "max " << format_fixed(e.source_max_agl_km * 1e3, 2)
         << " m above the source DEM (real cells); ceiling " << format_fixed(e.max_agl_km * 1e3, 2)

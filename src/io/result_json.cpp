@@ -85,6 +85,13 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
         {"void_ground", e.void_statement.empty() ? json("unknown") : json(e.void_statement)}};
     out["dem_error_m"] = e.dem_error_km * 1e3;
   }
+  if (e.flight_checked) {
+    out["flight"] = {{"assumption", e.flight_assumption},
+                     {"corners", e.corners_checked},
+                     {"corner_min_margin_m", finite_or_null(e.corner_min_margin_km * 1e3)},
+                     {"corner_worst", e.corner_worst},
+                     {"corner_max_distance_m", e.corner_max_distance_km * 1e3}};
+  }
   if (e.ceiling_checked) {
     out["ceiling"] = {{"max_agl_m", e.max_agl_km * 1e3},
                       {"source_max_agl_m", finite_or_null(e.source_max_agl_km * 1e3)},

@@ -205,12 +205,14 @@ SegmentCertificate certify_segment(const Terrain& terrain, const Vec3& a, const 
 }
 
 TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajectory& nodes,
-                                         double clearance_km, const CertifyOptions& options) {
+                                         double clearance_km, const CertifyOptions& options,
+                                         const FlightModel* flight) {
   TrajectoryCertificate out;
   bool undecided = false, violated = false;
   for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-    const SegmentCertificate s =
-        certify_segment(terrain, nodes[i], nodes[i + 1], clearance_km, options);
+    Vec3 a, b;
+    leg_for_clearance(flight, nodes[i], nodes[i + 1], a, b);
+    const SegmentCertificate s = certify_segment(terrain, a, b, clearance_km, options);
     out.lower_km = std::min(out.lower_km, s.lower_km);
     if (s.upper_km < out.upper_km) {
       out.upper_km = s.upper_km;

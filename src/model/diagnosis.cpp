@@ -111,7 +111,7 @@ std::string span_report(const Lattice& lat) {
 // Per reason, the candidate edges from the reachable states of plane k - 1 it removes.
 struct EdgeCounts {
   long clearance = 0, min_seg = 0, climb = 0, dive = 0, threat = 0, no_node = 0, turn = 0,
-       pruned = 0, ceiling = 0;
+       pruned = 0, ceiling = 0, corner = 0;
   // Largest clearance that some candidate edge failing only clearance would still meet.
   double best_edge_clearance = -Lattice::kInfinity;
 };
@@ -141,6 +141,9 @@ void count_edge(EdgeCounts& n, EdgeStatus status, const Lattice& lat, int k, int
       break;
     case EdgeStatus::ceiling:
       ++n.ceiling;
+      break;
+    case EdgeStatus::corner:
+      ++n.corner;
       break;
     case EdgeStatus::ok: {
       const int row = lat.row(k - 1, u), ly = lat.l_y();
@@ -253,6 +256,10 @@ std::string diagnose_unreachable(const Problem& problem, const Lattice& lat, int
   if (c.max_agl_km) {
     os << ", above the ceiling (constraints.max_agl_m less constraints.dem_error_m, "
        << len(*c.max_agl_km) << " above ground) " << e.ceiling;
+  }
+  if (c.flight) {
+    os << ", a corner as flown (vehicle.flight, radius " << len(c.flight->radius_km)
+       << ") not clear near an end " << e.corner;
   }
   os << ".";
   // The lattice's own limits first: when its steps cap the climb or dive below the aircraft's

@@ -12,6 +12,7 @@
 #include "uavplan/core/error.hpp"
 #include "uavplan/geo/geo_raster.hpp"
 #include "uavplan/model/boundary.hpp"
+#include "uavplan/model/flight.hpp"
 #include "uavplan/model/problem.hpp"
 #include "uavplan/model/segment.hpp"
 
@@ -43,6 +44,8 @@ const char* to_string(ConstraintKind kind) {
       return "over_void";
     case ConstraintKind::max_agl:
       return "max_agl";
+    case ConstraintKind::corner:
+      return "corner";
   }
   return "?";
 }
@@ -102,9 +105,13 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
   std::vector<std::int32_t> ids;
   int worst_sample = -1, worst_m = 1;
   VoidTally voids;
+  const FlightModel* flight = c.flight ? &*c.flight : nullptr;
   for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-    const Vec3& a = nodes[i];
-    const Vec3& b = nodes[i + 1];
+    // The altitudes the aircraft may fly: the lower ends for clearance, the higher for the
+    // ceiling (the same as the segment's without an early altitude rule).
+    Vec3 a, b, ha, hb;
+    leg_for_clearance(flight, nodes[i], nodes[i + 1], a, b);
+    leg_for_ceiling(flight, nodes[i], nodes[i + 1], ha, hb);
     const int m = sample_intervals(horizontal_distance(a, b), step);
     xs.resize(static_cast<std::size_t>(m) + 1);
     ys.resize(xs.size());
@@ -131,7 +138,8 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
         }
         continue;
       }
-      ev.source_max_agl_km = std::max(ev.source_max_agl_km, above);
+      ev.source_max_agl_km =
+          std::max(ev.source_max_agl_km, sample_altitude(ha.z, hb.z, k, m) - ground);
       if (above < ev.source_min_clearance_km) {
         ev.source_min_clearance_km = above;
         ev.source_worst_segment = static_cast<int>(i);
@@ -188,11 +196,14 @@ void check_ceiling(const Problem& problem, const Trajectory& nodes, Evaluation& 
   ev.ceiling_checked = true;
   ev.max_agl_km = max_agl;
   ev.ceiling_certified = true;
+  const std::optional<FlightModel>& flight = problem.scenario().constraints.flight;
   for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-    if (below_ceiling(*problem.negated_floor(), nodes[i], nodes[i + 1], max_agl)) continue;
+    Vec3 a, b;  // the segment at the highest altitudes the aircraft may fly it
+    leg_for_ceiling(flight ? &*flight : nullptr, nodes[i], nodes[i + 1], a, b);
+    if (below_ceiling(*problem.negated_floor(), a, b, max_agl)) continue;
     // The full certificate, for the message: where the segment comes closest to breaking it.
     const SegmentCertificate cert =
-        ceiling_certificate(*problem.negated_floor(), nodes[i], nodes[i + 1], max_agl, false);
+        ceiling_certificate(*problem.negated_floor(), a, b, max_agl, false);
     ev.ceiling_certified = false;
     add({ConstraintKind::max_agl, static_cast<int>(i), -1, max_agl - cert.upper_km, max_agl,
          "segment " + std::to_string(i) + " is not proven below the ceiling of " +
@@ -301,6 +312,8 @@ double check_segment(EvaluationRun& run, int i, const Extent& extent, double ste
     }
   }
   const int m = sample_intervals(horizontal_distance(a, b), step);
+  Vec3 lo_a, lo_b;  // the altitudes clearance is judged at (model/flight.hpp)
+  leg_for_clearance(c.flight ? &*c.flight : nullptr, a, b, lo_a, lo_b);
   // A node the boundary rule accepted just outside the map reads the terrain on its edge.
   terrain_profile(run.problem.terrain(), snap_into(a.x, extent.x_min_km, extent.x_max_km),
                   snap_into(a.y, extent.y_min_km, extent.y_max_km),
@@ -310,7 +323,7 @@ double check_segment(EvaluationRun& run, int i, const Extent& extent, double ste
   int worst = -1;
   double worst_margin = std::numeric_limits<double>::infinity();
   for (int k = samples.first; k <= samples.last; ++k) {
-    const double z = sample_altitude(a.z, b.z, k, m);
+    const double z = sample_altitude(lo_a.z, lo_b.z, k, m);
     const double need = ground[k] + c.clearance_km;
     run.ev.min_clearance_km = std::min(run.ev.min_clearance_km, z - ground[k]);
     ++run.ev.samples_checked;
@@ -343,6 +356,81 @@ void check_turns(EvaluationRun& run) {
       run.add({ConstraintKind::max_turn, i, -1, rad_to_deg(turn), run.c.max_turn_deg,
                "node " + std::to_string(i) + " turn " + fmt(rad_to_deg(turn)) + " deg > " +
                    fmt(run.c.max_turn_deg)});
+    }
+  }
+}
+
+// What the corner rule assumes, in one sentence for reports.
+std::string flight_assumption(const FlightModel& f) {
+  const std::string r = fmt(f.radius_km * 1e3) + " m";
+  std::string out = f.corner == CornerRule::turn_radius
+                        ? "fixed wing: tangent arcs of radius " + r +
+                              " at each interior waypoint, d = R tan(turn / 2) before and after it"
+                        : "multirotor: the next waypoint taken within the acceptance radius " + r +
+                              "; the path stays within it of the corner";
+  out += f.altitude == FlightAltitude::linear
+             ? "; altitude linear along each leg"
+             : "; altitude anywhere between a leg's end altitudes (clearance at the lower)";
+  return out;
+}
+
+// Corner i as flown: its d fits its legs with its neighbours' (d_{i-1} + d_i and d_i + d_{i+1}
+// at most the horizontal leg lengths), and its lowest altitude clears the highest ground of the
+// box of the triangle (p_in, corner, p_out) on the planning grid (an upper envelope of the source
+// DEM), and its highest stays under the ceiling over the lowest ground there.
+void check_corners(EvaluationRun& run, const FlightModel& f) {
+  Evaluation& ev = run.ev;
+  ev.flight_checked = true;
+  ev.flight_assumption = flight_assumption(f);
+  const int n = run.count();
+  std::vector<FlownCorner> corners(static_cast<std::size_t>(std::max(0, n)));
+  for (int i = 1; i + 1 < n; ++i) {
+    corners[i] = flown_corner(f, run.nodes[i - 1], run.nodes[i], run.nodes[i + 1]);
+  }
+  for (int i = 1; i + 1 < n; ++i) {
+    const FlownCorner& cn = corners[i];
+    ++ev.corners_checked;
+    ev.corner_max_distance_km = std::max(ev.corner_max_distance_km, cn.d_km);
+    const double before = i > 1 ? corners[i - 1].d_km : 0.0;
+    const double after = i + 2 < n ? corners[i + 1].d_km : 0.0;
+    if (!(cn.d_km + before <= cn.in_km) || !(cn.d_km + after <= cn.out_km)) {
+      const bool in = !(cn.d_km + before <= cn.in_km);
+      run.add({ConstraintKind::corner, i, -1, cn.d_km * 1e3, (in ? cn.in_km : cn.out_km) * 1e3,
+               "corner at node " + std::to_string(i) + " (turn " + fmt(rad_to_deg(cn.turn_rad)) +
+                   " deg) needs d = " + fmt(cn.d_km * 1e3) + " m with radius " +
+                   fmt(f.radius_km * 1e3) + " m, but its " + (in ? "incoming" : "outgoing") +
+                   " leg is " + fmt((in ? cn.in_km : cn.out_km) * 1e3) + " m long" +
+                   ((in ? before : after) > 0.0 ? " and the neighbouring corner takes " +
+                                                      fmt((in ? before : after) * 1e3) + " m of it"
+                                                : "") +
+                   ": the radius cannot fly this turn within the leg"});
+      continue;
+    }
+    const double ground = run.problem.terrain().max_height_in(cn.box);
+    const double margin = cn.z_low_km - ground - run.c.clearance_km;
+    if (margin < ev.corner_min_margin_km) {
+      ev.corner_min_margin_km = margin;
+      ev.corner_worst = i;
+    }
+    if (!(margin >= -kClearanceRoundingKm)) {
+      run.add({ConstraintKind::corner, i, -1, (cn.z_low_km - ground) * 1e3,
+               run.c.clearance_km * 1e3,
+               "corner at node " + std::to_string(i) + " as flown (d = " + fmt(cn.d_km * 1e3) +
+                   " m) may pass at " + fmt(cn.z_low_km * 1e3) + " m, " +
+                   fmt((cn.z_low_km - ground) * 1e3) +
+                   " m above the highest ground near it (planning grid), clearance " +
+                   fmt(run.c.clearance_km * 1e3) + " m required"});
+    }
+    if (run.c.max_agl_km && run.problem.negated_floor() != nullptr) {
+      const double floor = -run.problem.negated_floor()->max_height_in(cn.box);
+      if (!(cn.z_high_km - floor <= *run.c.max_agl_km + kClearanceRoundingKm)) {
+        run.add({ConstraintKind::corner, i, -1, (cn.z_high_km - floor) * 1e3,
+                 *run.c.max_agl_km * 1e3,
+                 "corner at node " + std::to_string(i) + " as flown may rise to " +
+                     fmt((cn.z_high_km - floor) * 1e3) +
+                     " m above the lowest ground near it, over the ceiling of " +
+                     fmt(*run.c.max_agl_km * 1e3) + " m"});
+      }
     }
   }
 }
@@ -427,6 +515,7 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
     cost += check_segment(run, i, extent, step, climb_limit, ground);
   }
   check_turns(run);
+  if (c.flight) check_corners(run, *c.flight);
   // The certified rule: the whole closed segments, S and T included (placement puts them at or
   // above terrain + clearance, up to kClearanceRoundingKm), proven clear over the terrain.
   std::optional<TrajectoryCertificate> cert;
@@ -435,7 +524,8 @@ Evaluation evaluate(const Problem& problem, const Trajectory& nodes,
     if (!options.certified) certify.verdict_only = true;
     const double need =
         c.certified_clearance ? c.clearance_km - kClearanceRoundingKm : c.clearance_km;
-    cert = certify_trajectory(problem.terrain(), nodes, need, certify);
+    cert = certify_trajectory(problem.terrain(), nodes, need, certify,
+                              c.flight ? &*c.flight : nullptr);
   }
   if (c.certified_clearance) apply_certified_rule(run, *cert);
   if (c.max_agl_km && problem.negated_floor() != nullptr) {

@@ -34,6 +34,16 @@ void check_endpoint_off_voids(const SourceRaster& source, const Terrain& grid, c
           "terrain.void_rim_allowance_m");
 }
 
+// The vehicle's flight model in km: its type's corner rule and radius, its altitude rule.
+FlightModel flight_model(const VehicleSpec& v) {
+  FlightModel f;
+  f.corner =
+      v.type == VehicleType::fixed_wing ? CornerRule::turn_radius : CornerRule::acceptance_radius;
+  f.radius_km = v.flight_radius_m() * 1e-3;
+  f.altitude = v.flight->altitude;
+  return f;
+}
+
 }  // namespace
 
 GeoResolution resolve_geo_scenario(const Scenario& in, std::uint64_t max_memory_bytes) {
@@ -91,6 +101,7 @@ GeoResolution resolve_geo_scenario(const Scenario& in, std::uint64_t max_memory_
   s.constraints.z_max_km = g.z_max_m * 1e-3;
   s.constraints.sampling_step_km = g.sampling_step_m * 1e-3;
   s.constraints.certified_clearance = g.clearance_check == ClearanceCheck::certified;
+  if (g.vehicle && g.vehicle->flight) s.constraints.flight = flight_model(*g.vehicle);
   s.threats = Threats{};
   for (const GeoPeak& p : g.gaussian_peaks) {
     GaussianPeak q;

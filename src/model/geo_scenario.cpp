@@ -3,6 +3,8 @@
 // per-field rules are Scenario::validate's (scenario.cpp), the conversion to km geo_resolve's.
 #include "uavplan/model/geo_scenario.hpp"
 
+#include <cmath>
+
 namespace uavplan {
 
 const char* to_string(StageAxis axis) {
@@ -53,6 +55,14 @@ const char* to_string(Firmware firmware) {
       return "ardupilot";
   }
   return "?";
+}
+
+double VehicleSpec::flight_radius_m() const {
+  if (!flight) return 0.0;
+  if (flight->acceptance_radius_m) return *flight->acceptance_radius_m;
+  if (flight->turn_radius_m) return *flight->turn_radius_m;
+  const double bank = flight->bank_deg.value_or(0.0) * M_PI / 180.0;
+  return cruise_speed_mps * cruise_speed_mps / (kGravityMps2 * std::tan(bank));
 }
 
 }  // namespace uavplan

@@ -18,6 +18,7 @@
 #include "uavplan/core/timer.hpp"
 #include "uavplan/model/boundary.hpp"
 #include "uavplan/model/certified.hpp"
+#include "uavplan/model/flight.hpp"
 #include "uavplan/model/scenario.hpp"
 #include "uavplan/model/segment.hpp"
 #include "uavplan/terrain/terrain.hpp"
@@ -37,6 +38,12 @@ bool Lattice::live(int k, int u) const {
   const Plane& p = planes_[k];
   return p.rows[u] >= p.live_row_lo && p.rows[u] <= p.live_row_hi &&
          p.levels[u] >= p.live_level_lo && p.levels[u] <= p.live_level_hi;
+}
+
+double Lattice::corner_distance_km(int k, int row) const {
+  const Plane& p = planes_[k];
+  if (p.corner_d.empty()) return 0.0;
+  return p.corner_d[static_cast<std::size_t>(row - p.turn_row_base)];
 }
 
 bool Lattice::turn_ok(int k, int u, int prev_row, int next_row) const {
@@ -96,6 +103,12 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
   const SampleRange samples = clearance_samples(first, last, m);
   detail::LineClearance line(site_.terrain, c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
                              samples.first, samples.last);
+  // With the early altitude rule the line is judged level at the lower end altitude (still
+  // monotone in both altitudes).
+  const bool early = c.flight && c.flight->altitude == FlightAltitude::early;
+  auto clear = [&](double za, double zb) {
+    return early ? line.clear(std::min(za, zb), std::min(za, zb)) : line.clear(za, zb);
+  };
   // Clearance is monotone in both altitudes (every sample altitude is non-decreasing in za and
   // zb, also in floating point), so the lowest clear target level never rises with the source
   // level and each source level needs only the tests that step below the previous one.
@@ -106,7 +119,7 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
     const Vec3& a = pl.nodes[u];
     const int lev = pl.levels[u];
     if (last) {
-      lowest[lu] = line.clear(a.z, b0.z) ? next.levels[0] : none;
+      lowest[lu] = clear(a.z, b0.z) ? next.levels[0] : none;
       continue;
     }
     // Only live target levels are searched; known_clear stays valid whatever the range, since
@@ -115,7 +128,7 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
     const int hi = std::min({lat.level_max_, lev + lz, next.live_level_hi});
     int low = std::max(lo, std::min(known_clear, hi + 1));
     // The target's own altitude (the boundary rule may have snapped it onto z_max).
-    while (low - 1 >= lo && line.clear(a.z, next.nodes[lat.node_at(k + 1, trow, low - 1)].z)) {
+    while (low - 1 >= lo && clear(a.z, next.nodes[lat.node_at(k + 1, trow, low - 1)].z)) {
       --low;
     }
     if (low <= hi) known_clear = low;
@@ -143,21 +156,41 @@ EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) con
   const std::vector<NoFlyCylinder>& cylinders = site_.scenario.threats.no_fly_cylinders;
   if (!cylinders.empty() && first_cylinder_hit(a, b, cylinders) >= 0) return EdgeStatus::threat;
   if (tlev < lowest) return EdgeStatus::clearance;
+  const FlightModel* flight = c.flight ? &*c.flight : nullptr;
   if (lat.certified_edges_) {
     CertifyOptions certify;
     certify.verdict_only = true;  // only the sign matters for an edge
+    Vec3 lo_a, lo_b;              // the altitudes the aircraft may fly it at (model/flight.hpp)
+    leg_for_clearance(flight, a, b, lo_a, lo_b);
     // Against clearance less the rounding allowance, as the evaluator's certified check.
-    if (certify_segment(site_.terrain, a, b, c.clearance_km - kClearanceRoundingKm, certify)
+    if (certify_segment(site_.terrain, lo_a, lo_b, c.clearance_km - kClearanceRoundingKm, certify)
             .verdict != CertifiedVerdict::clear) {
       return EdgeStatus::clearance;
     }
   }
-  if (c.max_agl_km && site_.negated_floor != nullptr &&
-      !below_ceiling(*site_.negated_floor, a, b, *c.max_agl_km)) {
-    return EdgeStatus::ceiling;
+  if (c.max_agl_km && site_.negated_floor != nullptr) {
+    Vec3 hi_a, hi_b;
+    leg_for_ceiling(flight, a, b, hi_a, hi_b);
+    if (!below_ceiling(*site_.negated_floor, hi_a, hi_b, *c.max_agl_km)) return EdgeStatus::ceiling;
+  }
+  if (flight != nullptr &&
+      (!corner_end_clear(b, a, k, lat.row(k, u)) || !corner_end_clear(a, b, k + 1, trow))) {
+    return EdgeStatus::corner;
   }
   cost = segment_cost(a, b, site_.scenario.cost);
   return EdgeStatus::ok;
+}
+
+bool EdgeChecker::corner_end_clear(const Vec3& a, const Vec3& b, int kb, int rb) const {
+  if (kb == 0 || kb == lat_.planes() - 1) return true;  // S and T are no corners
+  const Lattice::Plane& p = lat_.planes_[kb];
+  const std::size_t i = static_cast<std::size_t>(rb - p.turn_row_base);
+  const Constraints& c = site_.scenario.constraints;
+  double lo, hi;
+  leg_band_near_end(*c.flight, a, b, p.corner_d[i], lo, hi);
+  // Without the evaluator's rounding allowance: whatever the turn, its corner then passes there.
+  if (!(lo >= p.corner_ground[i] + c.clearance_km)) return false;
+  return !c.max_agl_km || p.corner_floor.empty() || hi - p.corner_floor[i] <= *c.max_agl_km;
 }
 
 struct LatticeBuilder {
@@ -256,16 +289,43 @@ struct LatticeBuilder {
     long samples = 0, edges = 0, feasible = 0, pruned = 0;
   };
 
-  // Edge and turn tables of plane k (edges to plane k + 1, turns at plane k).
-  PlaneCounts build_plane(int k) {
+  // The turn rule of a (prev, cur, next) triple: theta_1, and with a flight model a corner
+  // distance d (returned) of at most half of each horizontal leg.
+  bool turn_allowed(const Vec3& pp, const Vec3& cur, const Vec3& np, double max_turn,
+                    double& d) const {
+    const double turn = turn_angle_rad(pp, cur, np);
+    if (!(turn <= max_turn)) return false;
+    const std::optional<FlightModel>& flight = site.scenario.constraints.flight;
+    if (!flight) return true;
+    d = uavplan::corner_distance_km(*flight, turn);
+    return d <= 0.5 * std::min(horizontal_distance(pp, cur), horizontal_distance(cur, np));
+  }
+
+  // With a flight model: the highest ground (and lowest, with a ceiling) within each row's
+  // largest corner distance of the node.
+  void corner_grounds(int k) {
+    Lattice::Plane& pl = lat.planes_[k];
+    if (pl.corner_d.empty()) return;
+    const double x = site.plane_x(k);
+    pl.corner_ground.resize(pl.corner_d.size());
+    if (site.negated_floor != nullptr) pl.corner_floor.resize(pl.corner_d.size());
+    for (std::size_t i = 0; i < pl.corner_d.size(); ++i) {
+      const Extent box =
+          square_around(x, row_y(lat.row_min_ + static_cast<int>(i)), pl.corner_d[i]);
+      pl.corner_ground[i] = site.terrain.max_height_in(box);
+      if (site.negated_floor != nullptr)
+        pl.corner_floor[i] = -site.negated_floor->max_height_in(box);
+    }
+  }
+
+  // Turn table of interior plane k (and its corner figures with a flight model). Every plane's
+  // is built before any edge, since an edge's corner rule reads both of its planes'.
+  void build_turns(int k) {
     const int n = site.n;
     const Constraints& c = site.scenario.constraints;
     const double max_turn = deg_to_rad(c.max_turn_deg);
-    const int ly = lat.l_y_, lz = lat.l_z_;
-    const int dcount = lat.decisions();
+    const int ly = lat.l_y_;
     Lattice::Plane& pl = lat.planes_[k];
-    PlaneCounts counts;
-
     if (k > 0 && k < n - 1) {
       const Lattice::Plane& prev = lat.planes_[k - 1];
       const Lattice::Plane& next = lat.planes_[k + 1];
@@ -273,6 +333,7 @@ struct LatticeBuilder {
       pl.turn_row_base = lat.row_min_;
       const int rows = lat.row_max_ - lat.row_min_ + 1;
       pl.turn.assign(static_cast<std::size_t>(rows) * dy * dy, 0);
+      if (site.scenario.constraints.flight) pl.corner_d.assign(static_cast<std::size_t>(rows), 0.0);
       const double x = site.plane_x(k);
       for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
         cancel.throw_if_cancelled("lattice build");  // (2 l_y + 1)^2 turns per row
@@ -284,12 +345,27 @@ struct LatticeBuilder {
             const int nrow = r + b;
             const Vec3 np =
                 (k + 1 == n - 1) ? next.nodes[0] : Vec3{site.plane_x(k + 1), row_y(nrow), 0.0};
-            const bool ok = turn_angle_rad(pp, cur, np) <= max_turn;
+            double d = 0.0;
+            const bool ok = turn_allowed(pp, cur, np, max_turn, d);
             pl.turn[((r - lat.row_min_) * dy + (a + ly)) * dy + (b + ly)] = ok ? 1 : 0;
+            if (ok && !pl.corner_d.empty()) {
+              double& dmax = pl.corner_d[static_cast<std::size_t>(r - lat.row_min_)];
+              dmax = std::max(dmax, d);
+            }
           }
         }
       }
+      corner_grounds(k);
     }
+  }
+
+  // Edge tables of plane k (edges to plane k + 1).
+  PlaneCounts build_plane(int k) {
+    const int n = site.n;
+    const int ly = lat.l_y_, lz = lat.l_z_;
+    const int dcount = lat.decisions();
+    Lattice::Plane& pl = lat.planes_[k];
+    PlaneCounts counts;
 
     if (k == n - 1 || !lat.has_tables_) return counts;
     // Table rows for the live nodes; the others only count their candidate edges (all pruned).
@@ -382,7 +458,8 @@ MemoryEstimate estimate_lattice_memory(const LatticeShape& s, const LatticeOptio
   // Nodes: position, row, level, clear flag, table slot (slot on every plane but the last).
   e.add(interior * per_plane, sizeof(Vec3) + 2 * sizeof(int) + 1 + sizeof(int));
   e.add(2.0, sizeof(Vec3) + 3 * sizeof(int) + 1);
-  e.add(interior * rows, dy * dy);  // turn tables
+  e.add(interior * rows, dy * dy);             // turn tables
+  e.add(interior * rows, 3 * sizeof(double));  // corner figures (with a flight model)
   e.add(decisions, 2 * sizeof(int));
   // Per worker, one clearance line buffer of m + 1 doubles (detail::LineClearance); m never
   // exceeds kMaxSampleIntervals (sample_intervals refuses more).
@@ -458,6 +535,7 @@ std::shared_ptr<const Lattice> Lattice::build(const LatticeSite& site,
   std::mutex progress_mutex;
   int planes_done = 0;
   ParallelErrors errors;  // an exception in a worker is rethrown here, not std::terminate
+  auto turns = [&](int k) { errors.run(k, [&] { b.build_turns(k); }); };
   auto build = [&](int k) {
     errors.run(k, [&] {
       counts[k] = b.build_plane(k);
@@ -469,17 +547,24 @@ std::shared_ptr<const Lattice> Lattice::build(const LatticeSite& site,
           "lattice: " + std::to_string(planes_done) + " of " + std::to_string(n) + " planes");
     });
   };
-  if (workers == 1) {
-    for (int k = 0; k < n; ++k) build(k);
-  } else {
+  // Two passes over the planes: every turn table first (an edge reads the corner figures of
+  // both its planes), then the edge tables.
+  auto each_plane = [&](auto&& work) {
+    if (workers == 1) {
+      for (int k = 0; k < n; ++k) work(k);
+      return;
+    }
     std::vector<std::thread> pool;
     for (int w = 0; w < workers; ++w) {
       pool.emplace_back([&, w] {
-        for (int k = w; k < n; k += workers) build(k);
+        for (int k = w; k < n; k += workers) work(k);
       });
     }
     for (auto& t : pool) t.join();
-  }
+  };
+  each_plane(turns);
+  errors.rethrow();
+  each_plane(build);
   errors.rethrow();
 
   LatticeStats& st = lat->stats_;
@@ -491,10 +576,13 @@ std::shared_ptr<const Lattice> Lattice::build(const LatticeSite& site,
     st.feasible_edges += counts[k].feasible;
     st.pruned_edges += counts[k].pruned;
     // Capacities, not sizes: what the arrays hold (estimate_lattice_memory bounds this).
-    st.memory_bytes += p.nodes.capacity() * sizeof(Vec3) + p.rows.capacity() * sizeof(int) +
-                       p.levels.capacity() * sizeof(int) + p.clear.capacity() +
-                       p.slot.capacity() * sizeof(int) + p.edge_cost.capacity() * sizeof(double) +
-                       p.edge_status.capacity() * sizeof(EdgeStatus) + p.turn.capacity();
+    st.memory_bytes +=
+        p.nodes.capacity() * sizeof(Vec3) + p.rows.capacity() * sizeof(int) +
+        p.levels.capacity() * sizeof(int) + p.clear.capacity() + p.slot.capacity() * sizeof(int) +
+        p.edge_cost.capacity() * sizeof(double) + p.edge_status.capacity() * sizeof(EdgeStatus) +
+        p.turn.capacity() +
+        (p.corner_d.capacity() + p.corner_ground.capacity() + p.corner_floor.capacity()) *
+            sizeof(double);
   }
   st.tables = options.tables;
   // Without tables nothing is evaluated; the candidate edges are still known from the geometry.

@@ -140,6 +140,43 @@ void validate_void_statement(const GeoRasterOptions& r) {
   }
 }
 
+// The flight model: the corner rule of the vehicle's type (a fixed wing's turn radius, given or
+// from its bank angle; a multirotor's acceptance radius), and a finite radius.
+void validate_flight(const VehicleSpec& v) {
+  const FlightSpec& f = *v.flight;
+  const bool fixed = v.type == VehicleType::fixed_wing;
+  const char* type = fixed ? "\"fixed_wing\"" : "\"multirotor\"";
+  auto refuse = [&](const char* key, double value, const char* what) {
+    throw InputError(std::string("vehicle.flight.") + key, format_number(value),
+                     std::string("applies to ") + what + " only (vehicle.type is " + type + ")");
+  };
+  if (fixed) {
+    if (f.acceptance_radius_m)
+      refuse("acceptance_radius_m", *f.acceptance_radius_m, "a multirotor");
+    if (f.turn_radius_m.has_value() == f.bank_deg.has_value()) {
+      throw InputError("vehicle.flight", f.turn_radius_m ? "both" : "neither",
+                       "a fixed wing needs exactly one of turn_radius_m and bank_deg");
+    }
+    if (f.turn_radius_m) positive("vehicle.flight.turn_radius_m", *f.turn_radius_m);
+    if (f.bank_deg) {
+      finite("vehicle.flight.bank_deg", *f.bank_deg);
+      require(*f.bank_deg > 0.0 && *f.bank_deg < 90.0, "vehicle.flight.bank_deg", *f.bank_deg,
+              "must lie in the open interval (0, 90) degrees");
+    }
+  } else {
+    if (f.turn_radius_m) refuse("turn_radius_m", *f.turn_radius_m, "a fixed wing");
+    if (f.bank_deg) refuse("bank_deg", *f.bank_deg, "a fixed wing");
+    if (!f.acceptance_radius_m) {
+      throw InputError("vehicle.flight.acceptance_radius_m", "", "required for a multirotor");
+    }
+    positive("vehicle.flight.acceptance_radius_m", *f.acceptance_radius_m);
+  }
+  const double r = v.flight_radius_m();
+  require(std::isfinite(r) && r > 0.0 && r < 1e7,
+          fixed && f.bank_deg ? "vehicle.flight.bank_deg" : "vehicle.flight", r,
+          "gives a corner radius (m) that is not a positive number below 1e7");
+}
+
 // Per-field rules of a geo scenario: the geo fields, in metres and degrees, and the unit-free
 // ones (angles, lambda, n, cost), each named by its JSON path.
 void validate_geo_scenario(const Scenario& s) {
@@ -226,6 +263,7 @@ void validate_geo_scenario(const Scenario& s) {
                          "applies to a multirotor only (vehicle.type is \"fixed_wing\")");
       }
     }
+    if (g.vehicle->flight) validate_flight(*g.vehicle);
   }
 }
 

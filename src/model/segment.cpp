@@ -79,12 +79,6 @@ int first_cylinder_hit(const Vec3& a, const Vec3& b, const std::vector<NoFlyCyli
   return -1;
 }
 
-double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double ux = b.x - a.x, uy = b.y - a.y;
-  const double vx = c.x - b.x, vy = c.y - b.y;
-  return std::abs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy));
-}
-
 int sample_intervals(double horizontal_km, double step_km) {
   const double m = std::ceil(horizontal_km / step_km);
   if (!(m <= kMaxSampleIntervals)) {

@@ -3,6 +3,7 @@
 // raster_terrain.cpp: this is arithmetic on the grid alone.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "uavplan/terrain/raster_terrain.hpp"
@@ -84,17 +85,36 @@ double RasterTerrain::piece_curvature_bound(double r_min_km) const {
   return piece_curvature_bound_in(extent(), r_min_km);
 }
 
-double RasterTerrain::piece_curvature_bound_in(const Extent& box, double) const {
-  // d^2 z / ds^2 of z00 + A tx + B ty + E tx ty along direction u is 2 E ux uy / (cx cy), at
-  // most |E| / (cx cy). Cell (c, row) spans centres c .. c + 1 and row .. row + 1; it meets the
-  // box when those ranges overlap the box's (in fractional cell coordinates).
+RasterTerrain::CellRange RasterTerrain::cells_meeting(const Extent& box) const {
+  // Cell (c, row) spans centres c .. c + 1 and row .. row + 1; it meets the box when those
+  // ranges overlap the box's (in fractional cell coordinates). Clamped to the grid, as
+  // height_km clamps points onto it.
   const auto first = [](double f, int n) {
     return std::clamp(static_cast<int>(std::floor(f)), 0, std::max(0, n - 2));
   };
-  const int c0 = first((box.x_min_km - x0_km_) / cell_x_km_, cols_);
-  const int c1 = first((box.x_max_km - x0_km_) / cell_x_km_, cols_);
-  const int r0 = first((box.y_min_km - y0_km_) / cell_y_km_, rows_);
-  const int r1 = first((box.y_max_km - y0_km_) / cell_y_km_, rows_);
+  return {first((box.x_min_km - x0_km_) / cell_x_km_, cols_),
+          first((box.x_max_km - x0_km_) / cell_x_km_, cols_),
+          first((box.y_min_km - y0_km_) / cell_y_km_, rows_),
+          first((box.y_max_km - y0_km_) / cell_y_km_, rows_)};
+}
+
+double RasterTerrain::max_height_in(const Extent& box) const {
+  // A bilinear cell is a convex combination of its four corners, so none of its points is higher.
+  const CellRange cells = cells_meeting(box);
+  double top = -std::numeric_limits<double>::infinity();
+  for (int row = cells.r0; row <= std::min(cells.r1 + 1, rows_ - 1); ++row) {
+    for (int c = cells.c0; c <= std::min(cells.c1 + 1, cols_ - 1); ++c) {
+      top = std::max(top, value(c, row));
+    }
+  }
+  return top;
+}
+
+double RasterTerrain::piece_curvature_bound_in(const Extent& box, double) const {
+  // d^2 z / ds^2 of z00 + A tx + B ty + E tx ty along direction u is 2 E ux uy / (cx cy), at
+  // most |E| / (cx cy).
+  const CellRange cells = cells_meeting(box);
+  const int c0 = cells.c0, c1 = cells.c1, r0 = cells.r0, r1 = cells.r1;
   double e = 0.0;
   for (int row = r0; row <= r1 && row + 1 < rows_; ++row) {
     for (int c = c0; c <= c1 && c + 1 < cols_; ++c) {

@@ -49,6 +49,33 @@ double GaussianPeaksTerrain::height_km(double x, double y) const {
   return z2;
 }
 
+double GaussianPeak::max_in(const Extent& box) const {
+  // exp(-u^2 - v^2) is separable and falls with |u| and |v|: its largest value over the box is at
+  // the point nearest the apex, its smallest at the corner farthest from it.
+  const auto nearest = [](double c, double lo, double hi) { return std::clamp(c, lo, hi); };
+  const auto farthest = [](double c, double lo, double hi) {
+    return std::abs(lo - c) > std::abs(hi - c) ? lo : hi;
+  };
+  if (h_km >= 0.0) {
+    return height_km(nearest(x0_km, box.x_min_km, box.x_max_km),
+                     nearest(y0_km, box.y_min_km, box.y_max_km));
+  }
+  return height_km(farthest(x0_km, box.x_min_km, box.x_max_km),
+                   farthest(y0_km, box.y_min_km, box.y_max_km));
+}
+
+double GaussianPeaksTerrain::max_height_in(const Extent& box) const {
+  // A sum is at most the sum of its terms' maxima; the rounding of exp is covered by a relative
+  // allowance.
+  double top = 0.0;
+  for (const GaussianPeak& p : peaks_) top += p.max_in(box);
+  return top + 1e-12 * (1.0 + std::abs(top));
+}
+
+double ThreatTerrain::max_height_in(const Extent& box) const {
+  return std::max(base_->max_height_in(box), peaks_.max_height_in(box));
+}
+
 double GaussianPeaksTerrain::slope_bound() const {
   double bound = 0.0;
   for (const GaussianPeak& p : peaks_) bound += p.slope_bound();

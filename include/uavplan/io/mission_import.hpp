@@ -30,12 +30,17 @@ struct MissionWaypoint {
   double lon_deg = 0.0;
   double lat_deg = 0.0;
   double alt_amsl_m = 0.0;
+  // MAV_CMD_NAV_WAYPOINT param 2 (0: none or the autopilot's default): judged against the
+  // scenario's flight model by mission_to_local.
+  double acceptance_m = 0.0;
+  std::string where;  // the item as the file names it ("mission.items[3]", "line 4")
 };
 
 struct Mission {
   TrackFormat format = TrackFormat::csv;
   std::vector<MissionWaypoint> waypoints;  // the straight legs' vertices, in flight order
   std::vector<std::string> notes;          // what was read but not judged (a take-off item, ...)
+  std::string source;                      // the file read
 };
 
 // Reads a mission file (format csv, qgc, wpl or geojson). InputError naming the file, the line
@@ -44,7 +49,10 @@ struct Mission {
 Mission read_mission(const std::string& path, TrackFormat format);
 
 // The waypoints in the problem's local frame (km, z AMSL), for evaluate(). InputError (field
-// "--scenario") when the problem is not geo-referenced.
+// "--scenario") when the problem is not geo-referenced; InputError naming the waypoint when its
+// acceptance radius (param 2) is not the corner the scenario's flight model judges
+// (vehicle.flight: at most its acceptance radius, or a fixed wing's R tan(turn / 2), at each
+// interior waypoint; none at all without a flight model).
 Trajectory mission_to_local(const Problem& problem, const Mission& mission);
 
 }  // namespace uavplan

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "uavplan/core/vec3.hpp"
+#include "uavplan/model/flight.hpp"
 #include "uavplan/terrain/terrain.hpp"
 
 namespace uavplan {
@@ -66,8 +67,11 @@ struct TrajectoryCertificate {
 
 // Every segment of the trajectory. The verdict is violated if any segment is, else undecided
 // if any segment is, else clear.
+// With a flight model whose altitude rule is early (model/flight.hpp), each segment is certified
+// level at the lower of its end altitudes, as the aircraft may fly it.
 TrajectoryCertificate certify_trajectory(const Terrain& terrain, const Trajectory& nodes,
-                                         double clearance_km, const CertifyOptions& options = {});
+                                         double clearance_km, const CertifyOptions& options = {},
+                                         const FlightModel* flight = nullptr);
 
 // The ceiling rule: z - floor <= max_agl_km (+ kClearanceRoundingKm) at every point of the
 // segment, the floor given negated (a lower bound of the ground, GeoRaster::negated_floor). It

@@ -22,7 +22,9 @@ using Trajectory = std::vector<Vec3>;
 // source check (geo scenarios) is below the source DEM + clearance; over_void: a leg's ground
 // depends on a no-data void whose ground no statement bounds (unknown ground); max_agl: a
 // segment rises above constraints.max_agl_m over the ground (certified against the lower
-// envelope of the source, or seen by the source check).
+// envelope of the source, or seen by the source check); corner: with a flight model, an interior
+// waypoint whose turn the radius cannot fly within its legs, or whose flown corner is not proven
+// clear (or below the ceiling) over the planning grid.
 enum class ConstraintKind {
   endpoint,
   min_segment,
@@ -35,7 +37,8 @@ enum class ConstraintKind {
   off_map,
   source_clearance,
   over_void,
-  max_agl
+  max_agl,
+  corner  // a corner of the path as flown (vehicle.flight) that cannot be flown or is not clear
 };
 
 const char* to_string(ConstraintKind kind);
@@ -117,6 +120,15 @@ struct Evaluation {
   // constraints.dem_error_m (geo scenarios): already added to the clearance and taken off the
   // ceiling above; reported so that a reader knows what the figures include.
   double dem_error_km = 0.0;
+  // The path as flown (constraints.flight): the corners judged, the lowest margin of a corner's
+  // lowest altitude over the highest ground of its box (planning grid, less clearance), the
+  // largest corner distance d, and one sentence of what was assumed ("" without a flight model).
+  bool flight_checked = false;
+  long corners_checked = 0;
+  double corner_min_margin_km = std::numeric_limits<double>::infinity();
+  int corner_worst = -1;
+  double corner_max_distance_km = 0.0;
+  std::string flight_assumption;
 };
 
 struct EvaluateOptions {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "uavplan/geo/geo_raster.hpp"
+#include "uavplan/model/flight.hpp"
 
 namespace uavplan {
 
@@ -46,9 +47,24 @@ struct GeoPeak {  // paper eq. 2, positioned by lon/lat; x1/y1 along the local a
 
 // The aircraft a mission is written for (scenario section "vehicle"): it fills the QGC .plan
 // fields an autopilot or QGroundControl reads (vehicle and firmware type, speeds, a take-off
-// item). It changes nothing in the planning model: the limits stay in "constraints".
+// item). Its flight model, when given, is part of the planning model (the path as flown is
+// certified); the rest changes nothing in it: the limits stay in "constraints".
 enum class VehicleType { multirotor, fixed_wing };
 enum class Firmware { px4, ardupilot };
+
+// How the aircraft flies its waypoints (vehicle.flight; model/flight.hpp): a fixed wing turns on
+// arcs of turn_radius_m, or of the radius its cruise speed gives at bank_deg (one of the two); a
+// multirotor switches to the next waypoint inside acceptance_radius_m. Absent from the scenario:
+// the polyline itself is judged, as the problem statement says.
+struct FlightSpec {
+  std::optional<double> turn_radius_m;
+  std::optional<double> bank_deg;
+  std::optional<double> acceptance_radius_m;
+  FlightAltitude altitude = FlightAltitude::linear;
+};
+
+// Standard gravity, for the turn radius v^2 / (g tan(bank)).
+constexpr double kGravityMps2 = 9.80665;
 
 struct VehicleSpec {
   VehicleType type = VehicleType::fixed_wing;
@@ -57,6 +73,9 @@ struct VehicleSpec {
   // Multirotor only; absent: QGroundControl's own default (5 m/s).
   std::optional<double> hover_speed_mps;
   bool takeoff = false;  // a MAV_CMD_NAV_TAKEOFF item to S's altitude before the first waypoint
+  std::optional<FlightSpec> flight;
+  // The corner distance rule's radius in metres (turn radius or acceptance radius), from flight.
+  double flight_radius_m() const;
 };
 
 struct GeoSpec {

@@ -64,7 +64,10 @@ enum class EdgeStatus : std::uint8_t {
   threat,
   max_dive,
   pruned,
-  ceiling  // above constraints.max_agl_m over the ground somewhere along the segment
+  ceiling,  // above constraints.max_agl_m over the ground somewhere along the segment
+  // With a flight model: near one of its interior ends (within the largest corner distance d of
+  // any turn allowed there) the flown path may be below clearance (or above the ceiling).
+  corner
 
 };
 
@@ -164,9 +167,14 @@ class Lattice {
   }
   // Turning angle at node u of interior plane k, arriving from row prev_row of plane k - 1 and
   // leaving to row next_row of plane k + 1, within theta_1. Rows must be within l_y of row(k, u).
+  // With a flight model, also: the corner distance d of that turn is at most half of each of the
+  // two horizontal legs (so neighbouring corners never overlap; model/flight.hpp).
   bool turn_ok(int k, int u, int prev_row, int next_row) const;
   // Node clearance: z >= terrain + clearance (interior planes; endpoints are placed clear).
   bool node_clear(int k, int u) const { return planes_[k].clear[u] != 0; }
+  // With a flight model, at row `row` of interior plane k: the largest corner distance d of a
+  // turn turn_ok allows there (0 at S and T, which are no corners).
+  double corner_distance_km(int k, int row) const;
   // Whether some S-T path of the lattice can visit node u of plane k, by the perturbation limits
   // alone: |row - row(S)| <= l_y k, |row - row(T)| <= l_y (planes() - 1 - k), likewise levels.
   bool live(int k, int u) const;
@@ -195,6 +203,10 @@ class Lattice {
     std::vector<EdgeStatus> edge_status;
     std::vector<std::uint8_t> turn;  // [row - row_base][di_in][di_out], interior planes
     int turn_row_base = 0;
+    // With a flight model, per row - row_base of an interior plane: the largest corner distance
+    // an allowed turn takes, and the highest ground (planning grid) and lowest ground (lower
+    // envelope, with a ceiling) within it of the node (the square of half-width d around it).
+    std::vector<double> corner_d, corner_ground, corner_floor;
     // Live rows and levels (see live()); an empty range when the plane has no live node.
     int live_row_lo = 0, live_row_hi = -1, live_level_lo = 0, live_level_hi = -1;
   };
@@ -235,6 +247,9 @@ class EdgeChecker {
   EdgeStatus check(int k, int u, int d, int lowest, double& cost) const;
 
  private:
+  // With a flight model: the corner rule at end b (node of plane kb, row rb) of the leg a -> b,
+  // conservatively for every turn allowed there (Lattice::corner_distance_km).
+  bool corner_end_clear(const Vec3& a, const Vec3& b, int kb, int rb) const;
   LatticeSite site_;
   const Lattice& lat_;
   ClimbLimit climb_;

@@ -60,6 +60,9 @@ struct Constraints {
   // z - ground <= max_agl_km along the whole of every segment, judged against the lower
   // envelope of the source DEM. Absent: no ceiling.
   std::optional<double> max_agl_km = std::nullopt;
+  // The path as flown (geo scenarios, vehicle.flight; model/flight.hpp): corners and the
+  // altitude between waypoints judged as the autopilot flies them. Absent: the polyline.
+  std::optional<FlightModel> flight = std::nullopt;
 };
 
 struct CostWeights {

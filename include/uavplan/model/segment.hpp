@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "uavplan/core/vec3.hpp"
+#include "uavplan/model/flight.hpp"
 #include "uavplan/model/scenario.hpp"
 #include "uavplan/terrain/no_fly.hpp"
 #include "uavplan/terrain/terrain.hpp"
@@ -51,8 +52,7 @@ bool segment_hits_cylinder(const Vec3& a, const Vec3& b, const NoFlyCylinder& c)
 // Index of the first cylinder the segment enters, -1 when none.
 int first_cylinder_hit(const Vec3& a, const Vec3& b, const std::vector<NoFlyCylinder>& cylinders);
 
-// Angle between the horizontal projections of a->b and b->c, radians in [0, pi].
-double turn_angle_rad(const Vec3& a, const Vec3& b, const Vec3& c);
+// turn_angle_rad (the turning angle at b) is declared in model/flight.hpp, below this header.
 
 // Most sampling intervals one segment may have: the sample buffers (m + 1 doubles per line)
 // stay under 80 MB and every sample index is an int. Problem::build refuses a sampling step

@@ -50,6 +50,8 @@ class RasterTerrain final : public Terrain {
   double piece_curvature_bound(double r_min_km) const override;
   // The same over the cells that meet `box` (clamped to the grid).
   double piece_curvature_bound_in(const Extent& box, double r_min_km) const override;
+  // The largest grid value of the cells that meet `box` (clamped to the grid).
+  double max_height_in(const Extent& box) const override;
   int cols() const { return cols_; }
   int rows() const { return rows_; }
   // The grid, for exact cell-by-cell work (model/certified.hpp): cell centre (c, r) is at
@@ -68,6 +70,11 @@ class RasterTerrain final : public Terrain {
     double ty;
   };
   Cell locate(double x, double y) const;
+  // The cells (c0..c1, r0..r1, by south-west corner) that meet a box, clamped to the grid.
+  struct CellRange {
+    int c0, c1, r0, r1;
+  };
+  CellRange cells_meeting(const Extent& box) const;
 
   int cols_;
   int rows_;

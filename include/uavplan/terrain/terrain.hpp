@@ -5,6 +5,7 @@
 // class.
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -91,6 +92,20 @@ class Terrain {
   virtual double piece_curvature_bound_in(const Extent& box, double r_min_km) const {
     (void)box;
     return piece_curvature_bound(r_min_km);
+  }
+  // An upper bound of height_km over the box (points outside the extent read as height_km reads
+  // them), for the corners of the path as flown (model/flight.hpp). A raster: the largest grid
+  // value of the cells that meet the box (a bilinear cell never exceeds its corners). Default:
+  // the height at the box's centre plus slope_bound() times its half-diagonal (+inf when no slope
+  // bound is known), true of any surface with that Lipschitz constant.
+  virtual double max_height_in(const Extent& box) const {
+    const double cx = 0.5 * (box.x_min_km + box.x_max_km), cy = 0.5 * (box.y_min_km + box.y_max_km);
+    const double half = 0.5 * std::hypot(box.x_max_km - box.x_min_km, box.y_max_km - box.y_min_km);
+    const double slope = slope_bound();
+    if (!(slope < std::numeric_limits<double>::infinity())) {
+      return std::numeric_limits<double>::infinity();
+    }
+    return height_km(cx, cy) + slope * half;
   }
   // The exact minimum over the closed segment a -> b of a.z + (b.z - a.z) t - clearance_km -
   // height_km(a + (b - a) t), for a surface whose structure allows it (a bilinear raster: a

@@ -24,6 +24,8 @@ struct GaussianPeak {
   double slope_bound() const;
   // |h| sqrt(2/e) |(ux / x1, uy / y1)|: the largest slope of eq. 2's term along direction u.
   double slope_bound_along(double ux, double uy) const;
+  // The largest value of this term over the box.
+  double max_in(const Extent& box) const;
   // Adds this term's gradient to (gx, gy); returns its height.
   double add_gradient(double x_km, double y_km, double& gx, double& gy) const;
 };
@@ -52,6 +54,8 @@ class GaussianPeaksTerrain final : public Terrain {
   // Sum of 2 |h| / min(x1, y1)^2 (docs/refinement.md §2); no singular point, so r_min_km is
   // not used.
   double curvature_bound(double r_min_km) const override;
+  // The sum of each peak's largest value over the box.
+  double max_height_in(const Extent& box) const override;
   std::string describe() const override;
   const std::vector<GaussianPeak>& peaks() const { return peaks_; }
 
@@ -77,6 +81,8 @@ class ThreatTerrain final : public Terrain {
   double piece_curvature_bound(double r_min_km) const override;
   // The base's bound inside the box, the peaks' everywhere (they are smooth and few).
   double piece_curvature_bound_in(const Extent& box, double r_min_km) const override;
+  // The larger of the base's and the peaks' bounds (eq. 3).
+  double max_height_in(const Extent& box) const override;
   // {base, peaks}; the peaks are left out when there are none.
   MaxOf max_of() const override;
   // z2 alone (sum of the peaks, eq. 2).
