@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "geo_test_util.hpp"
@@ -290,15 +291,47 @@ TEST_P(FlownPath, FixedWingArcsClearTheSourceDem) {
   const double clearance_m = j["constraints"]["clearance_m"].get<double>();
   const IndependentDem dem(geo_test::data_file(c.file));
   j["vehicle"] = fixed_wing("early");
-  PlanResult r;
-  const FlownCheck f = plan_and_fly(j, dem, r);
-  ASSERT_EQ(r.status, PlanStatus::solved);
+  const Problem problem = Problem::build(scenario_from_json(j));
+  const PlanResult r = make_planner("astar")->plan(problem, PlanRequest{});
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  const FlownCheck f = check_flown(waypoints(problem, r), kRadiusM, clearance_m, dem);
   ASSERT_TRUE(r.evaluation.feasible);
   EXPECT_TRUE(r.evaluation.flight_checked);
   EXPECT_EQ(r.evaluation.corners_checked, static_cast<long>(r.nodes.size()) - 2);
   EXPECT_GT(f.samples, 100);
   EXPECT_EQ(f.below, 0) << c.label << ": flown min clearance " << f.min_clearance_m << " m";
   EXPECT_GE(f.min_clearance_m, clearance_m - 1e-3) << c.label;
+  // The mission carries each interior corner's d = R tan(turn / 2) (rounded down to the cm) as
+  // waypoint param 2, and eval of it, with the model, passes.
+  uavplan_test::TempDir dir("flight_fw");
+  for (const auto& [format, read_as, ext] :
+       {std::tuple{MissionFormat::qgc, TrackFormat::qgc, "m.plan"},
+        std::tuple{MissionFormat::wpl, TrackFormat::wpl, "m.waypoints"}}) {
+    const std::string file = dir.file(ext);
+    export_mission(result_to_json(problem, r), "result.json", format, file, {});
+    const Evaluation back =
+        evaluate(problem, mission_to_local(problem, read_mission(file, read_as)));
+    EXPECT_TRUE(back.feasible) << c.label << " " << ext;
+  }
+  json qgc;
+  std::ifstream(dir.file("m.plan")) >> qgc;
+  const std::vector<LonLatAlt> wp = waypoints(problem, r);
+  std::size_t i = 0;
+  for (const json& item : qgc["mission"]["items"]) {
+    if (item["command"] != 16) continue;
+    double want = 0.0;
+    if (i > 0 && i + 1 < wp.size()) {
+      double e1, n1, e2, n2;
+      geo_test::east_north_m(wp[i - 1], wp[i], e1, n1);
+      geo_test::east_north_m(wp[i], wp[i + 1], e2, n2);
+      const double turn = std::atan2(std::abs(e1 * n2 - n1 * e2), e1 * e2 + n1 * n2);
+      want = kRadiusM * std::tan(0.5 * turn);
+    }
+    EXPECT_NEAR(item["params"][1].get<double>(), want, 0.011) << c.label << " waypoint " << i;
+    EXPECT_LE(item["params"][1].get<double>(), want + 1e-3) << c.label << " waypoint " << i;
+    ++i;
+  }
+  EXPECT_EQ(i, wp.size());
   std::cout << c.label << " with vehicle.flight: flown min clearance " << f.min_clearance_m
             << " m over " << f.samples << " samples, " << f.corners << " corners\n";
 }
