@@ -351,6 +351,29 @@ TEST(FlownPathCheck, FlagsThePlanMadeWithoutTheFlightModel) {
   EXPECT_GT(f.below, 0) << "flown min clearance " << f.min_clearance_m << " m";
 }
 
+// Every lattice planner enforces the corner rule through the same turn and edge checks: DP and A*
+// find the same optimum, and no planner returns a trajectory the evaluator rejects.
+TEST(FlightCorners, EveryLatticePlannerReturnsCertifiedCorners) {
+  UAVPLAN_REQUIRE_DATA();
+  const Problem p = Problem::build(scenario_from_json(boulder_with(fixed_wing("linear"))));
+  PlanRequest req;
+  req.seed = 3;
+  const PlanResult astar = make_planner("astar")->plan(p, req);
+  const PlanResult dp = make_planner("dp")->plan(p, req);
+  ASSERT_EQ(astar.status, PlanStatus::solved) << astar.message;
+  ASSERT_EQ(dp.status, PlanStatus::solved) << dp.message;
+  EXPECT_NEAR(astar.evaluation.cost, dp.evaluation.cost, 1e-9);
+  for (const char* name : {"astar", "dp", "ga", "dpga"}) {
+    json options = json::object();
+    if (std::string(name) == "dpga") options["q"] = std::min(4, p.n() - 1);
+    const PlanResult r = make_planner(name, options)->plan(p, req);
+    if (r.status != PlanStatus::solved) continue;  // GA may miss; it must not return bad corners
+    EXPECT_TRUE(r.evaluation.feasible) << name;
+    EXPECT_TRUE(evaluate(p, r.nodes).feasible) << name;
+    EXPECT_EQ(r.evaluation.corners_checked, static_cast<long>(r.nodes.size()) - 2) << name;
+  }
+}
+
 // ---- A multirotor's acceptance radius. ----
 
 // Boulder with a multirotor that takes each waypoint within 5 m: the planned corners are judged,
