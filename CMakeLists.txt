@@ -33,6 +33,8 @@ find_package(GDAL CONFIG REQUIRED)
 # libzip: the consistency check of zip archives before GDAL reads them (the GDAL module only).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# PROJ's C API for the geoid grids (vertical datums; the GDAL module alone links it).
+find_package(PROJ CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Continuous refinement (src/refine): Debian's libnlopt-cxx-dev ships NLoptConfig.cmake twice
@@ -84,7 +86,7 @@ target_compile_options(uavplan PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 # beside the CLI (the first place the loader looks) and installed to <libdir>/uavplan.
 add_library(uavplan_gdal MODULE src/terrain/gdal_module/gdal_module.cpp)
 target_include_directories(uavplan_gdal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(uavplan_gdal PRIVATE GDAL::GDAL PkgConfig::LIBZIP)
+target_link_libraries(uavplan_gdal PRIVATE GDAL::GDAL PkgConfig::LIBZIP PROJ::proj)
 target_compile_features(uavplan_gdal PRIVATE cxx_std_20)
 target_compile_options(uavplan_gdal PRIVATE -Wall -Wextra -Wpedantic)
 # Only the entry (uavplan_gdal_backend) is exported: a smaller dynamic symbol table to resolve.

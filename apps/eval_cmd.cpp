@@ -51,7 +51,7 @@ int run_eval(const EvalArgs& args) {
   options.max_memory_bytes = memory_limit(args.max_memory);
   const Problem problem = Problem::build(scenario, options);
   // Missions: lon/lat/AMSL into the problem's local frame, the one the planner worked in.
-  if (mission) nodes = mission_to_local(problem, *mission);
+  if (mission) nodes = mission_to_local(problem, *mission, &mission->notes);
   EvaluateOptions eval_options;
   eval_options.certified = args.certified;
   const Evaluation e = evaluate(problem, nodes, eval_options);

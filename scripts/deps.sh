@@ -66,3 +66,7 @@ uavplan_build() {
 
 # `batch` across MPI ranks (uavplan-mpi, optional in the build) and its mpirun tests.
 UAVPLAN_PACKAGES_TEST+=(libopenmpi-dev openmpi-bin)
+
+# PROJ's C API and its EGM96 geoid grid (terrain.vertical_datum, mission.altitude_datum; the GDAL
+# module links PROJ).
+UAVPLAN_PACKAGES_BUILD+=(libproj-dev proj-data)

@@ -60,8 +60,10 @@ uavplan_add_test(test_astar)
 uavplan_add_test(test_gdal_module)
 # Every mission format of every planner's result on every DEM passes eval (boundary margins).
 uavplan_add_test(test_mission_roundtrip)
+# Vertical datums: exported altitudes against PROJ's own transformation, eval converts back.
+uavplan_add_test(test_vertical_datum)
 foreach(t test_geo test_export test_threats test_weakening test_source_truth test_astar
-          test_gdal_module test_mission_roundtrip)
+          test_gdal_module test_mission_roundtrip test_vertical_datum)
   target_compile_definitions(${t} PRIVATE UAVPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data/dem"
                                           UAVPLAN_CLI="$<TARGET_FILE:uavplan_cli>")
   add_dependencies(${t} uavplan_cli)

@@ -75,6 +75,33 @@ VehicleSpec vehicle_from_json(const nlohmann::json& j, const std::string& path) 
   return v;
 }
 
+MissionDatums datums_from_json(const nlohmann::json& scenario, const std::string& path) {
+  MissionDatums out;
+  auto text_at = [&](const char* section, const char* key) -> const json* {
+    if (!scenario.is_object() || !scenario.contains(section)) return nullptr;
+    const json& s = scenario[section];
+    if (!s.is_object() || !s.contains(key)) return nullptr;
+    const json& v = s[key];
+    if (!v.is_string()) {
+      throw InputError(path + "." + section + "." + key, quote_value(v), "expected a string");
+    }
+    return &v;
+  };
+  const std::string dem_key = path + ".terrain.vertical_datum";
+  const std::string mission_key = path + ".mission.altitude_datum";
+  if (const json* v = text_at("terrain", "vertical_datum")) {
+    out.dem = parse_vertical_datum(v->get<std::string>(), dem_key);
+  }
+  out.mission = out.dem;
+  if (const json* v = text_at("mission", "altitude_datum")) {
+    out.mission = parse_vertical_datum(v->get<std::string>(), mission_key);
+    if (out.dem == VerticalDatum::unstated) {
+      throw InputError(mission_key, quote_value(*v), "needs " + dem_key + " to convert from");
+    }
+  }
+  return out;
+}
+
 bool is_geo_scenario_json(const nlohmann::json& j) {
   if (!j.is_object()) return false;
   auto t = j.find("terrain");
@@ -99,7 +126,7 @@ void read_geo_terrain(const ObjectReader& root, const std::string& base_dir, Geo
                      "terrain.void_rim_allowance_m to fly over them");
   }
   t.allow_only({"kind", "path", "nodata", "void_ground_max_m", "void_rim_allowance_m", "cell_m",
-                "crs", "allow_remote"},
+                "crs", "allow_remote", "vertical_datum"},
                " for kind \"geo_raster\"");
   if (t.find("allow_remote") != nullptr) g.raster.allow_remote = t.boolean("allow_remote");
   std::filesystem::path p(t.string("path"));
@@ -136,6 +163,9 @@ void read_geo_terrain(const ObjectReader& root, const std::string& base_dir, Geo
   g.raster.void_ground_max_m = optional_number(t, "void_ground_max_m");
   g.raster.void_rim_allowance_m = optional_number(t, "void_rim_allowance_m");
   g.raster.cell_m = optional_number(t, "cell_m");
+  if (t.find("vertical_datum") != nullptr) {
+    g.vertical_datum = parse_vertical_datum(t.string("vertical_datum"), t.child("vertical_datum"));
+  }
   if (t.find("crs") != nullptr) {
     g.raster.crs = t.string("crs");
     if (g.raster.crs.empty()) {
@@ -216,18 +246,35 @@ void read_geo_constraints(const ObjectReader& root, Scenario& s, GeoSpec& g) {
   if (const auto e = optional_number(c, "dem_error_m")) g.dem_error_m = *e;
 }
 
+// mission: what the exported altitudes are heights above. Converting needs the DEM's own datum.
+void read_geo_mission(const ObjectReader& root, GeoSpec& g) {
+  if (root.find("mission") == nullptr) return;
+  const ObjectReader m = root.object("mission");
+  m.allow_only({"altitude_datum"});
+  const std::string text = m.string("altitude_datum");
+  g.altitude_datum = parse_vertical_datum(text, m.child("altitude_datum"));
+  if (g.vertical_datum == VerticalDatum::unstated) {
+    throw InputError(
+        m.child("altitude_datum"), "\"" + text + "\"",
+        "needs terrain.vertical_datum, the datum of the DEM's heights (\"egm96\" "
+        "for SRTM and DTED, \"ellipsoid\"), to convert the mission's altitudes from "
+        "it; state it, or leave mission.altitude_datum out to write the DEM's heights");
+  }
+}
+
 }  // namespace
 
 Scenario geo_scenario_from_json(const nlohmann::json& j, const std::string& base_dir) {
   const ObjectReader root(j, "");
   root.allow_only({"name", "terrain", "frame", "threats", "start", "target", "lattice",
-                   "constraints", "cost", "vehicle"},
+                   "constraints", "cost", "vehicle", "mission"},
                   " for a geo scenario (terrain.kind \"geo_raster\")");
   Scenario s;
   GeoSpec g;
   s.name = root.find("name") != nullptr ? root.string("name") : "unnamed";
 
   read_geo_terrain(root, base_dir, g);
+  read_geo_mission(root, g);
   read_geo_frame(root, g);
   read_geo_threats(root, g);
   g.start = read_endpoint(root.object("start"));
@@ -267,6 +314,9 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
   }
   if (g.raster.cell_m) terrain["cell_m"] = *g.raster.cell_m;
   if (!g.raster.crs.empty()) terrain["crs"] = g.raster.crs;
+  if (g.vertical_datum != VerticalDatum::unstated) {
+    terrain["vertical_datum"] = to_string(g.vertical_datum);
+  }
   // The optional keys are written when they differ from their defaults, so that a scenario
   // read and written back is the file the user wrote.
   const GeoSpec defaults;
@@ -335,6 +385,7 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
     vehicle["takeoff"] = v.takeoff;
     out["vehicle"] = vehicle;
   }
+  if (g.altitude_datum) out["mission"] = {{"altitude_datum", to_string(*g.altitude_datum)}};
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/geo/geo_frame.hpp"
 #include "uavplan/geo/geo_raster.hpp"
+#include "uavplan/geo/vertical_datum.hpp"
 #include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/geo_frame_json.hpp"
 #include "uavplan/io/result_file.hpp"
@@ -62,6 +63,7 @@ struct LineLabel {
   std::string status;
   bool feasible = false;
   std::string warning;
+  VerticalDatum datum = VerticalDatum::unstated;  // what the altitudes are heights above
 };
 
 void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& out,
@@ -73,9 +75,11 @@ void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& ou
   // "Name" and "Description" are the fields OGR's KML driver writes as <name> and <description>.
   detail::GdalLineFeature feature;
   feature.name = label.name;
-  feature.description = label.warning.empty()
-                            ? "uavplan result: status " + label.status + ", feasible"
-                            : label.warning;
+  feature.description =
+      (label.warning.empty() ? "uavplan result: status " + label.status + ", feasible"
+                             : label.warning) +
+      "; altitudes above " + describe(label.datum);
+  feature.altitude_datum = to_string(label.datum);
   feature.status = label.status;
   feature.feasible = label.feasible;
   // Altitudes rounded up at the writer's 9 decimals (COORDINATE_PRECISION below).
@@ -94,10 +98,21 @@ void write_ogr_line(const std::vector<MissionNode>& nodes, const std::string& ou
 json geo_result_json(const Problem& problem, const Trajectory& nodes) {
   const GeoFrame& frame = *problem.geo_frame();
   const GeoRasterInfo& r = problem.geo_raster_info();
-  json list = json::array();
+  const GeoSpec& g = *problem.scenario().geo;
+  std::vector<double> lons, lats;
   for (const Vec3& p : nodes) {
     double lon, lat;
     frame.to_geo(p.x, p.y, lon, lat);
+    lons.push_back(lon), lats.push_back(lat);
+  }
+  // The altitude the mission states (export's), beside the model's, when the datums differ.
+  const bool convert = g.mission_datum() != g.vertical_datum;
+  const std::vector<double> shift =
+      vertical_shift_m(g.vertical_datum, g.mission_datum(), lons, lats);
+  json list = json::array();
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const Vec3& p = nodes[i];
+    const double lon = lons[i], lat = lats[i];
     // Ground is the source DEM's (what the aircraft flies over); the planning grid's upper
     // envelope beside it.
     const double planning = problem.terrain().height_km(p.x, p.y) * 1e3;
@@ -109,6 +124,7 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
                     {"ground_m", ground},
                     {"agl_m", p.z * 1e3 - ground},
                     {"planning_ground_m", planning}});
+    if (convert) list.back()["alt_mission_m"] = p.z * 1e3 + shift[i];
   }
   const Extent map = problem.terrain().extent();
   return {{"frame", geo_frame_to_json(frame)},
@@ -133,6 +149,10 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
             {"envelope_raise_max_m", r.envelope_raise_max_m},
             {"envelope_raise_mean_m", r.envelope_raise_mean_m},
             {"walled_nodes", r.walled_nodes}}},
+          {"vertical_datum",
+           {{"dem", to_string(g.vertical_datum)},
+            {"mission", to_string(g.mission_datum())},
+            {"grid", convert ? json(kEgm96Grid) : json(nullptr)}}},
           {"nodes", list}};
 }
 
@@ -398,6 +418,7 @@ struct MissionText {
   std::string warning;
   MissionEnd end;                // resolved: never automatic
   std::optional<Extent> map_km;  // the evaluator's map, for the inclusion fence
+  MissionDatums datums;          // the altitudes (and home) are in datums.mission already
   // As a text format states it at `digits` decimals, rounded up: home is written rounded and a
   // relative altitude is taken from that written home, so home + altitude, as a reader adds
   // them, is never below the planned altitude.
@@ -531,7 +552,9 @@ std::string qgc_text(const MissionText& m) {
   json ours = {{"status", string_at(result, "status")},
                {"feasible", m.feasible},
                {"reported_trajectory", string_at(result, "reported_trajectory")},
-               {"end", to_string(m.end)}};
+               {"end", to_string(m.end)},
+               {"altitude_datum", to_string(m.datums.mission)},
+               {"dem_vertical_datum", to_string(m.datums.dem)}};
   if (!m.warning.empty()) ours["warning"] = m.warning;
   plan["uavplan"] = ours;
   return plan.dump(4) + "\n";
@@ -571,7 +594,10 @@ std::string csv_text(const MissionText& m) {
   // Column names QGIS's delimited-text import recognises as coordinates (lon, lat). No comment
   // line: CSV has no portable one, so a forced export cannot say it is not flyable.
   const json& km = m.result["nodes"];
-  f << "lon,lat,alt_amsl_m,agl_m,heading_deg,leg_length_m\n";
+  // The altitude column names its datum: above mean sea level (the EGM96 geoid, or the DEM's own
+  // unstated datum), or above the WGS 84 ellipsoid.
+  f << "lon,lat," << (m.datums.mission == VerticalDatum::ellipsoid ? kCsvAltEllipsoid : kCsvAltAmsl)
+    << ",agl_m,heading_deg,leg_length_m\n";
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const MissionNode& n = nodes[i];
     f << num(n.lon_deg, 10) << ',' << num(n.lat_deg, 10) << ','
@@ -589,6 +615,19 @@ std::string csv_text(const MissionText& m) {
   return f.str();
 }
 
+// The nodes' altitudes and ground heights restated in the mission's datum (the model's are the
+// DEM's); heights above ground are unchanged.
+void to_mission_datum(std::vector<MissionNode>& nodes, const MissionDatums& d) {
+  if (d.dem == d.mission) return;
+  std::vector<double> lon, lat;
+  for (const MissionNode& n : nodes) lon.push_back(n.lon_deg), lat.push_back(n.lat_deg);
+  const std::vector<double> shift = vertical_shift_m(d.dem, d.mission, lon, lat);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    nodes[i].alt_amsl_m += shift[i];
+    nodes[i].ground_m += shift[i];
+  }
+}
+
 }  // namespace
 
 MissionExportInfo export_mission(const json& result, const std::string& source,
@@ -604,7 +643,10 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
   validate_result_json(result, source);
   const std::string warning =
       info.refusal.empty() ? "" : "NOT FLYABLE, exported on request: " + info.refusal;
-  const std::vector<MissionNode> nodes = mission_nodes(result, source);
+  std::vector<MissionNode> nodes = mission_nodes(result, source);
+  const MissionDatums datums =
+      datums_from_json(result.value("scenario", json::object()), source + ": scenario");
+  to_mission_datum(nodes, datums);
   const std::string name = result.contains("scenario") && result["scenario"].contains("name")
                                ? result["scenario"]["name"].get<std::string>()
                                : "uavplan";
@@ -623,7 +665,8 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
   info.marked =
       !info.refusal.empty() && format != MissionFormat::wpl && format != MissionFormat::csv;
   if (format == MissionFormat::kml || format == MissionFormat::geojson) {
-    const LineLabel label{name, string_at(result, "status"), info.refusal.empty(), warning};
+    const LineLabel label{name, string_at(result, "status"), info.refusal.empty(), warning,
+                          datums.mission};
     if (format == MissionFormat::kml) {
       // Altitudes above mean sea level.
       write_ogr_line(nodes, out, "KML", {{"AltitudeMode", "absolute"}}, {}, label);
@@ -649,7 +692,8 @@ MissionExportInfo export_mission(const json& result, const std::string& source,
                          info.refusal.empty(),
                          warning,
                          end,
-                         map_extent(result, source)};
+                         map_extent(result, source),
+                         datums};
   write_file_atomic(out, format == MissionFormat::qgc   ? qgc_text(text)
                          : format == MissionFormat::wpl ? wpl_text(text)
                                                         : csv_text(text));

@@ -357,7 +357,12 @@ Mission read_qgc(const std::string& path) {
     }
     list.push_back(m);
   }
-  return take_items(path, TrackFormat::qgc, list, home);
+  Mission out = take_items(path, TrackFormat::qgc, list, home);
+  if (plan.contains("uavplan") && plan["uavplan"].is_object() &&
+      plan["uavplan"].contains("altitude_datum") && plan["uavplan"]["altitude_datum"].is_string()) {
+    out.stated_datum = plan["uavplan"]["altitude_datum"].get<std::string>();
+  }
+  return out;
 }
 
 Mission read_wpl(const std::string& path) {
@@ -415,7 +420,7 @@ Mission read_csv(const std::string& path) {
     const std::string_view h = header[c];
     int* slot = h == "lon" || h == "lon_deg" || h == "longitude"  ? &lon
                 : h == "lat" || h == "lat_deg" || h == "latitude" ? &lat
-                : h == "alt_amsl_m"                               ? &alt
+                : h == kCsvAltAmsl || h == kCsvAltEllipsoid       ? &alt
                                                                   : nullptr;
     if (slot == nullptr) continue;  // agl_m, heading_deg, leg_length_m, anyone's extras
     if (*slot >= 0) {
@@ -428,10 +433,12 @@ Mission read_csv(const std::string& path) {
     throw InputError(path,
                      "line " + std::to_string(lines.front().first) + ": " + lines.front().second,
                      "expected columns lon (or lon_deg), lat (or lat_deg) and alt_amsl_m "
-                     "(metres above mean sea level)");
+                     "(metres above mean sea level) or alt_ellipsoid_m (above the WGS 84 "
+                     "ellipsoid)");
   }
   Mission out;
   out.format = TrackFormat::csv;
+  out.stated_datum = header[alt] == kCsvAltEllipsoid ? "ellipsoid" : "amsl";
   for (std::size_t k = 1; k < lines.size(); ++k) {
     const auto& [no, line] = lines[k];
     const std::string where = "line " + std::to_string(no);
@@ -481,6 +488,7 @@ Mission read_geojson(const std::string& path) {
     throw InputError(path, "LineString", "its positions have no altitude; " + std::string(rule));
   Mission out;
   out.format = TrackFormat::geojson;
+  out.stated_datum = file.altitude_datum;
   for (std::size_t i = 0; i < file.points.size(); ++i) {
     MissionWaypoint w{file.points[i][0], file.points[i][1], file.points[i][2]};
     const std::string where = "coordinates[" + std::to_string(i) + "]";
@@ -580,7 +588,26 @@ Mission read_mission(const std::string& path, TrackFormat format) {
   return m;
 }
 
-Trajectory mission_to_local(const Problem& problem, const Mission& mission) {
+namespace {
+
+// The datum the file states (if any) must be the one the scenario says its altitudes are in: a
+// mission written for another datum would be judged tens of metres off.
+void check_stated_datum(const Mission& mission, VerticalDatum datum) {
+  const std::string& stated = mission.stated_datum;
+  if (stated.empty()) return;
+  const bool amsl = datum != VerticalDatum::ellipsoid;  // the CSV's alt_amsl_m: EGM96 or unstated
+  if (stated == to_string(datum) || (stated == "amsl" && amsl)) return;
+  throw InputError("mission.altitude_datum", std::string("\"") + to_string(datum) + "\"",
+                   "the mission file states altitudes above \"" + stated +
+                       "\", the scenario expects them above " + describe(datum) +
+                       " (mission.altitude_datum, default terrain.vertical_datum); judge it "
+                       "with the scenario it was exported for");
+}
+
+}  // namespace
+
+Trajectory mission_to_local(const Problem& problem, const Mission& mission,
+                            std::vector<std::string>* notes) {
   const GeoFrame* frame = problem.geo_frame();
   if (frame == nullptr) {
     throw InputError("--scenario", "",
@@ -588,11 +615,25 @@ Trajectory mission_to_local(const Problem& problem, const Mission& mission) {
                          " mission is in lon/lat: it needs a geo scenario "
                          "(terrain.kind \"geo_raster\")");
   }
+  // Altitudes into the DEM's datum, the model's, by the rule export used the other way.
+  const GeoSpec& g = *problem.scenario().geo;
+  const VerticalDatum datum = g.mission_datum();
+  check_stated_datum(mission, datum);
+  std::vector<double> lon, lat;
+  for (const MissionWaypoint& w : mission.waypoints)
+    lon.push_back(w.lon_deg), lat.push_back(w.lat_deg);
+  const std::vector<double> shift = vertical_shift_m(datum, g.vertical_datum, lon, lat);
+  if (datum != g.vertical_datum && notes != nullptr) {
+    notes->push_back(std::string("altitudes read above ") + describe(datum) +
+                     ", converted to the DEM's " + describe(g.vertical_datum) +
+                     " with the geoid grid " + kEgm96Grid);
+  }
   Trajectory nodes;
-  for (const MissionWaypoint& w : mission.waypoints) {
+  for (std::size_t i = 0; i < mission.waypoints.size(); ++i) {
+    const MissionWaypoint& w = mission.waypoints[i];
     Vec3 p;
     frame->to_local_km(w.lon_deg, w.lat_deg, p.x, p.y);
-    p.z = w.alt_amsl_m * 1e-3;
+    p.z = (w.alt_amsl_m + shift[i]) * 1e-3;
     nodes.push_back(p);
   }
   return nodes;

@@ -4,10 +4,12 @@
 #include "uavplan/io/report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "uavplan/core/error.hpp"
 #include "uavplan/geo/geo_frame.hpp"
+#include "uavplan/geo/vertical_datum.hpp"
 #include "uavplan/model/lattice.hpp"
 
 namespace uavplan {
@@ -53,8 +55,13 @@ std::string source_check(const Evaluation& e, const std::string& label, std::siz
       << format_number(e.source_step_km * 1e3) << " m, " << e.source_samples
       << " samples); clearance rule "
       << (e.certified_rule ? "certified (whole segments)" : "sampled (docs/problem.md section 3)")
-      << '\n'
-      << pad(label + "nodata") << e.void_legs << " legs, " << e.void_samples
+      << '\n';
+  if (std::isfinite(e.source_excess_median_km)) {
+    out << pad(label + "excess") << "median " << format_fixed(e.source_excess_median_km * 1e3, 2)
+        << " m, max " << format_fixed(e.source_excess_max_km * 1e3, 2)
+        << " m above the clearance over the source DEM (real cells, the same samples)\n";
+  }
+  out << pad(label + "nodata") << e.void_legs << " legs, " << e.void_samples
       << " samples over no-data voids (not counted in the figure above)";
   if (e.void_legs > 0) {
     out << "; largest void crossed " << e.largest_void_cells << " cells (~"
@@ -82,6 +89,33 @@ std::string source_check(const Evaluation& e, const std::string& label, std::siz
   return out.str();
 }
 
+// Geo scenarios: what the DEM's heights and the mission's altitudes are above, and, when they
+// differ, S and T as the mission states them.
+std::string datum_line(const Problem& problem) {
+  if (!problem.geo_frame() || !problem.scenario().geo) return "";
+  const GeoSpec& g = *problem.scenario().geo;
+  std::ostringstream out;
+  if (g.vertical_datum == VerticalDatum::unstated) {
+    return "datum     not stated (terrain.vertical_datum): heights and mission altitudes as the "
+           "DEM gives them\n";
+  }
+  out << "datum     DEM heights above " << describe(g.vertical_datum);
+  if (g.mission_datum() == g.vertical_datum) {
+    out << "; mission altitudes the same\n";
+    return out.str();
+  }
+  std::vector<double> lon(2), lat(2);
+  const Vec3 ends[2] = {problem.start(), problem.target()};
+  for (int i = 0; i < 2; ++i) problem.geo_frame()->to_geo(ends[i].x, ends[i].y, lon[i], lat[i]);
+  const std::vector<double> shift = vertical_shift_m(g.vertical_datum, g.mission_datum(), lon, lat);
+  out << "; mission altitudes above " << describe(g.mission_datum()) << " (" << kEgm96Grid
+      << "): S " << format_fixed(ends[0].z * 1e3 + shift[0], 2) << " m, T "
+      << format_fixed(ends[1].z * 1e3 + shift[1], 2) << " m (geoid height N "
+      << format_fixed(g.mission_datum() == VerticalDatum::ellipsoid ? shift[0] : -shift[0], 2)
+      << " m at S)\n";
+  return out.str();
+}
+
 // The scenario, frame, lattice, seed and budget lines at the head of a plan report.
 std::string plan_header(const PlanReport& r) {
   const Problem& problem = r.problem;
@@ -91,7 +125,7 @@ std::string plan_header(const PlanReport& r) {
   out << "scenario  " << problem.scenario().name << " (" << problem.terrain().describe() << ")\n"
       << (problem.geo_frame() ? "frame     " + problem.geo_frame()->describe() + "\n"
                               : std::string())
-      << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
+      << datum_line(problem) << "lattice   n = " << problem.n() << ", l_y = " << problem.l_y()
       << ", l_z = " << problem.l_z() << "; " << st.nodes << " nodes, ";
   if (lat.has_tables()) {
     out << st.feasible_edges << " feasible edges of " << st.edges << " (" << st.pruned_edges

@@ -74,7 +74,10 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
                            {"samples", e.source_samples},
                            {"min_clearance_m", finite_or_null(e.source_min_clearance_km * 1e3)},
                            {"worst_segment", e.source_worst_segment},
-                           {"worst_t", e.source_worst_t}};
+                           {"worst_t", e.source_worst_t},
+                           // z - ground - clearance over real cells: the guarantee's price.
+                           {"excess_median_m", finite_or_null(e.source_excess_median_km * 1e3)},
+                           {"excess_max_m", finite_or_null(e.source_excess_max_km * 1e3)}};
     // Over voids the ground is the user's statement (or unknown): counted apart from the DEM.
     out["nodata"] = {
         {"void_legs", e.void_legs},

@@ -78,6 +78,18 @@ struct VoidTally {
   std::int32_t largest = -1;
 };
 
+// The excess clearance over real cells (the price of the guarantee): median and largest of
+// z - ground - clearance over the samples (NaN without one).
+void excess_figures(std::vector<double>& excess, Evaluation& ev) {
+  if (excess.empty()) return;
+  const auto mid = excess.begin() + static_cast<std::ptrdiff_t>(excess.size() / 2);
+  std::nth_element(excess.begin(), mid, excess.end());
+  double median = *mid;
+  if (excess.size() % 2 == 0) median = 0.5 * (median + *std::max_element(excess.begin(), mid));
+  ev.source_excess_median_km = median;
+  ev.source_excess_max_km = *std::max_element(excess.begin(), excess.end());
+}
+
 // The source check: every leg sampled every step against the source raster itself (the ground the
 // aircraft flies over), eq. 3's Gaussian peaks added as the model adds them. It never relies on
 // the planning grid, so it is an independent witness of the envelope's guarantee. Samples whose
@@ -100,6 +112,7 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
   if (sc.geo) ev.dem_error_km = sc.geo->dem_error_m * 1e-3;
   std::vector<double> xs, ys, zs;
   std::vector<std::int32_t> ids;
+  std::vector<double> excess;
   int worst_sample = -1, worst_m = 1;
   VoidTally voids;
   for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
@@ -132,6 +145,7 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
         continue;
       }
       ev.source_max_agl_km = std::max(ev.source_max_agl_km, above);
+      excess.push_back(above - c.clearance_km);
       if (above < ev.source_min_clearance_km) {
         ev.source_min_clearance_km = above;
         ev.source_worst_segment = static_cast<int>(i);
@@ -143,6 +157,7 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
     ev.void_legs += leg_void ? 1 : 0;
     voids.unknown_legs += leg_unknown ? 1 : 0;
   }
+  excess_figures(excess, ev);
   if (voids.largest >= 0) {
     ev.largest_void_cells = src.void_cells(voids.largest);
     ev.largest_void_m2 = static_cast<double>(ev.largest_void_cells) * src.cell_area_m2();

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "uavplan/core/error.hpp"
+#include "uavplan/geo/vertical_datum.hpp"
 #include "uavplan/model/scenario.hpp"
 #include "uavplan/terrain/threats.hpp"
 
@@ -59,6 +60,9 @@ GeoResolution resolve_geo_scenario(const Scenario& in, std::uint64_t max_memory_
   const double margin = g.margin_m * 1e-3, half = g.corridor_half_width_m * 1e-3;
   const Extent region{std::min(sx, tx) - margin, std::max(sx, tx) + margin, std::min(sy, ty) - half,
                       std::max(sy, ty) + half};
+  // A mission datum other than the DEM's needs the geoid grid: a missing one is said before any
+  // raster is read or anything planned.
+  vertical_shift_m(g.vertical_datum, g.mission_datum(), {g.start.lon_deg}, {g.start.lat_deg});
   // S and T first: off the raster, the user hears which endpoint and how far, not a pixel range.
   check_points_on_raster(g.raster_path, g.raster,
                          {{"start", g.start.lon_deg, g.start.lat_deg},

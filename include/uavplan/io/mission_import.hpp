@@ -36,6 +36,9 @@ struct Mission {
   TrackFormat format = TrackFormat::csv;
   std::vector<MissionWaypoint> waypoints;  // the straight legs' vertices, in flight order
   std::vector<std::string> notes;          // what was read but not judged (a take-off item, ...)
+  // The altitude datum the file states ("egm96", "ellipsoid", "unstated"; a CSV's "amsl" or
+  // "ellipsoid" by its column), "" when it states none (WPL, other tools' files).
+  std::string stated_datum;
 };
 
 // Reads a mission file (format csv, qgc, wpl or geojson). InputError naming the file, the line
@@ -43,8 +46,12 @@ struct Mission {
 // positions (terrain-following frames, loiters, jumps, fewer than 2 waypoints, bad numbers).
 Mission read_mission(const std::string& path, TrackFormat format);
 
-// The waypoints in the problem's local frame (km, z AMSL), for evaluate(). InputError (field
-// "--scenario") when the problem is not geo-referenced.
-Trajectory mission_to_local(const Problem& problem, const Mission& mission);
+// The waypoints in the problem's local frame (km, z in the DEM's datum), for evaluate(): the
+// altitudes are taken in the scenario's mission.altitude_datum (default terrain.vertical_datum) and
+// converted to the DEM's (a note for `notes` says so). InputError (field "--scenario") when the
+// problem is not geo-referenced, (field "mission.altitude_datum") when the file states another
+// datum; IoError when the geoid grid is missing (geo/vertical_datum.hpp).
+Trajectory mission_to_local(const Problem& problem, const Mission& mission,
+                            std::vector<std::string>* notes = nullptr);
 
 }  // namespace uavplan

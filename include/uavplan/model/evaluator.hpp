@@ -98,6 +98,10 @@ struct Evaluation {
   double source_min_clearance_km = std::numeric_limits<double>::infinity();
   int source_worst_segment = -1;
   double source_worst_t = 0.0;
+  // The excess clearance over real cells: z - ground - clearance at the source check's samples,
+  // their median and largest (NaN without a sample). What the guarantee costs in altitude.
+  double source_excess_median_km = std::numeric_limits<double>::quiet_NaN();
+  double source_excess_max_km = std::numeric_limits<double>::quiet_NaN();
   // No-data under the trajectory: samples of the source check whose bilinear support holds a
   // void cell, the legs holding such samples (they rely on the user's statement of the ground
   // there, or are over_void violations without one), the clearance at those samples over the

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "uavplan/geo/geo_raster.hpp"
+#include "uavplan/geo/vertical_datum.hpp"
 
 namespace uavplan {
 
@@ -85,6 +86,12 @@ struct GeoSpec {
   std::vector<GeoPeak> gaussian_peaks;
   std::vector<GeoCylinder> no_fly_cylinders;
   std::optional<VehicleSpec> vehicle;  // absent: the .plan keeps the defaults of VehicleSpec
+  // What the DEM's heights are above (terrain.vertical_datum), and what a mission's altitudes are
+  // written above (mission.altitude_datum; unset: the DEM's, so nothing is converted). The model
+  // plans in the DEM's datum; export and eval convert (geo/vertical_datum.hpp).
+  VerticalDatum vertical_datum = VerticalDatum::unstated;
+  std::optional<VerticalDatum> altitude_datum;
+  VerticalDatum mission_datum() const { return altitude_datum.value_or(vertical_datum); }
 };
 
 const char* to_string(StageAxis axis);

@@ -17,5 +17,12 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s);
 // The "vehicle" section (path names it in errors, e.g. "scenario.vehicle"); not validated. Also
 // read by the mission export from the scenario a result file echoes.
 VehicleSpec vehicle_from_json(const nlohmann::json& j, const std::string& path);
+// The DEM's datum (terrain.vertical_datum) and the mission's (mission.altitude_datum, default the
+// DEM's) of a geo scenario as JSON (a result's echo); InputError under path for a bad value.
+struct MissionDatums {
+  VerticalDatum dem = VerticalDatum::unstated;
+  VerticalDatum mission = VerticalDatum::unstated;
+};
+MissionDatums datums_from_json(const nlohmann::json& scenario, const std::string& path);
 
 }  // namespace uavplan::detail

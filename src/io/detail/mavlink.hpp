@@ -26,6 +26,11 @@ constexpr int kMavCmdDoReposition = 192;  // moves the vehicle off the list
 // conditions and DO_ commands that do not move the vehicle (except the two above).
 constexpr int kMavCmdFirstNonNav = 100;
 
+// The CSV's altitude column, named by its datum (geo/vertical_datum.hpp): above mean sea level
+// (EGM96, or the DEM's unstated datum) or above the WGS 84 ellipsoid.
+constexpr const char* kCsvAltAmsl = "alt_amsl_m";
+constexpr const char* kCsvAltEllipsoid = "alt_ellipsoid_m";
+
 // MAV_TYPE and MAV_AUTOPILOT as QGroundControl writes them into a .plan's "mission" object.
 constexpr int kMavTypeFixedWing = 1;
 constexpr int kMavTypeQuadrotor = 2;

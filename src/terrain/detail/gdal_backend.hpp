@@ -23,7 +23,7 @@ namespace uavplan::detail {
 
 // Bumped whenever a class below changes; the loader refuses a module built with another value
 // (a stale build tree or install), so a mismatched vtable is never called.
-inline constexpr int kGdalBackendAbi = 3;
+inline constexpr int kGdalBackendAbi = 4;
 // The module's one exported symbol: extern "C" const GdalBackend* uavplan_gdal_backend(int abi),
 // null when abi differs from the module's kGdalBackendAbi.
 inline constexpr const char* kGdalModuleEntry = "uavplan_gdal_backend";
@@ -103,6 +103,8 @@ struct GdalLineFeature {
   std::string description;  // field "Description" (KML <description>)
   std::string status;
   bool feasible = false;
+  // Field "altitude_datum" (what the altitudes are heights above), written when not empty.
+  std::string altitude_datum;
   std::vector<std::array<double, 3>> points;  // lon, lat (degrees, WGS 84), altitude (m)
 };
 
@@ -121,6 +123,7 @@ struct GdalGeojsonLine {
   std::string geometry_name;  // OGR's name of the geometry type
   bool is_3d = false;
   std::vector<std::array<double, 3>> points;  // x, y, z as OGR reads them
+  std::string altitude_datum;  // the feature's "altitude_datum" field, "" when it has none
 };
 
 class GdalBackend {
@@ -168,6 +171,13 @@ class GdalBackend {
                                  const GdalLineFeature& feature) const = 0;
   // Reads path with OGR's GeoJSON driver only; GDAL's messages go to open_error, not stderr.
   virtual GdalGeojsonLine read_geojson_line(const std::string& path) const = 0;
+  // The height of the geoid of a PROJ vertical grid (`grid`, e.g. "egm96_15.gtx", looked up on
+  // PROJ's search path; network access off) above the WGS 84 ellipsoid, N in metres (ellipsoidal
+  // height = geoid height + N), at n lon/lat points (degrees, WGS 84), through PROJ's C API
+  // (+proj=vgridshift with the grid required, so a missing grid is an error, never PROJ's
+  // ballpark of N = 0). "" on success, else PROJ's reason.
+  virtual std::string geoid_height_m(const std::string& grid, int n, const double* lon_deg,
+                                     const double* lat_deg, double* n_m) const = 0;
 };
 
 // The backend, the module opened on the first call (thread-safe, once). Where it looks, in

@@ -11,6 +11,7 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
+#include <proj.h>
 #include <zip.h>
 
 #include <cmath>
@@ -192,11 +193,16 @@ std::string write_feature(OGRLayer& layer, const GdalLineFeature& f) {
   OGRFieldDefn feasible("feasible", OFTInteger);
   feasible.SetSubType(OFSTBoolean);
   layer.CreateField(&feasible);
+  if (!f.altitude_datum.empty()) {
+    OGRFieldDefn datum("altitude_datum", OFTString);
+    layer.CreateField(&datum);
+  }
   OGRFeature feature(layer.GetLayerDefn());
   feature.SetField("Name", f.name.c_str());
   feature.SetField("Description", f.description.c_str());
   feature.SetField("status", f.status.c_str());
   feature.SetField("feasible", f.feasible ? 1 : 0);
+  if (!f.altitude_datum.empty()) feature.SetField("altitude_datum", f.altitude_datum.c_str());
   OGRLineString line;
   for (const auto& p : f.points) line.addPoint(p[0], p[1], p[2]);
   feature.SetGeometry(&line);
@@ -218,6 +224,10 @@ void describe_layer(GDALDataset& ds, GdalGeojsonLine& out) {
   const OGRGeometry* g = feature ? feature->GetGeometryRef() : nullptr;
   out.has_geometry = g != nullptr;
   if (g == nullptr) return;
+  if (const int field = feature->GetFieldIndex("altitude_datum");
+      field >= 0 && feature->IsFieldSetAndNotNull(field)) {
+    out.altitude_datum = feature->GetFieldAsString(field);
+  }
   out.geometry_name = g->getGeometryName();
   out.is_line_string = wkbFlatten(g->getGeometryType()) == wkbLineString;
   out.is_3d = g->Is3D();
@@ -326,7 +336,39 @@ class Backend final : public GdalBackend {
                          const GdalOptions& dataset_options, const GdalOptions& layer_options,
                          const GdalLineFeature& feature) const override;
   GdalGeojsonLine read_geojson_line(const std::string& path) const override;
+  std::string geoid_height_m(const std::string& grid, int n, const double* lon_deg,
+                             const double* lat_deg, double* n_m) const override;
 };
+
+std::string Backend::geoid_height_m(const std::string& grid, int n, const double* lon_deg,
+                                    const double* lat_deg, double* n_m) const {
+  // A context of this call's own: PROJ contexts are not shared between threads.
+  std::unique_ptr<PJ_CONTEXT, decltype(&proj_context_destroy)> ctx(proj_context_create(),
+                                                                   &proj_context_destroy);
+  proj_context_set_enable_network(ctx.get(), 0);
+  proj_log_level(ctx.get(), PJ_LOG_NONE);
+  // vgridshift forward adds multiplier x grid value to z: from z = 0 it gives N itself.
+  const std::string definition =
+      "+proj=pipeline +step +proj=unitconvert +xy_in=deg +xy_out=rad +step +proj=vgridshift "
+      "+grids=" +
+      grid + " +multiplier=1";
+  std::unique_ptr<PJ, decltype(&proj_destroy)> pj(proj_create(ctx.get(), definition.c_str()),
+                                                  &proj_destroy);
+  if (!pj) {
+    return std::string("PROJ cannot open the grid: ") +
+           proj_context_errno_string(ctx.get(), proj_context_errno(ctx.get()));
+  }
+  for (int i = 0; i < n; ++i) {
+    const PJ_COORD out = proj_trans(pj.get(), PJ_FWD, proj_coord(lon_deg[i], lat_deg[i], 0, 0));
+    if (!std::isfinite(out.xyz.z) || std::abs(out.xyz.z) > 1000.0) {
+      return "PROJ gives no geoid height at lon " + std::to_string(lon_deg[i]) + ", lat " +
+             std::to_string(lat_deg[i]) + ": " +
+             proj_context_errno_string(ctx.get(), proj_errno(pj.get()));
+    }
+    n_m[i] = out.xyz.z;
+  }
+  return "";
+}
 
 std::string Backend::write_line(const std::string& driver_name, const std::string& path,
                                 const GdalOptions& dataset_options,
