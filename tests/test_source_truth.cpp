@@ -169,13 +169,20 @@ struct Limits {
 struct ReaderResult {
   double min_clearance_m = std::numeric_limits<double>::infinity();
   long samples = 0;
-  long void_samples = 0;  // over no-data cells: the reader has no ground there
+  long void_samples = 0;         // over no-data cells: the reader has no ground there
+  std::vector<double> excess_m;  // above - clearance at every sample over real cells
 };
 
 // The longitude difference b - a the short way round (a leg across the antimeridian).
 double lon_step(double a, double b) {
   const double d = b - a;
   return d - 360.0 * std::round(d / 360.0);
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // Local east/north metres of b relative to a (WGS 84 radii at the mean latitude).
@@ -223,6 +230,7 @@ ReaderResult check_mission(const std::vector<LonLatAlt>& wp, const IndependentDe
       }
       const double above = a.alt + dz * t - ground;
       r.min_clearance_m = std::min(r.min_clearance_m, above);
+      r.excess_m.push_back(above - lim.clearance_m);
       // 1 mm for the GeoJSON's 9 decimals of lon/lat (0.1 mm) and float rounding.
       EXPECT_GE(above, lim.clearance_m - 1e-3)
           << what << " leg " << i << " sample " << k << "/" << m;
@@ -293,6 +301,13 @@ TEST_P(SourceTruth, ExportedMissionsClearTheSourceDem) {
     if (ev.void_samples == 0) {
       EXPECT_EQ(r.void_samples, 0) << name;
       EXPECT_NEAR(r.min_clearance_m, ev.source_min_clearance_km * 1e3, 0.01)
+          << c.label << " " << name;
+      // The excess clearance the result reports (median, max over the route) is the reader's.
+      ASSERT_FALSE(r.excess_m.empty());
+      EXPECT_NEAR(median_of(r.excess_m), ev.source_excess_median_km * 1e3, 0.02)
+          << c.label << " " << name;
+      EXPECT_NEAR(*std::max_element(r.excess_m.begin(), r.excess_m.end()),
+                  ev.source_excess_max_km * 1e3, 0.02)
           << c.label << " " << name;
     } else {
       EXPECT_GE(r.min_clearance_m, ev.source_min_clearance_km * 1e3 - 0.01) << name;
