@@ -50,6 +50,8 @@ struct MissionExportInfo {
 // lon/lat with altitude AMSL, ground height and height above ground (metres).
 nlohmann::json geo_result_json(const Problem& problem, const Trajectory& nodes);
 
+// alt_amsl_m and ground_m are in the DEM's vertical datum as mission_nodes returns them;
+// export_mission restates both in the mission's (mission.altitude_datum) before writing.
 struct MissionNode {
   double lon_deg, lat_deg, alt_amsl_m, ground_m;
 };
