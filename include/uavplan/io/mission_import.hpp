@@ -41,6 +41,9 @@ struct Mission {
   std::vector<MissionWaypoint> waypoints;  // the straight legs' vertices, in flight order
   std::vector<std::string> notes;          // what was read but not judged (a take-off item, ...)
   std::string source;                      // the file read
+  // The altitude datum the file states ("egm96", "ellipsoid", "unstated"; a CSV's "amsl" or
+  // "ellipsoid" by its column), "" when it states none (WPL, other tools' files).
+  std::string stated_datum;
 };
 
 // Reads a mission file (format csv, qgc, wpl or geojson). InputError naming the file, the line
@@ -48,11 +51,15 @@ struct Mission {
 // positions (terrain-following frames, loiters, jumps, fewer than 2 waypoints, bad numbers).
 Mission read_mission(const std::string& path, TrackFormat format);
 
-// The waypoints in the problem's local frame (km, z AMSL), for evaluate(). InputError (field
-// "--scenario") when the problem is not geo-referenced; InputError naming the waypoint when its
-// acceptance radius (param 2) is not the corner the scenario's flight model judges
-// (vehicle.flight: at most its acceptance radius, or a fixed wing's R tan(turn / 2), at each
-// interior waypoint; none at all without a flight model).
-Trajectory mission_to_local(const Problem& problem, const Mission& mission);
+// The waypoints in the problem's local frame (km, z in the DEM's datum), for evaluate(): the
+// altitudes are taken in the scenario's mission.altitude_datum (default terrain.vertical_datum) and
+// converted to the DEM's (a note for `notes` says so). InputError (field "--scenario") when the
+// problem is not geo-referenced, (field "mission.altitude_datum") when the file states another
+// datum; InputError naming the waypoint when its acceptance radius (param 2) is not the corner the
+// scenario's flight model judges (vehicle.flight: at most its acceptance radius, or a fixed wing's
+// R tan(turn / 2), at each interior waypoint; none at all without a flight model); IoError when
+// the geoid grid is missing (geo/vertical_datum.hpp).
+Trajectory mission_to_local(const Problem& problem, const Mission& mission,
+                            std::vector<std::string>* notes = nullptr);
 
 }  // namespace uavplan
