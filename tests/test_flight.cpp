@@ -161,7 +161,9 @@ TEST(FlightCorners, TooSharpForItsLegsIsInfeasibleNamingTheCorner) {
   // The lattice takes no such corner either: whatever the planner returns, the evaluator accepts.
   const Problem lattice = Problem::build(scenario_from_json(boulder_with(v)));
   const PlanResult r = make_planner("astar")->plan(lattice, PlanRequest{});
-  if (r.status == PlanStatus::solved) EXPECT_TRUE(r.evaluation.feasible);
+  if (r.status == PlanStatus::solved) {
+    EXPECT_TRUE(r.evaluation.feasible);
+  }
 }
 
 // The lattice's conservative corner figures: per row, the largest d of a turn it allows there,
