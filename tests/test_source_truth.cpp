@@ -14,6 +14,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -219,26 +220,36 @@ INSTANTIATE_TEST_SUITE_P(RealData, SourceTruth, ::testing::ValuesIn(kCases),
 // past the seam. The independent reader opens each tile on its own and joins their cells itself
 // (the tiles share a grid: it checks that), so the bilinear support across the seam mixes
 // cells of both tiles exactly as the mosaic defines them.
-void write_tile(const std::string& path, double lon0, bool ridge) {
+// An n x n Float32 GeoTIFF in WGS 84 lon/lat with geotransform gt, the height of cell (c, r)
+// from height_m.
+void write_geographic_tif(const std::string& path, int n, const std::array<double, 6>& gt,
+                          const std::function<double(int, int)>& height_m) {
+  GDALAllRegister();
   GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
-  const int n = 300;
   std::unique_ptr<GDALDataset> ds(gtiff->Create(path.c_str(), n, n, 1, GDT_Float32, nullptr));
-  double gt[6] = {lon0, 0.05 / n, 0.0, 46.05, 0.0, -0.05 / n};
-  ds->SetGeoTransform(gt);
+  std::array<double, 6> g = gt;
+  ds->SetGeoTransform(g.data());
   OGRSpatialReference wgs;
   wgs.SetWellKnownGeogCS("WGS84");
   ds->SetSpatialRef(&wgs);
   std::vector<float> z(static_cast<std::size_t>(n) * n);
   for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) {
-      double h = 400.0 + 40.0 * std::sin(0.05 * c) * std::cos(0.04 * r);
-      if (ridge && c >= 3 && c < 9) h += 250.0;
-      z[static_cast<std::size_t>(r) * n + c] = static_cast<float>(h);
-    }
+    for (int c = 0; c < n; ++c)
+      z[static_cast<std::size_t>(r) * n + c] = static_cast<float>(height_m(c, r));
   }
   ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, n, n, z.data(), n, n, GDT_Float32, 0, 0,
                                            nullptr),
             CE_None);
+}
+
+void write_tile(const std::string& path, double lon0, bool ridge) {
+  const int n = 300;
+  write_geographic_tif(path, n, {lon0, 0.05 / n, 0.0, 46.05, 0.0, -0.05 / n},
+                       [ridge](int c, int r) {
+                         double h = 400.0 + 40.0 * std::sin(0.05 * c) * std::cos(0.04 * r);
+                         if (ridge && c >= 3 && c < 9) h += 250.0;
+                         return h;
+                       });
 }
 
 // The two tiles side by side as one array, read with GDAL tile by tile (the reader's own join).
@@ -344,28 +355,11 @@ TEST(TileSeam, ARouteAcrossASeamIsClearOverBothTiles) {
 TEST(Antimeridian, ARouteAcrossItPlansAndClearsTheSource) {
   uavplan_test::TempDir dir("antimeridian");
   const std::string tif = dir.file("dateline.tif");
-  {
-    GDALAllRegister();
-    GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
-    const int n = 400;
-    std::unique_ptr<GDALDataset> ds(gtiff->Create(tif.c_str(), n, n, 1, GDT_Float32, nullptr));
-    double gt[6] = {179.9, 0.2 / n, 0.0, -16.9, 0.0, -0.2 / n};
-    ds->SetGeoTransform(gt);
-    OGRSpatialReference wgs;
-    wgs.SetWellKnownGeogCS("WGS84");
-    ds->SetSpatialRef(&wgs);
-    std::vector<float> z(static_cast<std::size_t>(n) * n);
-    for (int r = 0; r < n; ++r) {
-      for (int c = 0; c < n; ++c) {
-        const double u = static_cast<double>(c) / n, v = static_cast<double>(r) / n;
-        z[static_cast<std::size_t>(r) * n + c] =
-            static_cast<float>(75.0 + 75.0 * std::sin(9.0 * u) * std::cos(7.0 * v));
-      }
-    }
-    ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, n, n, z.data(), n, n, GDT_Float32, 0,
-                                             0, nullptr),
-              CE_None);
-  }
+  const int n = 400;
+  write_geographic_tif(tif, n, {179.9, 0.2 / n, 0.0, -16.9, 0.0, -0.2 / n}, [n](int c, int r) {
+    const double u = static_cast<double>(c) / n, v = static_cast<double>(r) / n;
+    return 75.0 + 75.0 * std::sin(9.0 * u) * std::cos(7.0 * v);
+  });
   const json j = geo_scenario(tif, 179.96, -17.0, -179.96, -17.0, 1000, 50);
   const Problem problem = Problem::build(scenario_from_json(j));
   PlanRequest req;

@@ -24,24 +24,9 @@ using geo_test::data_file;
 using nlohmann::json;
 using uavplan_test::TempDir;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun run(const TempDir& dir, const std::string& args, const std::string& env = "") {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const int status = std::system(
-      (env + " " + std::string(UAVPLAN_CLI) + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+using uavplan_test::CliRun;
+using uavplan_test::read_text;
+using uavplan_test::run_cli;
 
 // PROJ through OGR, from an EGM96 height to the WGS 84 ellipsoidal height at lon/lat.
 double independent_ellipsoidal_m(double lon, double lat, double egm96_m) {
@@ -71,10 +56,10 @@ class VerticalDatum : public ::testing::Test {
     egm_ = write("egm.json", base_);
     ell_ = write("ell.json", ell);
     result_ = dir_->file("r.json");
-    const CliRun r = run(*dir_, "plan --threads 1 --scenario " + ell_ + " --out " + result_);
+    const CliRun r = run_cli(*dir_, "plan --threads 1 --scenario " + ell_ + " --out " + result_);
     ASSERT_EQ(r.code, 0) << r.out << r.err;
     plan_out_ = r.out;
-    result_json_ = json::parse(slurp(result_));
+    result_json_ = json::parse(read_text(result_));
     geo_test::IndependentFrame frame(result_json_["geo"]["frame"]);
     for (const auto& n : result_json_["nodes"]) {
       double lon, lat;
@@ -114,9 +99,9 @@ TEST_F(VerticalDatum, ExportedAltitudesMatchPROJWithinOneCentimetre) {
   EXPECT_NE(plan_out_.find("mission altitudes above the WGS 84 ellipsoid"), std::string::npos)
       << plan_out_;
   // QGC plan (AMSL frame, altitudes as the mission datum states them) and its own statement.
-  ASSERT_EQ(run(*dir_, "export " + result_ + " --format qgc --out " + dir_->file("m.plan")).code,
-            0);
-  const json plan = json::parse(slurp(dir_->file("m.plan")));
+  ASSERT_EQ(
+      run_cli(*dir_, "export " + result_ + " --format qgc --out " + dir_->file("m.plan")).code, 0);
+  const json plan = json::parse(read_text(dir_->file("m.plan")));
   EXPECT_EQ(plan["uavplan"]["altitude_datum"], "ellipsoid");
   std::size_t k = 0;
   for (const auto& it : plan["mission"]["items"]) {
@@ -127,8 +112,9 @@ TEST_F(VerticalDatum, ExportedAltitudesMatchPROJWithinOneCentimetre) {
   }
   EXPECT_EQ(k, expected_.size());
   // CSV: the column names the datum.
-  ASSERT_EQ(run(*dir_, "export " + result_ + " --format csv --out " + dir_->file("m.csv")).code, 0);
-  std::istringstream csv(slurp(dir_->file("m.csv")));
+  ASSERT_EQ(run_cli(*dir_, "export " + result_ + " --format csv --out " + dir_->file("m.csv")).code,
+            0);
+  std::istringstream csv(read_text(dir_->file("m.csv")));
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("lon,lat,alt_ellipsoid_m,", 0), 0u) << line;
@@ -141,7 +127,8 @@ TEST_F(VerticalDatum, ExportedAltitudesMatchPROJWithinOneCentimetre) {
   }
   // GeoJSON, read with OGR: z and the property.
   ASSERT_EQ(
-      run(*dir_, "export " + result_ + " --format geojson --out " + dir_->file("m.geojson")).code,
+      run_cli(*dir_, "export " + result_ + " --format geojson --out " + dir_->file("m.geojson"))
+          .code,
       0);
   std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(
       GDALOpenEx(dir_->file("m.geojson").c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr)));
@@ -154,8 +141,9 @@ TEST_F(VerticalDatum, ExportedAltitudesMatchPROJWithinOneCentimetre) {
   for (int i = 0; i < ls->getNumPoints(); ++i) {
     EXPECT_NEAR(ls->getZ(i), expected_[i].ellipsoid_m, 0.01) << i;
   }
-  ASSERT_EQ(run(*dir_, "export " + result_ + " --format kml --out " + dir_->file("m.kml")).code, 0);
-  EXPECT_NE(slurp(dir_->file("m.kml")).find("WGS 84 ellipsoid"), std::string::npos);
+  ASSERT_EQ(run_cli(*dir_, "export " + result_ + " --format kml --out " + dir_->file("m.kml")).code,
+            0);
+  EXPECT_NE(read_text(dir_->file("m.kml")).find("WGS 84 ellipsoid"), std::string::npos);
 }
 
 TEST_F(VerticalDatum, EvalConvertsBackByTheSameRule) {
@@ -166,21 +154,22 @@ TEST_F(VerticalDatum, EvalConvertsBackByTheSameRule) {
       {"geojson", "m.geojson"}, {"csv", "m.csv"}};
   for (const auto& [format, file] : cases) {
     ASSERT_EQ(
-        run(*dir_, "export " + result_ + " --format " + format + " --out " + dir_->file(file)).code,
+        run_cli(*dir_, "export " + result_ + " --format " + format + " --out " + dir_->file(file))
+            .code,
         0)
         << format;
     const std::string e = dir_->file(file + ".json");
     const CliRun r =
-        run(*dir_, "eval " + dir_->file(file) + " --scenario " + ell_ + " --json " + e);
+        run_cli(*dir_, "eval " + dir_->file(file) + " --scenario " + ell_ + " --json " + e);
     ASSERT_EQ(r.code, 0) << format << r.out << r.err;
-    const json ev = json::parse(slurp(e));
+    const json ev = json::parse(read_text(e));
     EXPECT_NEAR(ev["cost"].get<double>(), cost, 1e-6 * cost) << format;
     EXPECT_NE(r.out.find("converted to the DEM's the EGM96 geoid"), std::string::npos) << r.out;
   }
   // A file that states its datum is refused by a scenario expecting another (the geoid's 15 m
   // would otherwise go unnoticed).
   for (const char* file : {"m.plan", "m.geojson", "m.csv"}) {
-    const CliRun r = run(*dir_, "eval " + dir_->file(file) + " --scenario " + egm_);
+    const CliRun r = run_cli(*dir_, "eval " + dir_->file(file) + " --scenario " + egm_);
     EXPECT_EQ(r.code, 2) << file << r.out << r.err;
     EXPECT_NE(r.err.find("mission.altitude_datum"), std::string::npos) << r.err;
   }
@@ -188,12 +177,12 @@ TEST_F(VerticalDatum, EvalConvertsBackByTheSameRule) {
 
 TEST_F(VerticalDatum, WithoutAMissionDatumNothingIsConverted) {
   const std::string r = dir_->file("egm.json.out");
-  ASSERT_EQ(run(*dir_, "plan --threads 1 --scenario " + egm_ + " --out " + r).code, 0);
-  const json j = json::parse(slurp(r));
+  ASSERT_EQ(run_cli(*dir_, "plan --threads 1 --scenario " + egm_ + " --out " + r).code, 0);
+  const json j = json::parse(read_text(r));
   EXPECT_EQ(j["geo"]["vertical_datum"]["mission"], "egm96");
   EXPECT_FALSE(j["geo"]["nodes"][0].contains("alt_mission_m"));
-  ASSERT_EQ(run(*dir_, "export " + r + " --format csv --out " + dir_->file("e.csv")).code, 0);
-  std::istringstream csv(slurp(dir_->file("e.csv")));
+  ASSERT_EQ(run_cli(*dir_, "export " + r + " --format csv --out " + dir_->file("e.csv")).code, 0);
+  std::istringstream csv(read_text(dir_->file("e.csv")));
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("lon,lat,alt_amsl_m,", 0), 0u);
@@ -207,14 +196,14 @@ TEST_F(VerticalDatum, WithoutAMissionDatumNothingIsConverted) {
 TEST_F(VerticalDatum, UnknownDatumsAndAMissionDatumWithoutTheDEMsAreRefused) {
   json bad = base_;
   bad["terrain"]["vertical_datum"] = "egm2008";
-  CliRun r = run(*dir_, "plan --scenario " + write("bad1.json", bad));
+  CliRun r = run_cli(*dir_, "plan --scenario " + write("bad1.json", bad));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("terrain.vertical_datum"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("\"egm96\""), std::string::npos) << r.err;
   bad = base_;
   bad["terrain"].erase("vertical_datum");
   bad["mission"] = {{"altitude_datum", "ellipsoid"}};
-  r = run(*dir_, "plan --scenario " + write("bad2.json", bad));
+  r = run_cli(*dir_, "plan --scenario " + write("bad2.json", bad));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("mission.altitude_datum"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("terrain.vertical_datum"), std::string::npos) << r.err;
@@ -227,12 +216,12 @@ TEST_F(VerticalDatum, AMissingGridIsAClearError) {
   const char* candidates[] = {"/usr/share/proj/proj.db"};
   std::filesystem::copy_file(candidates[0], data + "/proj.db");
   const std::string env = "PROJ_DATA=" + data + " PROJ_LIB=" + data;
-  const CliRun r = run(*dir_, "plan --threads 1 --scenario " + ell_, env);
+  const CliRun r = run_cli(*dir_, "plan --threads 1 --scenario " + ell_, env);
   EXPECT_EQ(r.code, 5) << r.out << r.err;
   EXPECT_NE(r.err.find("egm96_15.gtx"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("proj-data"), std::string::npos) << r.err;
   // The same scenario without a mission datum needs no grid.
-  EXPECT_EQ(run(*dir_, "plan --threads 1 --scenario " + egm_, env).code, 0);
+  EXPECT_EQ(run_cli(*dir_, "plan --threads 1 --scenario " + egm_, env).code, 0);
 }
 
 }  // namespace
