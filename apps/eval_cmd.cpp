@@ -63,7 +63,7 @@ int run_eval(const EvalArgs& args) {
   // --json - puts the evaluation on standard output; the report then goes to stderr.
   const bool stdout_taken = args.out_json == "-" || args.out_json == "/dev/stdout";
   (stdout_taken ? std::cerr : std::cout)
-      << full_report(EvalReport{problem, e, args.path, to_string(format), nodes.size(), notes});
+      << full_report(problem, e, EvalSource{args.path, to_string(format), nodes.size(), notes});
   return exit_code(e.feasible ? ExitCode::ok : ExitCode::no_solution);
 }
 

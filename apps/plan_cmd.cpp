@@ -193,14 +193,14 @@ int run_plan(const PlanArgs& args) {
       write_trajectory_csv(args.out_csv, reported_nodes);
     }
   }
-  PlanReport report{problem, result, reported_refined, threads, {}};
+  PlanReportExtras report{refined, threads, {}};
   if (!args.plot_dir.empty()) {
     report.figures = plot_into(args.plot_dir, problem, result, reported_refined);
   }
   // A file written to standard output (--out -) keeps it to itself; the report goes to stderr.
   const auto is_stdout = [](const std::string& p) { return p == "-" || p == "/dev/stdout"; };
   const bool stdout_taken = is_stdout(args.out_json) || is_stdout(args.out_csv);
-  if (!args.quiet) (stdout_taken ? std::cerr : std::cout) << full_report(report);
+  if (!args.quiet) (stdout_taken ? std::cerr : std::cout) << full_report(problem, result, report);
   return plan_exit(result);
 }
 

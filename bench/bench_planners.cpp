@@ -47,7 +47,7 @@ void dp_total(benchmark::State& state, bool prune) {
     // DoNotOptimize on a double is miscompiled by GCC in libbenchmark 1.7 (google/benchmark
     // issue 903): keep the result alive through a pointer instead.
     benchmark::DoNotOptimize(r.nodes.data());
-    cost = r.cost;
+    cost = r.cost();
   }
   state.counters["cost"] = benchmark::Counter(cost);
 }

@@ -85,7 +85,7 @@ double dp_reference(const Scenario& scenario, const Args& args) {
     const PlanResult res = dp->plan(p, req);
     dp_total.push_back(w.seconds());
     dp_search.push_back(res.wall_seconds);
-    opt = res.cost;
+    opt = res.cost();
   }
   std::printf("paper preset, n = %d, %d seeds (1..%d), %d thread(s)\n", args.n, args.seeds,
               args.seeds, args.threads);
@@ -98,27 +98,27 @@ double dp_reference(const Scenario& scenario, const Args& args) {
 
 // One configuration over seeds 1..S through the experiments' runner (the same planner
 // construction and request as their runs); prints its row.
-void sweep(const Problem& problem, const Config& c, const Args& args, double opt) {
+void sweep(const std::shared_ptr<const Problem>& problem, const Config& c, const Args& args,
+           double opt) {
   PlanRunner runner(args.threads);
   int hits = 0, bugs = 0;
   double gap_sum = 0.0, gap_max = 0.0, evals = 0.0, runs = 0.0;
   std::vector<double> times;
   for (int s = 1; s <= args.seeds; ++s) {
-    const RunRecord rec = runner.run({&problem, "seeds", {c.algo, c.options, c.label}, s - 1},
+    const RunRecord rec = runner.run({problem, "seeds", {c.algo, c.options, c.label}, s - 1},
                                      static_cast<std::uint64_t>(s));
     const PlanResult& r = rec.result;
     times.push_back(r.wall_seconds);
     evals += static_cast<double>(r.evaluations);
     if (r.details.contains("ga_runs")) runs += r.details["ga_runs"].get<double>();
-    if (r.status != PlanStatus::solved || !r.evaluation.feasible || r.cost < opt - 1e-9 ||
-        std::abs(r.cost - r.evaluation.cost) > 1e-9) {
+    if (r.status != PlanStatus::solved || !r.evaluation.feasible || r.cost() < opt - 1e-9) {
       ++bugs;
-      std::printf("  seed %d: status %s cost %.10f evaluator %.10f\n", s, to_string(r.status),
-                  r.cost, r.evaluation.cost);
+      std::printf("  seed %d: status %s cost %.10f (exact optimum %.10f)\n", s, to_string(r.status),
+                  r.cost(), opt);
       continue;
     }
-    const double gap = 100.0 * (r.cost - opt) / opt;
-    if (std::abs(r.cost - opt) <= 1e-9) ++hits;
+    const double gap = 100.0 * (r.cost() - opt) / opt;
+    if (std::abs(r.cost() - opt) <= 1e-9) ++hits;
     gap_sum += gap;
     gap_max = std::max(gap_max, gap);
   }
@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
   const double opt = dp_reference(scenario, args);
   ProblemOptions build_options;
   build_options.threads = args.threads;
-  const Problem problem = Problem::build(scenario, build_options);
+  const auto problem = std::make_shared<const Problem>(Problem::build(scenario, build_options));
   std::printf("%-42s %9s %10s %10s %11s %12s %8s %s\n", "planner", "optimum", "mean gap%",
               "worst gap%", "median ms", "mean evals", "GA runs", "bugs");
   for (const Config& c : args.configs) sweep(problem, c, args, opt);

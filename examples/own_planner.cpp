@@ -43,9 +43,9 @@ class GreedyPlanner final : public Planner {
 
  protected:
   // Only the search: plan() has checked the request and stamps name, options, seed and time.
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline& deadline) const override {
-    PlanResult result;
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline& deadline) const override {
+    PlanStep result;
     const Lattice& lat = problem.lattice();  // the tables every lattice planner shares
     const std::vector<std::vector<bool>> alive = reaches_target(lat);
     int u = 0, prev_row = lat.row(0, 0);  // node 0 of plane 0 is S
@@ -97,13 +97,13 @@ const PlannerRegistration kGreedy{{"greedy",
 int main() {
   Scenario scenario = Scenario::paper();
   scenario.lattice.n = 10;
-  const Problem problem = Problem::build(scenario);
+  const auto problem = std::make_shared<const Problem>(Problem::build(scenario));
   PlanRunner runner;  // as the experiments and the benchmarks run a registry planner
   const RunRecord greedy =
-      runner.run({&problem, "n=10", {"greedy", nlohmann::json::object(), "greedy"}}, 1);
-  const RunRecord exact = runner.run({&problem, "n=10", {"dp", nlohmann::json::object(), "DP"}}, 1);
+      runner.run({problem, "n=10", {"greedy", nlohmann::json::object(), "greedy"}}, 1);
+  const RunRecord exact = runner.run({problem, "n=10", {"dp", nlohmann::json::object(), "DP"}}, 1);
   std::printf("greedy %s: cost %.4f (exact optimum %.4f), evaluator: %s\n",
-              to_string(greedy.result.status), greedy.result.cost, exact.result.cost,
+              to_string(greedy.result.status), greedy.result.cost(), exact.result.cost(),
               greedy.result.evaluation.feasible ? "feasible" : "infeasible");
   const std::vector<std::string> broken = check_planner_contract("greedy");
   for (const std::string& b : broken) std::printf("  contract: %s\n", b.c_str());

@@ -37,12 +37,10 @@ class WindingValley final : public uavplan::Terrain {
            kHigh * std::exp(-0.5) / kWidth * kAmp / (kLen * kLen);
   }
   // dz/dy = phi'(d), dz/dx = -phi'(d) c'(x): what the refinement's NLopt model differentiates.
-  bool gradient(double x, double y, double& gx, double& gy) const override {
+  std::optional<uavplan::Gradient> gradient(double x, double y) const override {
     const double d = y - (50.0 + kAmp * std::sin(x / kLen));
     const double dphi = kHigh * d / (kWidth * kWidth) * std::exp(-d * d / (2.0 * kWidth * kWidth));
-    gx = -dphi * kAmp / kLen * std::cos(x / kLen);
-    gy = dphi;
-    return true;
+    return uavplan::Gradient{-dphi * kAmp / kLen * std::cos(x / kLen), dphi};
   }
   std::string describe() const override { return "winding valley (examples/own_terrain.cpp)"; }
 

@@ -14,11 +14,9 @@ class DpAgain final : public Planner {
   nlohmann::json options_json() const override { return nlohmann::json::object(); }
 
  protected:
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline&) const override {
-    PlanResult r = DpPlanner().plan(problem, request);
-    r.options = nullptr;  // this planner's (none), stamped by plan()
-    return r;
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline&) const override {
+    return as_step(DpPlanner().plan(problem, request));  // options: this planner's (none)
   }
 };
 

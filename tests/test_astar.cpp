@@ -41,7 +41,7 @@ void expect_same_optimum(const Scenario& s, ProblemOptions tabled = {}, bool als
   const PlanResult a = AstarPlanner().plan(lazy, {});
   ASSERT_EQ(dp.status, PlanStatus::solved) << dp.message;
   ASSERT_EQ(a.status, PlanStatus::solved) << a.message;
-  EXPECT_NEAR(a.cost, dp.cost, 1e-9);
+  EXPECT_NEAR(a.cost(), dp.cost(), 1e-9);
   EXPECT_TRUE(a.evaluation.feasible);
   EXPECT_NEAR(a.evaluation.cost, dp.evaluation.cost, 1e-9);
   ASSERT_EQ(a.nodes.size(), dp.nodes.size());
@@ -62,7 +62,7 @@ void expect_same_optimum(const Scenario& s, ProblemOptions tabled = {}, bool als
   EXPECT_LE(a.details.at("terrain_samples").get<long>(), with.lattice().stats().terrain_samples);
   if (also_tabled) {
     const PlanResult b = AstarPlanner().plan(with, {});
-    EXPECT_EQ(b.cost, a.cost);
+    EXPECT_EQ(b.cost(), a.cost());
     EXPECT_EQ(b.evaluations, a.evaluations);
   }
 }
@@ -86,8 +86,8 @@ TEST(Astar, BindingTurnLimit) {
   // 30 deg instead of 50: the DP optimum rises (460.04 -> 472.54), so the limit binds.
   Scenario s = paper_n(10);
   s.constraints.max_turn_deg = 30.0;
-  const double free_cost = DpPlanner().plan(Problem::build(paper_n(10)), {}).cost;
-  const double tight_cost = DpPlanner().plan(Problem::build(s), {}).cost;
+  const double free_cost = DpPlanner().plan(Problem::build(paper_n(10)), {}).cost();
+  const double tight_cost = DpPlanner().plan(Problem::build(s), {}).cost();
   ASSERT_GT(tight_cost, free_cost + 1e-6);
   expect_same_optimum(s);
 }
@@ -199,8 +199,8 @@ TEST(AstarGeo, KauaiSrtmWithABindingTurnLimit) {
   expect_same_optimum(s);
   const Scenario tight =
       geo("N22W160.hgt", -159.62, 22.03, -159.58, 22.06, 2300, "unknown", kTightTurnDeg);
-  const double free_cost = DpPlanner().plan(Problem::build(s), {}).cost;
-  const double tight_cost = DpPlanner().plan(Problem::build(tight), {}).cost;
+  const double free_cost = DpPlanner().plan(Problem::build(s), {}).cost();
+  const double tight_cost = DpPlanner().plan(Problem::build(tight), {}).cost();
   ASSERT_GT(tight_cost, free_cost + 1e-9) << "the turn limit does not bind";
   expect_same_optimum(tight);
 }

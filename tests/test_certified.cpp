@@ -179,8 +179,9 @@ TEST(Certified, VerdictOnlyStopsEarlyWithTheSameVerdict) {
 // rounding ~ 1e-16 / 1e-6 = 1e-10; tolerance 1e-6 is far above both).
 
 void expect_gradient(const Terrain& t, double x, double y) {
-  double gx = 0.0, gy = 0.0;
-  ASSERT_TRUE(t.gradient(x, y, gx, gy));
+  const std::optional<Gradient> g = t.gradient(x, y);
+  ASSERT_TRUE(g.has_value());
+  const double gx = g->dz_dx, gy = g->dz_dy;
   const double h = 1e-6;
   EXPECT_NEAR(gx, (t.height_km(x + h, y) - t.height_km(x - h, y)) / (2 * h), 1e-6) << x << "," << y;
   EXPECT_NEAR(gy, (t.height_km(x, y + h) - t.height_km(x, y - h)) / (2 * h), 1e-6) << x << "," << y;

@@ -262,7 +262,7 @@ TEST_P(DpMatchesBruteForce, SameOptimumCost) {
   ASSERT_GT(brute.feasible, 0) << "test configuration has no feasible path";
   const PlanResult r = run_dp(problem);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-  EXPECT_NEAR(r.cost, brute.cost, 1e-9)
+  EXPECT_NEAR(r.cost(), brute.cost, 1e-9)
       << brute.paths << " paths, " << brute.feasible << " feasible";
   // The DP path is a lattice path: plane x, a row, a level.
   ASSERT_EQ(static_cast<int>(r.nodes.size()), problem.n());
@@ -287,7 +287,7 @@ TEST_P(DpMatchesBruteForce, AstarSameOptimumCost) {
   ASSERT_GT(brute.feasible, 0) << "test configuration has no feasible path";
   const PlanResult r = AstarPlanner().plan(problem, {});
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-  EXPECT_NEAR(r.cost, brute.cost, 1e-9);
+  EXPECT_NEAR(r.cost(), brute.cost, 1e-9);
   const Evaluation e = evaluate(problem, r.nodes);
   EXPECT_TRUE(e.feasible);
   EXPECT_NEAR(e.cost, brute.cost, 1e-9);
@@ -312,8 +312,8 @@ TEST(DpTurnConstraint, BindsInTheTallPeakCase) {
   EXPECT_GT(evaluate(free_turn, a.best).max_turn_deg, 30.0);
   const PlanResult ra = run_dp(free_turn);
   const PlanResult rb = run_dp(tight_turn);
-  EXPECT_NEAR(ra.cost, a.cost, 1e-9);
-  EXPECT_NEAR(rb.cost, b.cost, 1e-9);
+  EXPECT_NEAR(ra.cost(), a.cost, 1e-9);
+  EXPECT_NEAR(rb.cost(), b.cost, 1e-9);
   EXPECT_LE(rb.evaluation.max_turn_deg, 30.0 + 1e-9);
 }
 
@@ -350,7 +350,7 @@ TEST(DpRaster, RasterTerrainMatchesBruteForce) {
   ASSERT_GT(brute.feasible, 0);
   const PlanResult r = run_dp(problem);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-  EXPECT_NEAR(r.cost, brute.cost, 1e-9);
+  EXPECT_NEAR(r.cost(), brute.cost, 1e-9);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -362,8 +362,8 @@ void expect_consistent(const Problem& problem, const PlanResult& r) {
   const Evaluation e = evaluate(problem, r.nodes);
   ASSERT_TRUE(e.feasible);
   EXPECT_TRUE(r.evaluation.feasible);
-  EXPECT_NEAR(e.cost, r.cost, 1e-9);
-  EXPECT_NEAR(r.evaluation.cost, r.cost, 1e-9);
+  EXPECT_NEAR(e.cost, r.cost(), 1e-9);
+  EXPECT_NEAR(r.evaluation.cost, r.cost(), 1e-9);
   EXPECT_NEAR(r.nodes.front().z, problem.start().z, 1e-12);
   EXPECT_NEAR(r.nodes.back().z, problem.target().z, 1e-12);
 }
@@ -398,7 +398,7 @@ TEST(DpPaper, RegistryBuildsTheSamePlanner) {
   EXPECT_EQ(planner->name(), "dp");
   const PlanResult a = planner->plan(paper_problem(), PlanRequest{});
   const PlanResult b = run_dp(paper_problem());
-  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.cost(), b.cost());
 }
 
 TEST(DpPaper, LatticeTablesDoNotDependOnThreads) {
@@ -430,7 +430,7 @@ TEST(DpPaper, LatticeTablesDoNotDependOnThreads) {
   const PlanResult r2 = run_dp(p2);
   ASSERT_EQ(r1.status, PlanStatus::solved);
   ASSERT_EQ(r2.status, PlanStatus::solved);
-  EXPECT_EQ(r1.cost, r2.cost);
+  EXPECT_EQ(r1.cost(), r2.cost());
   ASSERT_EQ(r1.nodes.size(), r2.nodes.size());
   for (std::size_t i = 0; i < r1.nodes.size(); ++i) {
     EXPECT_EQ(r1.nodes[i].x, r2.nodes[i].x) << i;
@@ -449,7 +449,7 @@ void expect_infeasible(const Problem& problem) {
   const bool says_why = r.message.rfind("no feasible trajectory", 0) == 0 ||
                         r.message.find("plane") != std::string::npos;
   EXPECT_TRUE(says_why) << r.message;
-  EXPECT_TRUE(std::isnan(r.cost) || r.nodes.empty() || !r.evaluation.feasible);
+  EXPECT_TRUE(std::isnan(r.cost()) || r.nodes.empty() || !r.evaluation.feasible);
   // The best-first planner explores every reachable state before giving up, so it gives the
   // DP's report word for word.
   ProblemOptions lazy;

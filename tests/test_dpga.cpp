@@ -32,7 +32,7 @@ const Problem& paper(int n) {
   return n == 10 ? p10 : p20;
 }
 
-double dp_cost(const Problem& p) { return DpPlanner().plan(p, {}).cost; }
+double dp_cost(const Problem& p) { return DpPlanner().plan(p, {}).cost(); }
 
 TEST(Dpga, QEqualsNMinusOneIsTheExactDp) {
   for (int n : {20, 10}) {
@@ -43,7 +43,7 @@ TEST(Dpga, QEqualsNMinusOneIsTheExactDp) {
       o.screening = rule;
       const PlanResult r = DpgaPlanner(o).plan(p, plan_request(3, 1));
       ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-      EXPECT_NEAR(r.cost, dp_cost(p), 1e-9) << "n = " << n << ", " << to_string(rule);
+      EXPECT_NEAR(r.cost(), dp_cost(p), 1e-9) << "n = " << n << ", " << to_string(rule);
       EXPECT_EQ(r.details["ga_runs"], 0);
       EXPECT_EQ(r.history.size(), static_cast<std::size_t>(n - 1));
     }
@@ -68,7 +68,7 @@ TEST(Dpga, QEqualsOneIsTheGa) {
       const PlanResult b = DpgaPlanner(d).plan(p, plan_request(s, threads));
       ASSERT_EQ(a.status, PlanStatus::solved);
       ASSERT_EQ(b.status, PlanStatus::solved);
-      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(a.cost(), b.cost());
       EXPECT_EQ(a.evaluations, b.evaluations);
       ASSERT_EQ(a.nodes.size(), b.nodes.size());
       for (std::size_t k = 0; k < a.nodes.size(); ++k) {
@@ -99,10 +99,10 @@ TEST(Dpga, FeasibleNeverBelowOptimumWithStageHistory) {
       const PlanResult r = DpgaPlanner(o).plan(p, plan_request(s, 1));
       ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
       ASSERT_TRUE(r.evaluation.feasible);
-      EXPECT_NEAR(r.cost, r.evaluation.cost, 1e-9);
-      EXPECT_GE(r.cost, opt - 1e-9);
+      EXPECT_NEAR(r.cost(), r.evaluation.cost, 1e-9);
+      EXPECT_GE(r.cost(), opt - 1e-9);
       ASSERT_EQ(r.history.size(), 4u);
-      EXPECT_NEAR(r.history.back(), r.cost, 1e-9);
+      EXPECT_NEAR(r.history.back(), r.cost(), 1e-9);
       EXPECT_EQ(r.details["boundaries"], nlohmann::json({0, 5, 10, 15, 19}));
       EXPECT_GT(r.details["ga_runs"].get<long>(), 0);
       EXPECT_EQ(r.details["stages"].size(), 4u);
@@ -116,7 +116,7 @@ TEST(Dpga, SameSeedSameResultWithOneAndTwoThreads) {
   const DpgaPlanner planner(small_q4());
   const PlanResult a = planner.plan(p, plan_request(9, 1));
   const PlanResult b = planner.plan(p, plan_request(9, 2));
-  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.cost(), b.cost());
   EXPECT_EQ(a.history, b.history);
   EXPECT_EQ(a.evaluations, b.evaluations);
   EXPECT_EQ(a.details.dump(), b.details.dump());
@@ -213,14 +213,14 @@ TEST(Dpga, MoreThan1024DecisionsPerNodeSolve) {
   s.lattice.lambda_z = 4.0;
   const Problem p = Problem::build(s);
   ASSERT_GT(p.lattice().decisions(), 1024);
-  const double optimum = DpPlanner().plan(p, {}).cost;
+  const double optimum = DpPlanner().plan(p, {}).cost();
   for (const char* algo : {"ga", "dpga"}) {
     const auto planner =
         std::string(algo) == "dpga" ? make_planner(algo, {{"q", 2}}) : make_planner(algo);
     const PlanResult r = planner->plan(p, plan_request(1, 2));
     ASSERT_EQ(r.status, PlanStatus::solved) << algo << ": " << r.message;
     EXPECT_TRUE(r.evaluation.feasible) << algo;
-    EXPECT_GE(r.cost, optimum - 1e-9) << algo;
+    EXPECT_GE(r.cost(), optimum - 1e-9) << algo;
   }
 }
 

@@ -451,18 +451,18 @@ TEST(RunTable, GroupSummaryIsTypedAndGapsFollowTheDpOptimum) {
 TEST(PlanRunner, SameSeedSameResultAsThePlannerItself) {
   uavplan::Scenario s = uavplan::Scenario::paper();
   s.lattice.n = 6;
-  const uavplan::Problem problem = uavplan::Problem::build(s);
+  const auto problem = std::make_shared<const uavplan::Problem>(uavplan::Problem::build(s));
   uavplan::PlanRunner runner(1);
-  const uavplan::RunRecord rec = runner.run({&problem, "v", {"ga", json::object(), "GA"}, 3}, 7);
+  const uavplan::RunRecord rec = runner.run({problem, "v", {"ga", json::object(), "GA"}, 3}, 7);
   uavplan::PlanRequest req;
   req.seed = 7;
   req.threads = 1;
-  const uavplan::PlanResult direct = uavplan::make_planner("ga")->plan(problem, req);
+  const uavplan::PlanResult direct = uavplan::make_planner("ga")->plan(*problem, req);
   EXPECT_EQ(rec.seed, 7u);
   EXPECT_EQ(rec.run, 3);
   EXPECT_EQ(rec.n, 6);
-  EXPECT_EQ(rec.result.cost, direct.cost);
+  EXPECT_EQ(rec.result.cost(), direct.cost());
   EXPECT_EQ(rec.result.evaluations, direct.evaluations);
   EXPECT_EQ(rec.result.nodes.size(), direct.nodes.size());
-  EXPECT_EQ(rec.lattice_s, problem.lattice_build_seconds());
+  EXPECT_EQ(rec.lattice_s, problem->lattice_build_seconds());
 }

@@ -136,14 +136,14 @@ TEST(GaPlanner, FeasibleCostMatchesEvaluatorAndElitismKeepsTheBest) {
     const PlanResult r = ga.plan(p, plan_request(s, 1));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     ASSERT_TRUE(r.evaluation.feasible);
-    EXPECT_NEAR(r.cost, r.evaluation.cost, 1e-9);
+    EXPECT_NEAR(r.cost(), r.evaluation.cost, 1e-9);
     EXPECT_EQ(r.seed, s);
     ASSERT_EQ(r.history.size(), 41u);
     for (std::size_t g = 1; g < r.history.size(); ++g) EXPECT_LE(r.history[g], r.history[g - 1]);
-    EXPECT_EQ(r.history.back(), r.cost);
+    EXPECT_EQ(r.history.back(), r.cost());
     EXPECT_EQ(r.evaluations, 30 + 40 * 29);
     // Never below the lattice optimum.
-    EXPECT_GE(r.cost, 235.3961052632 - 1e-9);
+    EXPECT_GE(r.cost(), 235.3961052632 - 1e-9);
   }
 }
 
@@ -186,7 +186,7 @@ TEST(GaPlanner, SameSeedSameResultWithOneAndTwoThreads) {
     EXPECT_EQ(a.nodes[k].y, b.nodes[k].y);
     EXPECT_EQ(a.nodes[k].z, b.nodes[k].z);
   }
-  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.cost(), b.cost());
   EXPECT_EQ(a.history, b.history);
   const PlanResult c = ga.plan(p, plan_request(12, 2));
   EXPECT_EQ(c.seed, 12u);

@@ -214,7 +214,7 @@ TEST(Lattice, PruningChangesNoPlannerResult) {
     const PlanResult x = planner->plan(pruned, request);
     const PlanResult y = planner->plan(full, request);
     ASSERT_EQ(x.status, PlanStatus::solved) << name;
-    EXPECT_EQ(x.cost, y.cost) << name;
+    EXPECT_EQ(x.cost(), y.cost()) << name;
     EXPECT_EQ(x.nodes.size(), y.nodes.size()) << name;
     for (std::size_t i = 0; i < x.nodes.size() && i < y.nodes.size(); ++i) {
       EXPECT_EQ(x.nodes[i].y, y.nodes[i].y) << name << " node " << i;

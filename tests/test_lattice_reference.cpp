@@ -176,7 +176,7 @@ TEST(LatticeReference, NaiveReferenceDpMatchesPlannerN20) {
   ASSERT_TRUE(std::isfinite(ref));
   const PlanResult r = DpPlanner{}.plan(p, PlanRequest{});
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-  EXPECT_NEAR(r.cost, ref, 1e-9);
+  EXPECT_NEAR(r.cost(), ref, 1e-9);
 }
 
 TEST(LatticeReference, NaiveReferenceDpMatchesPlannerN10) {
@@ -185,7 +185,7 @@ TEST(LatticeReference, NaiveReferenceDpMatchesPlannerN10) {
   ASSERT_TRUE(std::isfinite(ref));
   const PlanResult r = DpPlanner{}.plan(p, PlanRequest{});
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-  EXPECT_NEAR(r.cost, ref, 1e-9);
+  EXPECT_NEAR(r.cost(), ref, 1e-9);
 }
 
 }  // namespace

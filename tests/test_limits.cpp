@@ -397,7 +397,7 @@ TEST(Parallel, DpgaStagesWithMoreThan1024DecisionsRunOnAnyThreadCount) {
   const PlanResult two = dpga->plan(p, uavplan_test::plan_request(1, 2));
   ASSERT_EQ(one.status, PlanStatus::solved) << one.message;
   ASSERT_EQ(two.status, PlanStatus::solved) << two.message;
-  EXPECT_EQ(one.cost, two.cost);
+  EXPECT_EQ(one.cost(), two.cost());
 }
 
 TEST(Parallel, ExceptionInALatticeWorkerReachesTheCaller) {

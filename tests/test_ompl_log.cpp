@@ -120,13 +120,13 @@ std::vector<std::string> parse(const std::string& text) {
 TEST(OmplLog, ParsesByTheGrammarWithEveryRunOfEveryGroup) {
   Scenario s = Scenario::paper();
   s.lattice.n = 10;
-  const Problem p = Problem::build(s);
+  const auto p = std::make_shared<const Problem>(Problem::build(s));
   PlanRunner runner;
   std::vector<RunRecord> records;
   for (int run = 0; run < 3; ++run) {
     for (const char* algo : {"dp", "ga"}) {
       RunRecord r = runner.run(
-          {&p, "n=10", {algo, nlohmann::json::object(), std::string(algo) + " default"}, run},
+          {p, "n=10", {algo, nlohmann::json::object(), std::string(algo) + " default"}, run},
           1 + run);
       r.experiment = "demo";
       records.push_back(r);

@@ -71,13 +71,12 @@ class FaultyDp final : public Planner {
   nlohmann::json options_json() const override { return nlohmann::json::object(); }
 
  protected:
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline&) const override {
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline&) const override {
     PlanRequest unlimited = request;
     unlimited.time_limit_s = std::numeric_limits<double>::infinity();
     unlimited.cancel = CancelToken{};  // a token of its own: the caller's is never seen
-    PlanResult r = DpPlanner().plan(problem, unlimited);
-    r.options = nullptr;
+    PlanStep r = as_step(DpPlanner().plan(problem, unlimited));
     if (fault_ == Fault::wrong_reason && r.status == PlanStatus::infeasible) {
       r.message = "no path";
     }

@@ -68,7 +68,7 @@ TEST(PlanReport, FullReportHasTheHeaderLinesAndOneRowForTheLatticePath) {
   const Problem& p = paper10();
   const PlanResult res = plan_astar(p);
   ASSERT_EQ(res.status, PlanStatus::solved);
-  const std::string text = full_report(PlanReport{p, res, nullptr, 1, {}});
+  const std::string text = full_report(p, res, {std::nullopt, 1, {}});
   const std::vector<std::string> lines = lines_of(text);
   ASSERT_GE(lines.size(), 7u);
   EXPECT_EQ(lines[0], "scenario  " + p.scenario().name + " (" + p.terrain().describe() + ")");
@@ -96,13 +96,13 @@ TEST(PlanReport, WithoutATrajectoryTheMetricsAreAbsentNotZero) {
   res.planner = "dp";
   res.status = PlanStatus::infeasible;
   res.message = "no feasible trajectory: test";
-  const std::string text = full_report(PlanReport{p, res, nullptr, 2, {}});
+  const std::string text = full_report(p, res, {std::nullopt, 2, {}});
   const std::vector<std::string> lines = lines_of(text);
   ASSERT_GE(lines.size(), 7u);
   EXPECT_EQ(lines[6],
             "dp       lattice_path (reported)  infeasible  no  "
             "         -          -             -              -                 -      0   0.000");
-  EXPECT_EQ(brief_report(PlanReport{p, res, nullptr, 2, {}}),
+  EXPECT_EQ(brief_report(p, res, {std::nullopt, 2, {}}),
             "dp: infeasible, infeasible, cost -, 0 nodes, 0 evaluations, 0.000 s");
 }
 
@@ -120,7 +120,7 @@ TEST(PlanReport, RefinedTrajectoryIsTheReportedRowAndHasItsLine) {
   r.certified_min_margin_km = 0.000375;
   r.iterations = 32;
   r.wall_seconds = 1.25;
-  const std::string text = full_report(PlanReport{p, res, &r, 1, {"a.png", "a.svg"}});
+  const std::string text = full_report(p, res, {r, 1, {"a.png", "a.svg"}});
   EXPECT_TRUE(has_line_starting(text, "astar    lattice_path        solved"));
   EXPECT_TRUE(has_line_starting(text, "astar    refined (reported)  solved"));
   EXPECT_NE(text.find("\nrefined   cost 460.0000 -> 440.0000 (4.35 % lower), feasible " +
@@ -130,7 +130,7 @@ TEST(PlanReport, RefinedTrajectoryIsTheReportedRowAndHasItsLine) {
             std::string::npos)
       << text;
   EXPECT_NE(text.find("\nfigures  a.png, a.svg\n"), std::string::npos);
-  EXPECT_TRUE(brief_report(PlanReport{p, res, &r, 1, {}}).starts_with("astar + refine: solved"));
+  EXPECT_TRUE(brief_report(p, res, {r, 1, {}}).starts_with("astar + refine: solved"));
 }
 
 TEST(EvalReport, OffMapNodeShowsUnmeasuredMetricsAsNotApplicable) {
@@ -138,16 +138,16 @@ TEST(EvalReport, OffMapNodeShowsUnmeasuredMetricsAsNotApplicable) {
   Trajectory nodes = {p.start(), Vec3{50.0, 1.0e4, 1.0}, p.target()};
   const Evaluation e = evaluate(p, nodes);
   ASSERT_FALSE(e.feasible);
-  const std::string text = full_report(EvalReport{p, e, "t.csv", "xyz", nodes.size(), {}});
+  const std::string text = full_report(p, e, EvalSource{"t.csv", "xyz", nodes.size(), {}});
   EXPECT_TRUE(has_line_starting(text, "trajectory        t.csv (xyz), 3 nodes"));
   EXPECT_TRUE(has_line_starting(text, "feasible          no"));
   EXPECT_TRUE(has_line_starting(text, "length_km         n/a (a node is off the map)"));
   EXPECT_NE(text.find("(eq. 4 sum ignoring the violations: "), std::string::npos);
   EXPECT_TRUE(has_line_starting(text, "kind     index  sample"));
   EXPECT_TRUE(has_line_starting(text, "off_map"));
-  EXPECT_TRUE(brief_report(EvalReport{p, e, "t.csv", "xyz", nodes.size(), {}})
+  EXPECT_TRUE(brief_report(p, e, EvalSource{"t.csv", "xyz", nodes.size(), {}})
                   .starts_with("infeasible, eq. 4 sum "));
-  EXPECT_NE(brief_report(EvalReport{p, e, "t.csv", "xyz", 3, {}}).find("(off_map"),
+  EXPECT_NE(brief_report(p, e, EvalSource{"t.csv", "xyz", 3, {}}).find("(off_map"),
             std::string::npos);
 }
 
@@ -155,13 +155,13 @@ TEST(EvalReport, FeasibleTrajectoryHasNoViolationTableAndEchoesNotes) {
   const Problem& p = paper10();
   const PlanResult res = plan_astar(p);
   const std::string text = full_report(
-      EvalReport{p, res.evaluation, "m\x01.plan", "qgc", res.nodes.size(), {"skipped takeoff"}});
+      p, res.evaluation, EvalSource{"m\x01.plan", "qgc", res.nodes.size(), {"skipped takeoff"}});
   EXPECT_TRUE(has_line_starting(text, "trajectory        m\\x01.plan (qgc), 10 nodes"));
   EXPECT_TRUE(has_line_starting(text, "note              skipped takeoff"));
   EXPECT_TRUE(has_line_starting(text, "cost              " + format_fixed(res.evaluation.cost, 4)));
   EXPECT_TRUE(has_line_starting(text, "violations        0"));
   EXPECT_FALSE(has_line_starting(text, "kind"));
-  EXPECT_EQ(brief_report(EvalReport{p, res.evaluation, "x", "xyz", 10, {}}),
+  EXPECT_EQ(brief_report(p, res.evaluation, EvalSource{"x", "xyz", 10, {}}),
             "feasible, cost " + format_fixed(res.evaluation.cost, 4) + ", 10 nodes, 0 violations");
 }
 

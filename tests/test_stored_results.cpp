@@ -33,7 +33,7 @@ json run_entry(const std::string& planner, int n, int threads) {
   for (const auto& v : r.nodes) nodes.push_back({v.x, v.y, v.z});
   return {{"status", to_string(r.status)},
           {"nodes", nodes},
-          {"cost", r.cost},
+          {"cost", r.cost()},
           {"evaluated_cost", r.evaluation.cost},
           {"evaluations", r.evaluations}};
 }

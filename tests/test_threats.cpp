@@ -86,7 +86,7 @@ TEST(Cylinder, OnTheOptimumForcesADetour) {
   const PlanResult r1 = make_planner("dp")->plan(blocked, PlanRequest{});
   ASSERT_EQ(r1.status, PlanStatus::solved) << r1.message;
   EXPECT_TRUE(r1.evaluation.feasible);
-  EXPECT_GT(r1.cost, r0.cost);
+  EXPECT_GT(r1.cost(), r0.cost());
   for (std::size_t i = 0; i + 1 < r1.nodes.size(); ++i) {
     EXPECT_FALSE(sampled_hit(r1.nodes[i], r1.nodes[i + 1], c, 20000)) << "segment " << i;
   }
@@ -119,12 +119,12 @@ TEST(DiveLimit, SeparateFromClimbAndReported) {
   const PlanResult r = make_planner("dp")->plan(p, PlanRequest{});
   if (r.status == PlanStatus::solved) {
     EXPECT_TRUE(r.evaluation.feasible);
-    EXPECT_GE(r.cost, equal.cost);
+    EXPECT_GE(r.cost(), equal.cost());
   }
   // Equal limits given explicitly are the paper's single theta_2: same optimum.
   s.constraints.max_dive_deg = s.constraints.max_climb_deg;
   const PlanResult same = make_planner("dp")->plan(Problem::build(s), PlanRequest{});
-  EXPECT_EQ(same.cost, equal.cost);
+  EXPECT_EQ(same.cost(), equal.cost());
 }
 
 int cli(const uavplan_test::TempDir& dir, const std::string& args, std::string& err) {

@@ -71,16 +71,16 @@ std::shared_ptr<const Terrain> hill(bool bounded = true) {
 TEST(UserTerrain, EveryPlannerSolvesOverItAndTheEvaluatorAccepts) {
   const Problem p = Problem::build(bare_paper(), hill());
   EXPECT_EQ(p.terrain().describe(), "test plane with one Gaussian hill");
-  const double optimum = DpPlanner().plan(p, {}).cost;
+  const double optimum = DpPlanner().plan(p, {}).cost();
   for (const PlannerEntry& entry : planner_registry()) {
     SCOPED_TRACE(entry.name);
     const PlanResult r = make_planner(entry.name)->plan(p, plan_request(1, 1));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     const Evaluation e = evaluate(p, r.nodes);
     EXPECT_TRUE(e.feasible) << (e.violations.empty() ? "" : e.violations.front().message);
-    EXPECT_NEAR(e.cost, r.cost, 1e-9 * std::abs(r.cost));
+    EXPECT_NEAR(e.cost, r.cost(), 1e-9 * std::abs(r.cost()));
     EXPECT_GE(e.min_clearance_km, p.scenario().constraints.clearance_km - 1e-12);
-    EXPECT_GE(r.cost, optimum - 1e-9);
+    EXPECT_GE(r.cost(), optimum - 1e-9);
   }
 }
 
@@ -95,7 +95,7 @@ TEST(UserTerrain, TheHillIsWhatIsPlannedOver) {
   // The flat optimum runs near the S-T diagonal, through the hill.
   const Evaluation e = evaluate(hilly, over_flat.nodes);
   EXPECT_FALSE(e.feasible);
-  EXPECT_GT(over_hill.cost, over_flat.cost);
+  EXPECT_GT(over_hill.cost(), over_flat.cost());
 }
 
 TEST(UserTerrain, NoSlopeBoundFallsBackToEverySampleWithTheSameOptimum) {
@@ -108,7 +108,7 @@ TEST(UserTerrain, NoSlopeBoundFallsBackToEverySampleWithTheSameOptimum) {
   const PlanResult a = DpPlanner().plan(bounded, {});
   const PlanResult b = DpPlanner().plan(unbounded, {});
   ASSERT_EQ(b.status, PlanStatus::solved) << b.message;
-  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.cost(), b.cost());
   ASSERT_EQ(a.nodes.size(), b.nodes.size());
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
     EXPECT_EQ(a.nodes[i].y, b.nodes[i].y);
@@ -136,7 +136,7 @@ TEST(UserTerrain, ScenarioPeaksAreFoldedInOverIt) {
   const PlanResult a = DpPlanner().plan(own, {});
   const PlanResult b = DpPlanner().plan(preset, {});
   ASSERT_EQ(a.status, PlanStatus::solved) << a.message;
-  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.cost(), b.cost());
   // Without peaks the caller's terrain is used as it is, not wrapped.
   const auto t = hill();
   EXPECT_EQ(Problem::build(bare_paper(), t).terrain_ptr(), t);
@@ -186,9 +186,10 @@ class MyGrid final : public Terrain {
   double height_km(double x, double y) const override { return grid_->height_km(x, y); }
   Extent extent() const override { return grid_->extent(); }
   double slope_bound() const override { return grid_->slope_bound(); }
-  bool exact_min_margin(const Vec3& a, const Vec3& b, double clearance_km,
-                        SegmentMinimum& out) const override {
-    return declares_ && grid_->exact_min_margin(a, b, clearance_km, out);
+  std::optional<SegmentMinimum> exact_min_margin(const Vec3& a, const Vec3& b,
+                                                 double clearance_km) const override {
+    if (!declares_) return std::nullopt;
+    return grid_->exact_min_margin(a, b, clearance_km);
   }
   std::string describe() const override { return "a user's grid"; }
 
@@ -222,7 +223,7 @@ TEST(UserTerrain, DeclaredCurvatureGivesTheBuiltInCertifiedResult) {
   const PlanResult b = DpPlanner().plan(own, {});
   ASSERT_EQ(a.status, PlanStatus::solved) << a.message;
   ASSERT_EQ(b.status, PlanStatus::solved) << b.message;
-  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.cost(), b.cost());
   EXPECT_TRUE(b.evaluation.certified_rule);
   const double need = s.constraints.clearance_km;
   expect_same_certificate(certify_trajectory(own.terrain(), b.nodes, need),

@@ -44,10 +44,10 @@ inline std::string text(const py::handle& value) { return py::str(value).cast<st
 py::array_t<double> nodes_array(const Trajectory& nodes);
 Trajectory nodes_from(const py::handle& array);
 
-// Runs work() on a worker thread with the GIL released, while the calling thread polls
-// PyErr_CheckSignals every 20 ms; a pending KeyboardInterrupt (Ctrl-C) trips `token`, waits for
-// the worker (the library honours the token within one bounded step) and is raised. Exceptions
-// of work() are rethrown here (translated by the module's exception map).
+// Runs work() on the calling thread with the GIL released; Ctrl-C (SIGINT) during it trips
+// `token` from a signal handler (the library honours the token within one bounded step), and
+// KeyboardInterrupt is raised once work() returns. Exceptions of work() are rethrown here
+// (translated by the module's exception map).
 template <class R, class F>
 R run_interruptible(const CancelToken& token, F&& work);
 

@@ -84,14 +84,13 @@ class CallableTerrain final : public Terrain {
   Extent extent() const override { return extent_; }
   double slope_bound() const override { return slope_bound_; }
   double curvature_bound(double) const override { return curvature_bound_; }
-  bool gradient(double x_km, double y_km, double& gx, double& gy) const override {
-    if (!gradient_) return Terrain::gradient(x_km, y_km, gx, gy);
+  std::optional<Gradient> gradient(double x_km, double y_km) const override {
+    if (!gradient_) return Terrain::gradient(x_km, y_km);
     py::gil_scoped_acquire gil;
     try {
       const auto g = (*gradient_)(x_km, y_km).cast<std::pair<double, double>>();
-      gx = g.first;
-      gy = g.second;
-      return std::isfinite(gx) && std::isfinite(gy);
+      if (!std::isfinite(g.first) || !std::isfinite(g.second)) return std::nullopt;
+      return Gradient{g.first, g.second};
     } catch (py::error_already_set& e) {
       throw std::runtime_error(std::string("the gradient function raised: ") + e.what());
     }

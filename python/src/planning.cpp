@@ -1,6 +1,6 @@
 // plan(), its result, the evaluator, refinement, mission export, the runner, the registry's list
-// and the contract checks. A plan builds the problem (when given a scenario) and plans on a
-// worker thread with the GIL released (run_interruptible), so Ctrl-C trips the request's token.
+// and the contract checks. A plan builds the problem (when given a scenario) and plans with the
+// GIL released (run_interruptible: on the calling thread, Ctrl-C trips the request's token).
 #include <cmath>
 
 #include "bindings.hpp"

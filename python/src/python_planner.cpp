@@ -29,14 +29,14 @@ PlanStatus status_from(const std::string& s) {
   throw InputError("solve().status", s, "must be solved, infeasible or budget_exhausted");
 }
 
-// What solve() returned (a dict) as the step's PlanResult.
-PlanResult result_from(const py::handle& out) {
+// What solve() returned (a dict) as the planner's step.
+PlanStep result_from(const py::handle& out) {
   if (!py::isinstance<py::dict>(out)) {
     throw InputError("solve()", text(out.get_type()),
                      "must return a dict (status, message, nodes, ...)");
   }
   const py::dict d = py::reinterpret_borrow<py::dict>(out);
-  PlanResult r;
+  PlanStep r;
   r.status = status_from(d.contains("status") ? text(d["status"]) : std::string("?"));
   if (d.contains("message")) r.message = text(d["message"]);
   if (d.contains("nodes") && !d["nodes"].is_none()) {
@@ -63,8 +63,8 @@ class PyPlanner final : public Planner {
   PlannerNeeds needs() const override { return needs_; }
 
  protected:
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline& deadline) const override {
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline& deadline) const override {
     py::gil_scoped_acquire gil;
     // Views valid for the call only (the library owns all three).
     const py::object p = py::cast(&problem, py::return_value_policy::reference);

@@ -93,7 +93,7 @@ void bind_plan_result(py::module_& m) {
                              })
       .def_property_readonly("message", [](const PyPlanResult& r) { return r.result.message; })
       .def_property_readonly(
-          "cost", [](const PyPlanResult& r) { return r.result.cost; },
+          "cost", [](const PyPlanResult& r) { return r.result.cost(); },
           "eq. 4 of the evaluator on nodes; NaN without a trajectory")
       .def_property_readonly("seed", [](const PyPlanResult& r) { return r.result.seed; })
       .def_property_readonly("evaluations",
@@ -182,7 +182,7 @@ void bind_runner(py::module_& m) {
           [](PlanRunner& runner, std::shared_ptr<Problem> problem, const std::string& algo,
              std::uint64_t seed, const py::dict& options, const std::string& label,
              double time_limit_s) {
-            RunJob job{problem.get(),
+            RunJob job{problem,
                        "python",
                        {algo, to_json(options), label.empty() ? algo : label},
                        0,

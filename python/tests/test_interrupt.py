@@ -28,16 +28,17 @@ CHILD = textwrap.dedent("""
 
 
 def test_sigint_from_another_process_stops_a_long_plan_within_a_second():
-    child = subprocess.Popen([sys.executable, "-c", CHILD], stdout=subprocess.PIPE, text=True)
+    child = subprocess.Popen([sys.executable, "-c", CHILD], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
     assert child.stdout.readline().strip() == "ready"
     time.sleep(0.5)  # well inside the GA's 10^8 generations
     sent = time.monotonic()
     child.send_signal(signal.SIGINT)
     line = child.stdout.readline().split()
-    out, _ = child.communicate(timeout=60)
-    assert line[0] == "interrupted", line
+    out, err = child.communicate(timeout=60)
+    assert line[0] == "interrupted", (line, err, child.returncode)
     assert float(line[1]) - sent < 1.0
-    assert out.startswith("after 460.0428888")
+    assert out.startswith("after 460.0428888"), (out, err, child.returncode)
 
 
 def test_sigint_from_a_thread_stops_a_lattice_build():

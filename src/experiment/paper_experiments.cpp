@@ -82,7 +82,7 @@ namespace {
 struct Table2Entry {
   int n;
   std::string variant;
-  std::unique_ptr<Problem> problem;
+  std::shared_ptr<const Problem> problem;
 };
 
 // One problem per n, all alive until the last run: the memory limit covers them together.
@@ -229,7 +229,7 @@ void table2(Context& ctx) {
   std::vector<RunJob> jobs;
   for (int run = 0; run < runs; ++run) {
     for (const Table2Entry& e : entries) {
-      for (const RunConfig& c : configs) jobs.push_back({e.problem.get(), e.variant, c, run});
+      for (const RunConfig& c : configs) jobs.push_back({e.problem, e.variant, c, run});
     }
   }
   ctx.run_jobs(jobs);
@@ -354,7 +354,7 @@ void stages(Context& ctx) {
   const ExperimentOptions& o = ctx.options();
   const int runs = o.runs_or(100);
   const std::string variant = "stages";
-  std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
+  const std::shared_ptr<const Problem> problem = ctx.build_problem(o.scenario);
   const int n = problem->n();
   std::vector<int> qs;
   std::string dropped;
@@ -380,7 +380,7 @@ void stages(Context& ctx) {
   ctx.begin("stages", static_cast<long>(runs) * configs.size());
   std::vector<RunJob> jobs;
   for (int run = 0; run < runs; ++run) {
-    for (const RunConfig& c : configs) jobs.push_back({problem.get(), variant, c, run});
+    for (const RunConfig& c : configs) jobs.push_back({problem, variant, c, run});
   }
   ctx.run_jobs(jobs);
   ctx.assign_gaps();
@@ -540,14 +540,14 @@ void table4(Context& ctx) {
   const ExperimentOptions& o = ctx.options();
   const int runs = o.runs_or(100);
   const std::string variant = "table4";
-  std::unique_ptr<Problem> problem = ctx.build_problem(o.scenario);
+  const std::shared_ptr<const Problem> problem = ctx.build_problem(o.scenario);
   ctx.require_table4_q(*problem);
   const int q = o.table4_q;
   const std::vector<RunConfig> configs = {kDp, kGa, dpga(q, false), dpga(q, true)};
   ctx.begin("table4", static_cast<long>(runs) * configs.size());
   std::vector<RunJob> jobs;
   for (int run = 0; run < runs; ++run) {
-    for (const RunConfig& c : configs) jobs.push_back({problem.get(), variant, c, run});
+    for (const RunConfig& c : configs) jobs.push_back({problem, variant, c, run});
   }
   ctx.run_jobs(jobs);
   ctx.assign_gaps();

@@ -202,8 +202,10 @@ double table_estimate_mb(const Problem& shape, int threads) {
 }
 
 // The geometry's figures and A*'s run on it (A* needs no tables).
-ScalingPoint geometry_point(Context& ctx, const Scenario& s, const Problem& shape,
+ScalingPoint geometry_point(Context& ctx, const Scenario& s,
+                            const std::shared_ptr<const Problem>& shape_ptr,
                             const std::string& sweep, int r, const std::string& variant) {
+  const Problem& shape = *shape_ptr;
   const Lattice& lat = shape.lattice_geometry();
   ScalingPoint p;
   p.sweep = sweep;
@@ -221,7 +223,7 @@ ScalingPoint geometry_point(Context& ctx, const Scenario& s, const Problem& shap
   p.nodes = lat.stats().nodes;
   p.edges = lat.candidate_edges();
   p.geometry_s = shape.lattice_build_seconds();
-  const std::size_t astar_idx = ctx.run_jobs({{&shape, variant, kAstar, 0}}).front();
+  const std::size_t astar_idx = ctx.run_jobs({{shape_ptr, variant, kAstar, 0}}).front();
   const PlanResult& astar = ctx.records()[astar_idx].result;
   p.astar_status = to_string(astar.status);
   p.astar_edge_checks = astar.details.value("edge_checks", 0L);
@@ -235,9 +237,8 @@ ScalingPoint geometry_point(Context& ctx, const Scenario& s, const Problem& shap
 const RunRecord& run_tabled(Context& ctx, const Scenario& s, const Problem& shape,
                             ScalingPoint& p) {
   const ExperimentOptions& o = ctx.options();
-  const std::unique_ptr<Problem> owned =
+  const std::shared_ptr<const Problem> problem =
       ctx.build_problem(s, static_cast<double>(shape.lattice_geometry().stats().memory_bytes));
-  const Problem* problem = owned.get();
   const int q = std::min(o.table4_q, problem->n() - 1);
   const double lattice_s = problem->lattice_build_seconds();
   std::vector<RunJob> jobs;
@@ -277,7 +278,8 @@ SweepRun run_sweep(Context& ctx, const Sweep& sw) {
     ProblemOptions geo;
     geo.threads = o.threads;
     geo.lattice_tables = false;
-    const Problem shape = Problem::build(s, geo);
+    const auto shape_ptr = std::make_shared<const Problem>(Problem::build(s, geo));
+    const Problem& shape = *shape_ptr;
     if (r == 1) ctx.require_table4_q(shape);  // n only grows with r
     const double est_mb = table_estimate_mb(shape, o.threads);
     if (tabled && est_mb > o.max_lattice_mb) {
@@ -286,7 +288,7 @@ SweepRun run_sweep(Context& ctx, const Sweep& sw) {
                  " MB of lattice tables, over --max-lattice-mb = " + fmt(o.max_lattice_mb, 0);
       tabled = false;
     }
-    out.points.push_back(geometry_point(ctx, s, shape, sw.key, r, variant));
+    out.points.push_back(geometry_point(ctx, s, shape_ptr, sw.key, r, variant));
     if (!tabled) continue;
     const RunRecord& dp_rec = run_tabled(ctx, s, shape, out.points.back());
     const bool dp_done = dp_rec.result.status != PlanStatus::budget_exhausted;
@@ -303,9 +305,8 @@ SweepRun run_sweep(Context& ctx, const Sweep& sw) {
 // The sweep as first stated (rows kept at h_y), at r = 2, to show why (b) refines rows too.
 std::string literal_b_outcome(Context& ctx) {
   const Scenario s = refine(ctx.options().scenario, "b", 2, /*literal_b=*/true);
-  std::unique_ptr<Problem> problem = ctx.build_problem(s);
-  const std::vector<std::size_t> idx =
-      ctx.run_jobs({{problem.get(), "sweep b literal r=2", kDp, 0}});
+  const std::shared_ptr<const Problem> problem = ctx.build_problem(s);
+  const std::vector<std::size_t> idx = ctx.run_jobs({{problem, "sweep b literal r=2", kDp, 0}});
   const RunRecord& rec = ctx.records()[idx.front()];
   return std::string(to_string(rec.result.status)) +
          (rec.solved() ? ", cost " + fmt(rec.cost(), 4) : ": " + rec.result.message);

@@ -43,6 +43,19 @@ std::string text_table(const std::vector<std::string>& header,
 
 namespace {
 
+// One report's inputs, borrowed for the call that formats it.
+struct PlanView {
+  const Problem& problem;
+  const PlanResult& result;
+  const RefineResult* refined;
+  const PlanReportExtras& extras;
+};
+struct EvalView {
+  const Problem& problem;
+  const Evaluation& evaluation;
+  const EvalSource& from;
+};
+
 // Geo scenarios: what the evaluator's source check measured (metres, over the source DEM itself)
 // and what of the trajectory rests on no-data voids (and on which statement about their ground).
 // label_width aligns with the caller.
@@ -126,7 +139,7 @@ std::string datum_line(const Problem& problem) {
 }
 
 // The scenario, frame, lattice, seed and budget lines at the head of a plan report.
-std::string plan_header(const PlanReport& r) {
+std::string plan_header(const PlanView& r) {
   const Problem& problem = r.problem;
   const Lattice& lat = problem.lattice_geometry();
   const LatticeStats& st = lat.stats();
@@ -139,8 +152,8 @@ std::string plan_header(const PlanReport& r) {
   if (lat.has_tables()) {
     out << st.feasible_edges << " feasible edges of " << st.edges << " (" << st.pruned_edges
         << " off every S-T path, not evaluated); built in "
-        << format_fixed(problem.lattice_build_seconds(), 3) << " s on " << r.threads
-        << (r.threads == 1 ? " thread\n" : " threads\n");
+        << format_fixed(problem.lattice_build_seconds(), 3) << " s on " << r.extras.threads
+        << (r.extras.threads == 1 ? " thread\n" : " threads\n");
   } else {
     out << lat.candidate_edges() << " candidate edges, decided on demand (no edge "
         << "tables); geometry built in " << format_fixed(problem.lattice_build_seconds(), 3)
@@ -153,7 +166,7 @@ std::string plan_header(const PlanReport& r) {
 
 // One row per trajectory; "reported" marks the one the result file's top level, --csv and
 // export carry.
-std::string plan_table(const PlanReport& r) {
+std::string plan_table(const PlanView& r) {
   const PlanResult& result = r.result;
   // With no trajectory the evaluator's zeros are not measurements; show them as absent.
   const bool have = !result.nodes.empty();
@@ -200,9 +213,7 @@ std::string refine_lines(const RefineResult& r) {
   return out.str();
 }
 
-}  // namespace
-
-std::string brief_report(const PlanReport& r) {
+std::string brief_plan(const PlanView& r) {
   const bool refined = r.refined != nullptr;
   const Evaluation& e = refined ? r.refined->evaluation : r.result.evaluation;
   const std::size_t nodes = refined ? r.refined->nodes.size() : r.result.nodes.size();
@@ -216,22 +227,21 @@ std::string brief_report(const PlanReport& r) {
   return out.str();
 }
 
-std::string full_report(const PlanReport& r) {
+std::string full_plan(const PlanView& r) {
   std::string out = plan_header(r) + plan_table(r);
   if (!r.result.nodes.empty()) {
     const std::string check = source_check(r.result.evaluation, "", 10);
     out += "\n" + check;
   }
   if (r.refined) out += refine_lines(*r.refined);
-  if (!r.figures.empty()) {
+  if (!r.extras.figures.empty()) {
     out += "\nfigures  ";
-    for (std::size_t i = 0; i < r.figures.size(); ++i) out += (i ? ", " : "") + r.figures[i];
+    for (std::size_t i = 0; i < r.extras.figures.size(); ++i)
+      out += (i ? ", " : "") + r.extras.figures[i];
     out += '\n';
   }
   return out;
 }
-
-namespace {
 
 bool has_off_map(const Evaluation& e) {
   for (const Violation& v : e.violations) {
@@ -296,14 +306,12 @@ std::string violation_table(const Evaluation& e) {
          text_table({"kind", "index", "sample", "value", "limit", "message"}, rows, "lrrrrl");
 }
 
-}  // namespace
-
-std::string brief_report(const EvalReport& r) {
+std::string brief_eval(const EvalView& r) {
   const Evaluation& e = r.evaluation;
   std::string out = (e.feasible ? "feasible, cost " : "infeasible, eq. 4 sum ") +
                     format_fixed(e.feasible ? e.cost : e.raw_cost, 4) + ", " +
-                    std::to_string(r.nodes) + " nodes, " + std::to_string(e.violations.size()) +
-                    " violations";
+                    std::to_string(r.from.nodes) + " nodes, " +
+                    std::to_string(e.violations.size()) + " violations";
   if (!e.violations.empty()) {
     // Each kind once, in the order the evaluator found them.
     std::vector<std::string> kinds;
@@ -319,19 +327,41 @@ std::string brief_report(const EvalReport& r) {
   return out;
 }
 
-std::string full_report(const EvalReport& r) {
+std::string full_eval(const EvalView& r) {
   const Problem& problem = r.problem;
   std::ostringstream out;
   out << "scenario          " << problem.scenario().name << " (" << problem.terrain().describe()
       << ")\n"
       << "endpoints         S = " << point_text(problem.start())
       << ", T = " << point_text(problem.target()) << '\n'
-      << "trajectory        " << printable(r.source, 200) << " (" << r.format << "), " << r.nodes
-      << " nodes\n";
-  for (const std::string& note : r.notes) out << "note              " << note << '\n';
+      << "trajectory        " << printable(r.from.source, 200) << " (" << r.from.format << "), "
+      << r.from.nodes << " nodes\n";
+  for (const std::string& note : r.from.notes) out << "note              " << note << '\n';
   out << eval_metrics(r.evaluation) << source_check(r.evaluation, "", 18)
       << certified_lines(r.evaluation) << violation_table(r.evaluation);
   return out.str();
+}
+
+}  // namespace
+
+std::string brief_report(const Problem& problem, const PlanResult& result,
+                         const PlanReportExtras& extras) {
+  return brief_plan({problem, result, extras.refined ? &*extras.refined : nullptr, extras});
+}
+
+std::string full_report(const Problem& problem, const PlanResult& result,
+                        const PlanReportExtras& extras) {
+  return full_plan({problem, result, extras.refined ? &*extras.refined : nullptr, extras});
+}
+
+std::string brief_report(const Problem& problem, const Evaluation& evaluation,
+                         const EvalSource& source) {
+  return brief_eval({problem, evaluation, source});
+}
+
+std::string full_report(const Problem& problem, const Evaluation& evaluation,
+                        const EvalSource& source) {
+  return full_eval({problem, evaluation, source});
 }
 
 }  // namespace uavplan

@@ -168,7 +168,7 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result,
       {"message", result.message},
       {"seed", result.seed},
       {"reported_trajectory", refined != nullptr ? "refined" : "lattice_path"},
-      {"cost", finite_or_null(refined != nullptr ? refined->evaluation.cost : result.cost)},
+      {"cost", finite_or_null(refined != nullptr ? refined->evaluation.cost : result.cost())},
       {"evaluations", result.evaluations},
       {"wall_seconds", result.wall_seconds},
       {"evaluation",
@@ -181,7 +181,7 @@ nlohmann::json result_to_json(const Problem& problem, const PlanResult& result,
   };
   if (refined != nullptr) {
     out["lattice_path"] = {{"nodes", points(result.nodes)},
-                           {"cost", finite_or_null(result.cost)},
+                           {"cost", finite_or_null(result.cost())},
                            {"evaluation", evaluation_to_json(result.evaluation)}};
     // The refined nodes and their evaluation are the top level; not repeated here.
     json r = refine_result_to_json(*refined);

@@ -156,13 +156,12 @@ SegmentCertificate certify_terrain(const Terrain& terrain, const Line& line,
     if (branches.overlay == nullptr) return base;
     return combine(base, certify_terrain(*branches.overlay, line, opt));
   }
-  SegmentMinimum exact;
-  if (terrain.exact_min_margin({line.ax, line.ay, line.az}, {line.bx, line.by, line.bz},
-                               line.clearance, exact)) {
+  if (const std::optional<SegmentMinimum> exact = terrain.exact_min_margin(
+          {line.ax, line.ay, line.az}, {line.bx, line.by, line.bz}, line.clearance)) {
     SegmentCertificate out;
-    out.upper_km = exact.margin_km;
-    out.t_min = exact.t;
-    out.evaluations = exact.evaluations;
+    out.upper_km = exact->margin_km;
+    out.t_min = exact->t;
+    out.evaluations = exact->evaluations;
     out.lower_km = out.upper_km - kRounding;
     return out;
   }

@@ -105,7 +105,7 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
   const Constraints& c = sc.constraints;
   const SourceRaster& src = *problem.source_raster();
   // Eq. 3's overlay (the Gaussian peaks) stands on the source DEM as on the planning grid.
-  const Terrain* overlay = problem.terrain().max_of().overlay;
+  const std::shared_ptr<const Terrain> overlay = problem.terrain().max_of().overlay;
   const double step = options.source_step_km > 0.0 ? options.source_step_km
                       : sc.geo                     ? sc.geo->source_step_m * 1e-3
                                                    : c.sampling_step_km;

@@ -77,14 +77,14 @@ long Lattice::candidate_edges() const {
 EdgeChecker::EdgeChecker(const LatticeSite& site, const Lattice& lattice)
     : site_(site),
       lat_(lattice),
-      climb_(site.scenario.constraints),
-      separate_dive_(site.scenario.constraints.max_dive_deg.has_value()) {}
+      climb_(site.scenario->constraints),
+      separate_dive_(site.scenario->constraints.max_dive_deg.has_value()) {}
 
 long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& lowest) const {
   const Lattice& lat = lat_;
   const Lattice::Plane& pl = lat.planes_[k];
   const Lattice::Plane& next = lat.planes_[k + 1];
-  const Constraints& c = site_.scenario.constraints;
+  const Constraints& c = site_.scenario->constraints;
   const bool first = k == 0;
   const bool last = k + 1 == lat.planes() - 1;
   const int levels_here = first ? 1 : lat.level_max_ + 1;
@@ -101,7 +101,7 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
   const Vec3& b0 = next.nodes[v0];
   const int m = sample_intervals(horizontal_distance(a0, b0), c.sampling_step_km);
   const SampleRange samples = clearance_samples(first, last, m);
-  detail::LineClearance line(site_.terrain, c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
+  detail::LineClearance line(*site_.terrain, c.clearance_km, a0.x, a0.y, b0.x, b0.y, m,
                              samples.first, samples.last);
   // With the early altitude rule the line is judged level at the lower end altitude (still
   // monotone in both altitudes).
@@ -140,7 +140,7 @@ long EdgeChecker::lowest_clear_levels(int k, int row, int di, std::vector<int>& 
 EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) const {
   const Lattice& lat = lat_;
   const Lattice::Plane& next = lat.planes_[k + 1];
-  const Constraints& c = site_.scenario.constraints;
+  const Constraints& c = site_.scenario->constraints;
   const int trow = lat.row(k, u) + lat.decision_di(d);
   const int tlev = lat.level(k, u) + lat.decision_dj(d);
   if (!lat.live(k, u) || trow < next.live_row_lo || trow > next.live_row_hi ||
@@ -153,7 +153,7 @@ EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) con
   if (!climb_.allows(a, b)) {
     return separate_dive_ && b.z < a.z ? EdgeStatus::max_dive : EdgeStatus::max_climb;
   }
-  const std::vector<NoFlyCylinder>& cylinders = site_.scenario.threats.no_fly_cylinders;
+  const std::vector<NoFlyCylinder>& cylinders = site_.scenario->threats.no_fly_cylinders;
   if (!cylinders.empty() && first_cylinder_hit(a, b, cylinders) >= 0) return EdgeStatus::threat;
   if (tlev < lowest) return EdgeStatus::clearance;
   const FlightModel* flight = c.flight ? &*c.flight : nullptr;
@@ -163,7 +163,7 @@ EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) con
     Vec3 lo_a, lo_b;              // the altitudes the aircraft may fly it at (model/flight.hpp)
     leg_for_clearance(flight, a, b, lo_a, lo_b);
     // Against clearance less the rounding allowance, as the evaluator's certified check.
-    if (certify_segment(site_.terrain, lo_a, lo_b, c.clearance_km - kClearanceRoundingKm, certify)
+    if (certify_segment(*site_.terrain, lo_a, lo_b, c.clearance_km - kClearanceRoundingKm, certify)
             .verdict != CertifiedVerdict::clear) {
       return EdgeStatus::clearance;
     }
@@ -177,7 +177,7 @@ EdgeStatus EdgeChecker::check(int k, int u, int d, int lowest, double& cost) con
       (!corner_end_clear(b, a, k, lat.row(k, u)) || !corner_end_clear(a, b, k + 1, trow))) {
     return EdgeStatus::corner;
   }
-  cost = segment_cost(a, b, site_.scenario.cost);
+  cost = segment_cost(a, b, site_.scenario->cost);
   return EdgeStatus::ok;
 }
 
@@ -185,7 +185,7 @@ bool EdgeChecker::corner_end_clear(const Vec3& a, const Vec3& b, int kb, int rb)
   if (kb == 0 || kb == lat_.planes() - 1) return true;  // S and T are no corners
   const Lattice::Plane& p = lat_.planes_[kb];
   const std::size_t i = static_cast<std::size_t>(rb - p.turn_row_base);
-  const Constraints& c = site_.scenario.constraints;
+  const Constraints& c = site_.scenario->constraints;
   double lo, hi;
   leg_band_near_end(*c.flight, a, b, p.corner_d[i], lo, hi);
   // Without the evaluator's rounding allowance: whatever the turn, its corner then passes there.
@@ -210,8 +210,8 @@ struct LatticeBuilder {
 
   void make_nodes() {
     const int n = site.n;
-    const Scenario& sc = site.scenario;
-    const Terrain& terrain = site.terrain;
+    const Scenario& sc = *site.scenario;
+    const Terrain& terrain = *site.terrain;
     lat.planes_.resize(n);
     for (int k = 0; k < n; ++k) {
       Lattice::Plane& pl = lat.planes_[k];
@@ -295,7 +295,7 @@ struct LatticeBuilder {
                     double& d) const {
     const double turn = turn_angle_rad(pp, cur, np);
     if (!(turn <= max_turn)) return false;
-    const std::optional<FlightModel>& flight = site.scenario.constraints.flight;
+    const std::optional<FlightModel>& flight = site.scenario->constraints.flight;
     if (!flight) return true;
     d = uavplan::corner_distance_km(*flight, turn);
     return d <= 0.5 * std::min(horizontal_distance(pp, cur), horizontal_distance(cur, np));
@@ -312,7 +312,7 @@ struct LatticeBuilder {
     for (std::size_t i = 0; i < pl.corner_d.size(); ++i) {
       const Extent box =
           square_around(x, row_y(lat.row_min_ + static_cast<int>(i)), pl.corner_d[i]);
-      pl.corner_ground[i] = site.terrain.max_height_in(box);
+      pl.corner_ground[i] = site.terrain->max_height_in(box);
       if (site.negated_floor != nullptr)
         pl.corner_floor[i] = -site.negated_floor->max_height_in(box);
     }
@@ -322,7 +322,7 @@ struct LatticeBuilder {
   // is built before any edge, since an edge's corner rule reads both of its planes'.
   void build_turns(int k) {
     const int n = site.n;
-    const Constraints& c = site.scenario.constraints;
+    const Constraints& c = site.scenario->constraints;
     const double max_turn = deg_to_rad(c.max_turn_deg);
     const int ly = lat.l_y_;
     Lattice::Plane& pl = lat.planes_[k];
@@ -333,7 +333,8 @@ struct LatticeBuilder {
       pl.turn_row_base = lat.row_min_;
       const int rows = lat.row_max_ - lat.row_min_ + 1;
       pl.turn.assign(static_cast<std::size_t>(rows) * dy * dy, 0);
-      if (site.scenario.constraints.flight) pl.corner_d.assign(static_cast<std::size_t>(rows), 0.0);
+      if (site.scenario->constraints.flight)
+        pl.corner_d.assign(static_cast<std::size_t>(rows), 0.0);
       const double x = site.plane_x(k);
       for (int r = lat.row_min_; r <= lat.row_max_; ++r) {
         cancel.throw_if_cancelled("lattice build");  // (2 l_y + 1)^2 turns per row
@@ -497,8 +498,8 @@ MemoryEstimate estimate_lattice_memory(const LatticeShape& s, const LatticeOptio
 std::shared_ptr<const Lattice> Lattice::build(const LatticeSite& site,
                                               const LatticeOptions& options) {
   Stopwatch watch;
-  const Scenario& sc = site.scenario;
-  const Extent ext = site.terrain.extent();
+  const Scenario& sc = *site.scenario;
+  const Extent ext = site.terrain->extent();
   check_memory(estimate_lattice_memory(
                    make_lattice_shape(sc, ext, site.start, site.target, site.n, site.l_y, site.l_z),
                    options),

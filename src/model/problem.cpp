@@ -58,7 +58,7 @@ const Lattice& Problem::lattice() const {
 double Problem::plane_x(int k) const { return lattice_plane_x(start_, target_, n_, k); }
 
 LatticeSite Problem::lattice_site() const {
-  return {scenario_, *terrain_, start_, target_, n_, l_y_, l_z_, negated_floor_.get()};
+  return {scenario_, terrain_, start_, target_, n_, l_y_, l_z_, negated_floor_};
 }
 
 namespace {
@@ -299,14 +299,14 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
   if (input.geo) {
     // The one conversion from degrees and metres into the km model (docs/real-terrain.md).
     GeoResolution geo = resolve_geo_scenario(input, options.max_memory_bytes);
-    p.scenario_ = std::move(geo.scenario);
+    p.scenario_ = std::make_shared<const Scenario>(std::move(geo.scenario));
     p.terrain_ = std::move(geo.terrain);
     p.geo_frame_ = std::move(geo.frame);
     p.geo_raster_info_ = std::move(geo.raster);
     p.source_raster_ = std::move(geo.source);
     p.negated_floor_ = std::move(geo.negated_floor);
   } else {
-    p.scenario_ = input;
+    p.scenario_ = std::make_shared<const Scenario>(input);
     // Eq. 3 over a caller's surface too, as make_terrain does over a raster: the scenario's peaks
     // mean the same whatever the ground under them.
     if (!user_terrain) {
@@ -317,7 +317,7 @@ Problem Problem::build_over(const Scenario& input, std::shared_ptr<const Terrain
       p.terrain_ = std::make_shared<ThreatTerrain>(std::move(user_terrain), input.threats);
     }
   }
-  const Scenario& scenario = p.scenario_;
+  const Scenario& scenario = *p.scenario_;
   const Extent extent = p.terrain_->extent();
   check_on_map(extent, scenario.start, "start");
   check_on_map(extent, scenario.target, "target");

@@ -422,9 +422,9 @@ class AstarSearch {
 
 }  // namespace
 
-PlanResult AstarPlanner::solve(const Problem& problem, const PlanRequest& request,
-                               const Deadline& deadline) const {
-  PlanResult result;
+PlanStep AstarPlanner::solve(const Problem& problem, const PlanRequest& request,
+                             const Deadline& deadline) const {
+  PlanStep result;
   const Lattice& lat = problem.lattice_geometry();
   const int n = lat.planes();
   const int dy = 2 * lat.l_y() + 1;
@@ -463,7 +463,7 @@ PlanResult AstarPlanner::solve(const Problem& problem, const PlanRequest& reques
     finish(PlanStatus::infeasible, search.diagnose());
     return result;
   }
-  result.nodes = search.trace_back(result.cost);
+  result.nodes = search.trace_back(result.own_cost);
   if (request.progress) request.progress(1.0, "astar: reached T");
   finish(PlanStatus::solved,
          "exact lattice optimum (best-first: " + std::to_string(search.expansions()) +

@@ -62,7 +62,7 @@ bool same_cost(double a, double b) { return a == b || (std::isnan(a) && std::isn
 Failures solves(const std::string& name) {
   Failures f;
   const Problem& p = paper_n10();
-  const double optimum = DpPlanner().plan(p, {}).cost;
+  const double optimum = DpPlanner().plan(p, {}).cost();
   const PlanResult r = make_planner(name)->plan(p, request(3, 1));
   if (r.status != PlanStatus::solved) return {"not solved on the paper preset: " + r.message};
   expect(f, r.planner == name, "result names planner '" + r.planner + "'");
@@ -76,10 +76,10 @@ Failures solves(const std::string& name) {
   expect(f, e.feasible,
          "the evaluator rejects the trajectory: " +
              (e.violations.empty() ? "" : e.violations.front().message));
-  expect(f, r.cost == e.cost,
-         "reported cost " + num(r.cost) + " is not the evaluator's " + num(e.cost));
-  expect(f, r.cost >= optimum - 1e-9,
-         "cost " + num(r.cost) + " below the exact optimum " + num(optimum));
+  expect(f, r.cost() == e.cost,
+         "reported cost " + num(r.cost()) + " is not the evaluator's " + num(e.cost));
+  expect(f, r.cost() >= optimum - 1e-9,
+         "cost " + num(r.cost()) + " below the exact optimum " + num(optimum));
   expect(f, r.evaluations > 0, "no evaluations counted");
   expect(f, r.seed == 3u, "seed " + std::to_string(r.seed) + " instead of the request's 3");
   expect(f, !r.message.empty(), "empty message");
@@ -93,7 +93,8 @@ Failures same_seed_same_result(const std::string& name) {
     return {"not solved with seed 11 on 1 and 2 threads"};
   }
   Failures f;
-  expect(f, a.cost == b.cost, "cost " + num(a.cost) + " on 1 thread, " + num(b.cost) + " on 2");
+  expect(f, a.cost() == b.cost(),
+         "cost " + num(a.cost()) + " on 1 thread, " + num(b.cost()) + " on 2");
   expect(f, a.evaluations == b.evaluations, "evaluations differ between 1 and 2 threads");
   bool same = a.nodes.size() == b.nodes.size();
   for (std::size_t i = 0; same && i < a.nodes.size(); ++i)
@@ -124,7 +125,7 @@ Failures progress(const std::string& name) {
   expect(f, fractions.back() == 1.0, "last fraction " + num(fractions.back()) + ", not 1");
   expect(f, !empty_what, "a progress report without a description");
   expect(f,
-         with.status == without.status && same_cost(with.cost, without.cost) &&
+         with.status == without.status && same_cost(with.cost(), without.cost()) &&
              with.evaluations == without.evaluations,
          "reporting progress changes the result");
   return f;

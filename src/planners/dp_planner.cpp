@@ -17,9 +17,9 @@
 
 namespace uavplan {
 
-PlanResult DpPlanner::solve(const Problem& problem, const PlanRequest& request,
-                            const Deadline& deadline) const {
-  PlanResult result;
+PlanStep DpPlanner::solve(const Problem& problem, const PlanRequest& request,
+                          const Deadline& deadline) const {
+  PlanStep result;
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
   const int ly = lat.l_y();
@@ -94,7 +94,7 @@ PlanResult DpPlanner::solve(const Problem& problem, const PlanRequest& request,
   for (int a = 0; a < dy; ++a) {
     if (f[n - 1][a] < inf && (best < 0 || f[n - 1][a] < f[n - 1][best])) best = a;
   }
-  result.cost = f[n - 1][best];
+  result.own_cost = f[n - 1][best];
   result.nodes.resize(n);
   int state = best;  // node 0 of the last plane
   for (int k = n - 1; k >= 0; --k) {

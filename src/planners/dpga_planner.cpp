@@ -557,9 +557,9 @@ std::string outcome_message(const DpgaOptions& used, int stopped_stage, long ga_
 
 }  // namespace
 
-PlanResult DpgaPlanner::solve(const Problem& problem, const PlanRequest& request,
-                              const Deadline& deadline) const {
-  PlanResult result;
+PlanStep DpgaPlanner::solve(const Problem& problem, const PlanRequest& request,
+                            const Deadline& deadline) const {
+  PlanStep result;
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
   const int q = options_.q;
@@ -609,7 +609,7 @@ PlanResult DpgaPlanner::solve(const Problem& problem, const PlanRequest& request
   const std::vector<int> path = backtrack(boundary, b);
   result.nodes.resize(n);
   for (int k = 0; k < n; ++k) result.nodes[k] = lat.node(k, path[k]);
-  result.cost = detail::path_cost(lat, path);
+  result.own_cost = detail::path_cost(lat, path);
   result.status = stopped_stage > 0 ? PlanStatus::budget_exhausted : PlanStatus::solved;
   result.message = outcome_message(used, stopped_stage, tally.ga_runs, request.time_limit_s);
   return result;

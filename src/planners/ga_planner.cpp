@@ -51,9 +51,9 @@ GaOptions GaOptions::from_json(const nlohmann::json& j) {
 
 std::vector<OptionInfo> GaOptions::describe() { return detail::describe_fields(fields()); }
 
-PlanResult GaPlanner::solve(const Problem& problem, const PlanRequest& request,
-                            const Deadline& deadline) const {
-  PlanResult result;
+PlanStep GaPlanner::solve(const Problem& problem, const PlanRequest& request,
+                          const Deadline& deadline) const {
+  PlanStep result;
   const Lattice& lat = problem.lattice();
   const int n = lat.planes();
   // Before anything is allocated: the population and the reachability mask.
@@ -93,7 +93,7 @@ PlanResult GaPlanner::solve(const Problem& problem, const PlanRequest& request,
   }
   result.nodes.resize(n);
   for (int k = 0; k < n; ++k) result.nodes[k] = lat.node(k, r.path[k]);
-  result.cost = detail::path_cost(lat, r.path);
+  result.own_cost = detail::path_cost(lat, r.path);
   const int generations = static_cast<int>(r.history.size()) - 1;
   if (r.stopped) {
     result.status = PlanStatus::budget_exhausted;

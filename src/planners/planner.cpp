@@ -46,17 +46,34 @@ PlanResult Planner::plan(const Problem& problem, const PlanRequest& request) con
   check_request(request);
   request.cancel.throw_if_cancelled(name());
   const Deadline deadline(request.time_limit_s, request.cancel);
-  PlanResult result = solve(problem, request, deadline);
+  PlanStep step = solve(problem, request, deadline);
+  PlanResult result;
   result.wall_seconds = deadline.elapsed_s();
   // A cancelled step returns as if its time limit had passed; the caller asked for no result.
   request.cancel.throw_if_cancelled(name());
   result.planner = name();
-  if (result.options.is_null()) result.options = options_json();
+  result.options = step.options.is_null() ? options_json() : std::move(step.options);
+  result.status = step.status;
+  result.message = std::move(step.message);
+  result.nodes = std::move(step.nodes);
   result.seed = request.seed;
-  finalize_result(problem, result);
-  result.cost =
-      result.nodes.empty() ? std::numeric_limits<double>::quiet_NaN() : result.evaluation.cost;
+  result.evaluations = step.evaluations;
+  result.history = std::move(step.history);
+  result.details = std::move(step.details);
+  finalize_result(problem, result, step.own_cost);
   return result;
+}
+
+PlanStep as_step(const PlanResult& result) {
+  PlanStep step;
+  step.status = result.status;
+  step.message = result.message;
+  step.nodes = result.nodes;
+  step.own_cost = result.cost();
+  step.evaluations = result.evaluations;
+  step.history = result.history;
+  step.details = result.details;
+  return step;
 }
 
 void reject_unknown_options(const nlohmann::json& options, const std::string& planner,
@@ -80,7 +97,8 @@ void reject_unknown_options(const nlohmann::json& options, const std::string& pl
   }
 }
 
-void finalize_result(const Problem& problem, PlanResult& result) {
+void finalize_result(const Problem& problem, PlanResult& result, double own_cost) {
+  result.evaluation = Evaluation{};
   if (result.nodes.empty()) return;
   result.evaluation = evaluate(problem, result.nodes);
   const Evaluation& ev = result.evaluation;
@@ -103,10 +121,9 @@ void finalize_result(const Problem& problem, PlanResult& result) {
         (result.evaluation.violations.empty() ? std::string("?")
                                               : result.evaluation.violations.front().message);
   }
-  if (result.status == PlanStatus::solved && std::isfinite(result.cost) &&
-      std::abs(result.cost - result.evaluation.cost) >
-          1e-9 * std::max(1.0, std::abs(result.cost))) {
-    result.message += " (warning: planner cost " + std::to_string(result.cost) +
+  if (result.status == PlanStatus::solved && std::isfinite(own_cost) &&
+      std::abs(own_cost - result.evaluation.cost) > 1e-9 * std::max(1.0, std::abs(own_cost))) {
+    result.message += " (warning: planner cost " + std::to_string(own_cost) +
                       " differs from evaluator cost " + std::to_string(result.evaluation.cost) +
                       ")";
   }

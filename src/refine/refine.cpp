@@ -383,8 +383,7 @@ RefineResult refine(const Problem& problem, const Trajectory& start, const Refin
   Stopwatch watch;
   RefineResult out;
   const Terrain& terrain = problem.terrain();
-  double gx, gy;
-  const bool ok_gradient = terrain.gradient(start[0].x, start[0].y, gx, gy);
+  const bool ok_gradient = terrain.gradient(start[0].x, start[0].y).has_value();
   const Verdict v0 = verify(problem, start, options.validation_step_km);
   out.evaluations += 3;
   out.start_feasible = v0.ok;

@@ -27,13 +27,13 @@ void edge_crossings(double f0, double k, int n, std::vector<double>& ts) {
 
 }  // namespace
 
-bool RasterTerrain::exact_min_margin(const Vec3& a, const Vec3& b, double clearance_km,
-                                     SegmentMinimum& out) const {
+std::optional<SegmentMinimum> RasterTerrain::exact_min_margin(const Vec3& a, const Vec3& b,
+                                                              double clearance_km) const {
   // In cell (c, r) with local coordinates tx = fx - c, ty = fy - r, both linear in t along the
   // line, z = z00 + A tx + B ty + E tx ty (A = z10 - z00, B = z01 - z00, E = z00 - z10 - z01 +
   // z11): a quadratic in t between consecutive cell-edge crossings. Its minimum on a piece is at
   // an end or at the vertex, where g'(t) = 0.
-  out = SegmentMinimum{};
+  SegmentMinimum out;
   const double cx = cell_x_km_, cy = cell_y_km_;
   const double fx0 = (a.x - x0_km_) / cx, fy0 = (a.y - y0_km_) / cy;
   const double kx = (b.x - a.x) / cx, ky = (b.y - a.y) / cy;
@@ -78,7 +78,7 @@ bool RasterTerrain::exact_min_margin(const Vec3& a, const Vec3& b, double cleara
       if (tv > t0 && tv < t1) consider(tv);
     }
   }
-  return true;
+  return out;
 }
 
 double RasterTerrain::piece_curvature_bound(double r_min_km) const {

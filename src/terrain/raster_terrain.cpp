@@ -163,7 +163,7 @@ double RasterTerrain::height_km(double x, double y) const {
   return south + (north - south) * ty;
 }
 
-bool RasterTerrain::gradient(double x, double y, double& gx, double& gy) const {
+std::optional<Gradient> RasterTerrain::gradient(double x, double y) const {
   // z = south + (north - south) ty with south/north linear in tx: differentiate the bilinear
   // form of the cell height_km uses.
   const Cell cell = locate(x, y);
@@ -174,9 +174,7 @@ bool RasterTerrain::gradient(double x, double y, double& gx, double& gy) const {
   const double north = row1[0] + (row1[1] - row1[0]) * tx;
   const double dsouth = row0[1] - row0[0];
   const double dnorth = row1[1] - row1[0];
-  gx = (dsouth + (dnorth - dsouth) * ty) / cell_x_km_;
-  gy = (north - south) / cell_y_km_;
-  return true;
+  return Gradient{(dsouth + (dnorth - dsouth) * ty) / cell_x_km_, (north - south) / cell_y_km_};
 }
 
 }  // namespace uavplan

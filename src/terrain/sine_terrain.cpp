@@ -15,18 +15,17 @@ double SineTerrain::height_km(double x, double y) const {
          p_.f * std::sin(p_.f * r) + p_.g * cos_y;
 }
 
-bool SineTerrain::gradient(double x, double y, double& gx, double& gy) const {
+std::optional<Gradient> SineTerrain::gradient(double x, double y) const {
   // z1 = A(x) + B(r) + C(y): A' = cos(x + a) + b cos x, C' = -(e + g) sin y,
   // B' = -c d sin(d r) + f^2 cos(f r), grad r = (x, y) / r.
   const double r = std::sqrt(x * x + y * y);
-  gx = std::cos(x + p_.a) + p_.b * std::cos(x);
-  gy = -(p_.e + p_.g) * std::sin(y);
+  Gradient g{std::cos(x + p_.a) + p_.b * std::cos(x), -(p_.e + p_.g) * std::sin(y)};
   if (r > 0.0) {
     const double db = -p_.c * p_.d * std::sin(p_.d * r) + p_.f * p_.f * std::cos(p_.f * r);
-    gx += db * x / r;
-    gy += db * y / r;
+    g.dz_dx += db * x / r;
+    g.dz_dy += db * y / r;
   }
-  return true;
+  return g;
 }
 
 namespace {

@@ -12,20 +12,19 @@ double GaussianPeak::height_km(double x, double y) const {
   return h_km * std::exp(-u * u - v * v);
 }
 
-double GaussianPeak::add_gradient(double x, double y, double& gx, double& gy) const {
+GaussianPeak::Value GaussianPeak::with_gradient(double x, double y) const {
   // d/dx h exp(-u^2 - v^2) = -2 h exp(-u^2 - v^2) u / x1, likewise in y.
   const double u = (x - x0_km) / x1_km;
   const double v = (y - y0_km) / y1_km;
   const double z = h_km * std::exp(-u * u - v * v);
-  gx += -2.0 * z * u / x1_km;
-  gy += -2.0 * z * v / y1_km;
-  return z;
+  return {z, {-2.0 * z * u / x1_km, -2.0 * z * v / y1_km}};
 }
 
 ThreatTerrain::ThreatTerrain(std::shared_ptr<const Terrain> base, Threats threats)
     : base_(std::move(base)),
       threats_(std::move(threats)),
-      peaks_(threats_.gaussian_peaks, base_->extent()) {
+      peaks_(
+          std::make_shared<const GaussianPeaksTerrain>(threats_.gaussian_peaks, base_->extent())) {
   for (const GaussianPeak& p : threats_.gaussian_peaks) {
     all_peaks_non_negative_ = all_peaks_non_negative_ && p.h_km >= 0.0;
   }
@@ -73,7 +72,7 @@ double GaussianPeaksTerrain::max_height_in(const Extent& box) const {
 }
 
 double ThreatTerrain::max_height_in(const Extent& box) const {
-  return std::max(base_->max_height_in(box), peaks_.max_height_in(box));
+  return std::max(base_->max_height_in(box), peaks_->max_height_in(box));
 }
 
 double GaussianPeaksTerrain::slope_bound() const {
@@ -88,10 +87,14 @@ double GaussianPeaksTerrain::slope_bound_along(double ux, double uy) const {
   return bound;
 }
 
-bool GaussianPeaksTerrain::gradient(double x, double y, double& gx, double& gy) const {
-  gx = gy = 0.0;
-  for (const GaussianPeak& p : peaks_) p.add_gradient(x, y, gx, gy);
-  return true;
+std::optional<Gradient> GaussianPeaksTerrain::gradient(double x, double y) const {
+  Gradient g;
+  for (const GaussianPeak& p : peaks_) {
+    const Gradient t = p.with_gradient(x, y).gradient;
+    g.dz_dx += t.dz_dx;
+    g.dz_dy += t.dz_dy;
+  }
+  return g;
 }
 
 double GaussianPeaksTerrain::curvature_bound(double) const {
@@ -110,28 +113,29 @@ std::string GaussianPeaksTerrain::describe() const {
 }
 
 double ThreatTerrain::slope_bound_along(double ux, double uy) const {
-  return std::max(base_->slope_bound_along(ux, uy), peaks_.slope_bound_along(ux, uy));
+  return std::max(base_->slope_bound_along(ux, uy), peaks_->slope_bound_along(ux, uy));
 }
 
 double ThreatTerrain::slope_bound() const {
-  return std::max(base_->slope_bound(), peaks_.slope_bound());
+  return std::max(base_->slope_bound(), peaks_->slope_bound());
 }
 
 double ThreatTerrain::curvature_bound(double r_min_km) const {
-  return std::max(base_->curvature_bound(r_min_km), peaks_.curvature_bound(r_min_km));
+  return std::max(base_->curvature_bound(r_min_km), peaks_->curvature_bound(r_min_km));
 }
 
 double ThreatTerrain::piece_curvature_bound(double r_min_km) const {
-  return std::max(base_->piece_curvature_bound(r_min_km), peaks_.piece_curvature_bound(r_min_km));
+  return std::max(base_->piece_curvature_bound(r_min_km), peaks_->piece_curvature_bound(r_min_km));
 }
 
 double ThreatTerrain::piece_curvature_bound_in(const Extent& box, double r_min_km) const {
   return std::max(base_->piece_curvature_bound_in(box, r_min_km),
-                  peaks_.piece_curvature_bound(r_min_km));
+                  peaks_->piece_curvature_bound(r_min_km));
 }
 
 Terrain::MaxOf ThreatTerrain::max_of() const {
-  return {base_.get(), threats_.empty() ? nullptr : &peaks_};
+  if (threats_.empty()) return {base_, nullptr};
+  return {base_, peaks_};
 }
 
 double ThreatTerrain::height_km(double x, double y) const {
@@ -150,21 +154,23 @@ double ThreatTerrain::height_km(double x, double y) const {
     }
     if (bound < z1 * (1.0 - 1e-12)) return z1;
   }
-  return std::max(z1, peaks_.height_km(x, y));
+  return std::max(z1, peaks_->height_km(x, y));
 }
 
-bool ThreatTerrain::gradient(double x, double y, double& gx, double& gy) const {
-  if (!base_->gradient(x, y, gx, gy)) return false;
-  if (threats_.gaussian_peaks.empty()) return true;
+std::optional<Gradient> ThreatTerrain::gradient(double x, double y) const {
+  const std::optional<Gradient> base = base_->gradient(x, y);
+  if (!base || threats_.gaussian_peaks.empty()) return base;
   // Same branch choice as height_km: max(z1, z2) with z1 kept on a tie.
   const double z1 = base_->height_km(x, y);
-  double z2 = 0.0, px = 0.0, py = 0.0;
-  for (const GaussianPeak& p : threats_.gaussian_peaks) z2 += p.add_gradient(x, y, px, py);
-  if (z2 > z1) {
-    gx = px;
-    gy = py;
+  double z2 = 0.0;
+  Gradient peaks;
+  for (const GaussianPeak& p : threats_.gaussian_peaks) {
+    const GaussianPeak::Value v = p.with_gradient(x, y);
+    z2 += v.z_km;
+    peaks.dz_dx += v.gradient.dz_dx;
+    peaks.dz_dy += v.gradient.dz_dy;
   }
-  return true;
+  return z2 > z1 ? peaks : *base;
 }
 
 std::string ThreatTerrain::describe() const {

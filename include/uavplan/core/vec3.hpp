@@ -1,7 +1,9 @@
-// Plain 3-D point/vector in the model's one unit system (kilometres).
+// Plain 3-D point/vector in the model's one unit system (kilometres), and the one trajectory
+// type every layer passes: the waypoints from S to T in that frame.
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 namespace uavplan {
 
@@ -22,6 +24,10 @@ inline double distance(const Vec3& a, const Vec3& b) {
   const double dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z;
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
+
+// Waypoints from S to T in the model frame (km): what planners return, the evaluator judges, the
+// refinement moves and the exporters write (every layer uses this one type).
+using Trajectory = std::vector<Vec3>;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }

@@ -27,9 +27,10 @@ struct RunConfig {
 };
 
 // One run to make: which problem (shared by the runs of a variant), which configuration, the
-// run index within the configuration and an optional wall-time budget.
+// run index within the configuration and an optional wall-time budget. Shares the problem, so a
+// job list stays valid on its own.
 struct RunJob {
-  const Problem* problem = nullptr;
+  std::shared_ptr<const Problem> problem;
   std::string variant;  // which problem of the experiment, e.g. "n=20" or "sweep a r=2"
   RunConfig config;
   int run = 0;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,28 +23,26 @@ namespace uavplan {
 std::string text_table(const std::vector<std::string>& header,
                        const std::vector<std::vector<std::string>>& rows, const std::string& align);
 
-// What a plan report describes: the problem planned on, the planner's result and, after
-// refinement, the refined trajectory (which is then the reported one).
-struct PlanReport {
-  const Problem& problem;
-  const PlanResult& result;
-  const RefineResult* refined = nullptr;
+// What a plan report says beside the problem and the planner's result (values: the report
+// borrows the problem and result only for the call). After refinement the refined trajectory
+// is the reported one.
+struct PlanReportExtras {
+  std::optional<RefineResult> refined;
   int threads = 1;                   // the lattice build's threads, as the caller resolved them
   std::vector<std::string> figures;  // figure files written beside the result, if any
 };
 
 // "astar: solved, feasible, cost 460.0429, 10 nodes, 610 evaluations, 0.002 s" (the reported
 // trajectory's cost and evaluation: the refined one when there is one).
-std::string brief_report(const PlanReport& report);
+std::string brief_report(const Problem& problem, const PlanResult& result,
+                         const PlanReportExtras& extras = {});
 // The scenario, frame, lattice, seed and budget lines, the table of the lattice path (and the
 // refined trajectory), the source-DEM check of geo scenarios and the refinement's figures.
-std::string full_report(const PlanReport& report);
+std::string full_report(const Problem& problem, const PlanResult& result,
+                        const PlanReportExtras& extras = {});
 
-// What an evaluation report describes: the problem (terrain, placed S and T), the evaluation and
-// where the trajectory came from.
-struct EvalReport {
-  const Problem& problem;
-  const Evaluation& evaluation;
+// Where an evaluated trajectory came from, for its report.
+struct EvalSource {
   std::string source;  // the trajectory's file name (echoed escaped) or another label
   std::string format;  // "xyz", "qgc", ... (to_string of a TrackFormat, mission_import.hpp)
   std::size_t nodes = 0;
@@ -51,8 +50,10 @@ struct EvalReport {
 };
 
 // "feasible, cost 460.0429, 10 nodes, 0 violations" or "infeasible: 2 violations (turn, ...)".
-std::string brief_report(const EvalReport& report);
+std::string brief_report(const Problem& problem, const Evaluation& evaluation,
+                         const EvalSource& source);
 // Every metric on its own line, the source-DEM and certified checks, one row per violation.
-std::string full_report(const EvalReport& report);
+std::string full_report(const Problem& problem, const Evaluation& evaluation,
+                        const EvalSource& source);
 
 }  // namespace uavplan

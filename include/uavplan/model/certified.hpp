@@ -17,8 +17,6 @@
 
 namespace uavplan {
 
-using Trajectory = std::vector<Vec3>;
-
 // Rounding allowance of the certified clearance rule (lattice edges, the evaluator) and of the
 // source check, in km (1 micrometre): S and T are raised to a lattice level computed in floating
 // point, which can land 1e-16 km under terrain + clearance when the two coincide.

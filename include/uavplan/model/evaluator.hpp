@@ -14,8 +14,6 @@ namespace uavplan {
 
 class Problem;
 
-using Trajectory = std::vector<Vec3>;
-
 // max_dive is reported only when constraints.max_dive_deg is given (else dives are max_climb,
 // the paper's single theta_2); no_fly: a segment enters a no-fly cylinder; off_map: a node lies
 // outside the terrain's extent (then no clearance is checked); source_clearance: a sample of the

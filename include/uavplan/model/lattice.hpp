@@ -34,10 +34,10 @@ inline double lattice_plane_x(const Vec3& start, const Vec3& target, int n, int 
 // resolved km scenario, the terrain with its threats folded in, S and T placed, the plane count
 // and the perturbation limits in rows / levels per plane. The lattice reads nothing else of the
 // problem, so the problem, which owns its lattice, depends on the lattice and not the reverse.
-// Holds references: valid while the scenario and terrain it names live.
+// Shares ownership of the scenario and terrain (never null), so it stays valid on its own.
 struct LatticeSite {
-  const Scenario& scenario;
-  const Terrain& terrain;
+  std::shared_ptr<const Scenario> scenario;
+  std::shared_ptr<const Terrain> terrain;
   Vec3 start;
   Vec3 target;
   int n = 0;
@@ -45,7 +45,7 @@ struct LatticeSite {
   int l_z = 1;
   // With a ceiling above ground (constraints.max_agl_km): the negated lower envelope of the
   // ground it is judged against (Problem::negated_floor); null otherwise.
-  const Terrain* negated_floor = nullptr;
+  std::shared_ptr<const Terrain> negated_floor;
   double plane_x(int k) const { return lattice_plane_x(start, target, n, k); }
 };
 
@@ -228,7 +228,9 @@ class Lattice {
 // The one edge check of the lattice: the table builder calls it for every edge, a planner that
 // works without tables calls it for the edges it relaxes, so both accept exactly the same edges.
 // Clearance is decided per horizontal line (a source column of plane k to a row of plane k + 1),
-// whose terrain samples every altitude pair over it shares.
+// whose terrain samples every altitude pair over it shares. A view for one call: it shares the
+// site's scenario and terrain but borrows the lattice, so it lives only inside the table build or
+// the search (A*'s, for one plan) that made it.
 class EdgeChecker {
  public:
   EdgeChecker(const LatticeSite& site, const Lattice& lattice);

@@ -75,7 +75,7 @@ class Problem {
   static Problem build(const Scenario& scenario, std::shared_ptr<const Terrain> terrain,
                        const ProblemOptions& options = {});
 
-  const Scenario& scenario() const { return scenario_; }
+  const Scenario& scenario() const { return *scenario_; }
   const Terrain& terrain() const { return *terrain_; }
   std::shared_ptr<const Terrain> terrain_ptr() const { return terrain_; }
   // The lattice with its edge tables; throws std::logic_error if built without a lattice or
@@ -84,7 +84,8 @@ class Problem {
   // The lattice, with or without tables: its geometry, turn tables and stats are always there.
   const Lattice& lattice_geometry() const;
   // What the lattice is built over (model/lattice.hpp): scenario, terrain, S, T, n, l_y, l_z.
-  // EdgeChecker takes it to decide edges on demand; valid while this Problem lives.
+  // EdgeChecker takes it to decide edges on demand; it shares what it names, so it outlives
+  // nothing it needs.
   LatticeSite lattice_site() const;
   const Vec3& start() const { return start_; }
   const Vec3& target() const { return target_; }
@@ -116,7 +117,7 @@ class Problem {
   // Both build() overloads: user_terrain null means the scenario's own terrain.
   static Problem build_over(const Scenario& scenario, std::shared_ptr<const Terrain> user_terrain,
                             const ProblemOptions& options);
-  Scenario scenario_;
+  std::shared_ptr<const Scenario> scenario_;  // shared with lattice_site(), never changed
   std::shared_ptr<const Terrain> terrain_;
   std::shared_ptr<const Lattice> lattice_;
   Vec3 start_;

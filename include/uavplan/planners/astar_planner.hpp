@@ -29,8 +29,8 @@ class AstarPlanner final : public Planner {
   PlannerNeeds needs() const override { return {.lattice_tables = false}; }
 
  protected:
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline& deadline) const override;
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline& deadline) const override;
 
  private:
   AstarOptions options_;

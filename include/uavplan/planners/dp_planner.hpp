@@ -25,8 +25,8 @@ class DpPlanner final : public Planner {
   PlannerNeeds needs() const override { return {}; }
 
  protected:
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline& deadline) const override;
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline& deadline) const override;
 
  private:
   DpOptions options_;

@@ -64,8 +64,8 @@ class DpgaPlanner final : public Planner {
   // history: best boundary value f_k after each stage. evaluations: individuals scored over all
   // GA runs plus single edges scored by edge-only stages. details: stages, budgets, GA runs,
   // screening counts. Throws InputError("options.q", ...) when q does not fit the lattice.
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline& deadline) const override;
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline& deadline) const override;
 
  private:
   DpgaOptions options_;

@@ -40,8 +40,8 @@ class GaPlanner final : public Planner {
  protected:
   // history: best cost after the initial population and after each of the N generations.
   // evaluations: individuals scored. details: budget and generations run.
-  PlanResult solve(const Problem& problem, const PlanRequest& request,
-                   const Deadline& deadline) const override;
+  PlanStep solve(const Problem& problem, const PlanRequest& request,
+                 const Deadline& deadline) const override;
 
  private:
   GaOptions options_;

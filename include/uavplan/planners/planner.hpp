@@ -42,16 +42,35 @@ struct PlanResult {
   PlanStatus status = PlanStatus::infeasible;
   std::string message;  // reason when not solved; summary otherwise
   Trajectory nodes;
-  Evaluation evaluation;  // the evaluator's verdict on nodes
-  // The one cost: the evaluator's eq. 4 on nodes (plan() sets it; NaN without a trajectory). A
-  // step returns its own sum here, which plan() compares with the evaluator's and replaces.
-  double cost = std::numeric_limits<double>::quiet_NaN();
+  Evaluation evaluation;  // the evaluator's verdict on nodes (default: none, cost NaN)
   std::uint64_t seed = 0;
   long evaluations = 0;  // edge/cost evaluations or individuals scored, planner-defined
   double wall_seconds = 0.0;
   std::vector<double> history;  // best cost per generation (stochastic planners)
   nlohmann::json details;       // planner-specific figures
+  // The one cost: the evaluator's eq. 4 on nodes (NaN without a feasible trajectory). Not a
+  // member of its own, so nothing can report another.
+  double cost() const { return evaluation.cost; }
 };
+
+// What a planner's own search returns (Planner::solve); plan() stamps, times and re-checks it
+// into a PlanResult. own_cost is the planner's own eq. 4 sum over nodes (from the model's tables,
+// in path order; NaN if it keeps none): plan() compares it with the evaluator's and notes a
+// disagreement in the message, and reports only the evaluator's.
+struct PlanStep {
+  PlanStatus status = PlanStatus::infeasible;
+  std::string message;
+  Trajectory nodes;
+  double own_cost = std::numeric_limits<double>::quiet_NaN();
+  long evaluations = 0;
+  std::vector<double> history;
+  nlohmann::json details;
+  nlohmann::json options;  // the options as used, when they differ from options_json() (DPGA)
+};
+
+// A finished result as a step, for a planner whose search delegates to another planner's plan():
+// status, message, nodes, the evaluator's cost as own_cost, evaluations, history, details.
+PlanStep as_step(const PlanResult& result);
 
 // One option of a planner as the registry lists it: its JSON key (also `--opt KEY=VALUE`), its
 // default ("auto" when the planner derives it from the problem), its rule and what it does.
@@ -93,8 +112,8 @@ class Planner {
   // options_json(), as DPGA's resolved stage sizes). Polls deadline.passed() between bounded
   // steps: on it, returns budget_exhausted with "time limit" in the message and the best
   // feasible trajectory so far (or none). Sums costs from the model's tables, in path order.
-  virtual PlanResult solve(const Problem& problem, const PlanRequest& request,
-                           const Deadline& deadline) const = 0;
+  virtual PlanStep solve(const Problem& problem, const PlanRequest& request,
+                         const Deadline& deadline) const = 0;
 };
 
 // Throws InputError("options.<key>", value, "not an option of planner '<planner>'; allowed: ...")
@@ -107,7 +126,9 @@ void reject_unknown_options(const nlohmann::json& options, const std::string& pl
 // The evaluator's re-check that plan() runs on every result: evaluates result.nodes into
 // result.evaluation and downgrades a "solved" result whose trajectory the evaluator rejects
 // (which would be a planner bug) to infeasible with the evaluator's first violation as the
-// message. Public for the tests that judge a hand-made result the way plan() does.
-void finalize_result(const Problem& problem, PlanResult& result);
+// message; a finite own_cost (the step's own sum) that differs from the evaluator's is noted in
+// the message. Public for the tests that judge a hand-made result the way plan() does.
+void finalize_result(const Problem& problem, PlanResult& result,
+                     double own_cost = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace uavplan

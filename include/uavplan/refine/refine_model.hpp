@@ -249,8 +249,8 @@ class RefineModel {
       const double delta = curvature_[i] * h2 / (8.0 * m * m);
       put(terrain_.height_km(x, y) + clearance_ + delta - z);
       if (grad) {
-        double gx = 0.0, gy = 0.0;
-        terrain_.gradient(x, y, gx, gy);
+        const Gradient gr = terrain_.gradient(x, y).value_or(Gradient{});
+        const double gx = gr.dz_dx, gy = gr.dz_dy;
         const double kd = curvature_[i] / (4.0 * m * m);  // d delta / d(B - A)_xy = kd (B - A)_xy
         add(g(row), i, (1.0 - s) * gx - kd * dx, (1.0 - s) * gy - kd * dy, -(1.0 - s));
         add(g(row), i + 1, s * gx + kd * dx, s * gy + kd * dy, -s);

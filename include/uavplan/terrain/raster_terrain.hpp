@@ -40,11 +40,11 @@ class RasterTerrain final : public Terrain {
   std::string describe() const override { return "raster " + source_; }
   // Bilinear partial derivatives of the cell height_km interpolates in (the west/south cell at
   // an edge, as height_km picks it).
-  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
+  std::optional<Gradient> gradient(double x_km, double y_km) const override;
   // Exact, cell by cell (src/terrain/raster_segment.cpp): along a line the bilinear surface is a
   // quadratic between consecutive cell-edge crossings.
-  bool exact_min_margin(const Vec3& a, const Vec3& b, double clearance_km,
-                        SegmentMinimum& out) const override;
+  std::optional<SegmentMinimum> exact_min_margin(const Vec3& a, const Vec3& b,
+                                                 double clearance_km) const override;
   // The largest |z00 - z10 - z01 + z11| / (cell_x cell_y) of a cell: the curvature inside cells
   // (not across their edges, where the surface has kinks; curvature_bound stays +inf).
   double piece_curvature_bound(double r_min_km) const override;

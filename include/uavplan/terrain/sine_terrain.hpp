@@ -28,7 +28,7 @@ class SineTerrain final : public Terrain {
   // A |ux| + C |uy| + |c d| + f^2.
   double slope_bound_along(double ux, double uy) const override;
   // grad z1 = (A'(x), C'(y)) + B'(r) (x, y) / r; at r = 0 the B term is taken as 0.
-  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
+  std::optional<Gradient> gradient(double x_km, double y_km) const override;
   // max(1 + |b|, |e| + |g|) + |c| d^2 + max(|f|^3, f^2 / r_min) (docs/refinement.md §2); +inf at
   // r_min = 0, the cone point of c cos(d r) + f sin(f r).
   double curvature_bound(double r_min_km) const override;

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "uavplan/core/vec3.hpp"
@@ -16,6 +18,12 @@ namespace uavplan {
 // The smallest clearance margin z(t) - clearance - height over a straight segment, where a
 // terrain can compute it exactly (Terrain::exact_min_margin): attained at parameter t (point
 // a + (b - a) t), found with `evaluations` height evaluations. km.
+// Horizontal gradient of a height surface (km of height per km), Terrain::gradient's value.
+struct Gradient {
+  double dz_dx = 0.0;
+  double dz_dy = 0.0;
+};
+
 struct SegmentMinimum {
   double margin_km = std::numeric_limits<double>::infinity();
   double t = 0.0;
@@ -54,13 +62,12 @@ class Terrain {
   // Horizontal gradient (dz/dx, dz/dy) of height_km at (x, y), in closed form where the surface
   // has one (eq. 1-3 differentiate analytically; a bilinear raster cell is a polynomial). At a
   // kink (the max of eq. 3, a raster cell edge, the cone point of eq. 1 at the origin) it is the
-  // gradient of one adjacent smooth piece. Returns false when the terrain offers none; the
-  // refinement (refine/refine.hpp) then cannot run on it.
-  virtual bool gradient(double x_km, double y_km, double& gx, double& gy) const {
+  // gradient of one adjacent smooth piece. Empty when the terrain offers none; the refinement
+  // (refine/refine.hpp) then cannot run on it.
+  virtual std::optional<Gradient> gradient(double x_km, double y_km) const {
     (void)x_km;
     (void)y_km;
-    gx = gy = 0.0;
-    return false;
+    return std::nullopt;
   }
 
   // Capabilities the certified clearance check (model/certified.hpp) and the refinement use in
@@ -109,25 +116,25 @@ class Terrain {
   }
   // The exact minimum over the closed segment a -> b of a.z + (b.z - a.z) t - clearance_km -
   // height_km(a + (b - a) t), for a surface whose structure allows it (a bilinear raster: a
-  // quadratic between consecutive cell-edge crossings). False (default) when the terrain cannot;
+  // quadratic between consecutive cell-edge crossings). Empty (default) when the terrain cannot;
   // the certified check then bounds the minimum by branch and bound from slope_bound() and
   // curvature_bound().
-  virtual bool exact_min_margin(const Vec3& a, const Vec3& b, double clearance_km,
-                                SegmentMinimum& out) const {
+  virtual std::optional<SegmentMinimum> exact_min_margin(const Vec3& a, const Vec3& b,
+                                                         double clearance_km) const {
     (void)a;
     (void)b;
     (void)clearance_km;
-    (void)out;
-    return false;
+    return std::nullopt;
   }
   // Paper eq. 3's structure: height_km is max(base, overlay) of two terrains over the same
   // extent (ThreatTerrain: the base and the sum of the Gaussian peaks; overlay null when it has
   // none). The certified check bounds each smooth branch on its own, and the source check of a
   // geo scenario lays the overlay over the source DEM as it lies over the base. Default: one
   // surface, both null.
+  // Shares ownership of the two surfaces, so a MaxOf stays valid after the terrain that made it.
   struct MaxOf {
-    const Terrain* base = nullptr;
-    const Terrain* overlay = nullptr;
+    std::shared_ptr<const Terrain> base;
+    std::shared_ptr<const Terrain> overlay;
   };
   virtual MaxOf max_of() const { return {}; }
 

@@ -26,8 +26,12 @@ struct GaussianPeak {
   double slope_bound_along(double ux, double uy) const;
   // The largest value of this term over the box.
   double max_in(const Extent& box) const;
-  // Adds this term's gradient to (gx, gy); returns its height.
-  double add_gradient(double x_km, double y_km, double& gx, double& gy) const;
+  // This term's height (km) at (x, y) and its gradient there.
+  struct Value {
+    double z_km = 0.0;
+    Gradient gradient;
+  };
+  Value with_gradient(double x_km, double y_km) const;
 };
 
 struct Threats {
@@ -50,7 +54,7 @@ class GaussianPeaksTerrain final : public Terrain {
   // The sum of the peaks' bounds (a sum of functions is Lipschitz with the sum of constants).
   double slope_bound() const override;
   double slope_bound_along(double ux, double uy) const override;
-  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
+  std::optional<Gradient> gradient(double x_km, double y_km) const override;
   // Sum of 2 |h| / min(x1, y1)^2 (docs/refinement.md §2); no singular point, so r_min_km is
   // not used.
   double curvature_bound(double r_min_km) const override;
@@ -75,7 +79,7 @@ class ThreatTerrain final : public Terrain {
   // The same along direction (ux, uy), from the base's and the peaks' directional bounds.
   double slope_bound_along(double ux, double uy) const override;
   // Gradient of the active branch of max(z1, z2) (z1 on a tie); false when the base has none.
-  bool gradient(double x_km, double y_km, double& gx, double& gy) const override;
+  std::optional<Gradient> gradient(double x_km, double y_km) const override;
   // Each branch's bound, the larger taken: the base's and the peaks'.
   double curvature_bound(double r_min_km) const override;
   double piece_curvature_bound(double r_min_km) const override;
@@ -86,16 +90,16 @@ class ThreatTerrain final : public Terrain {
   // {base, peaks}; the peaks are left out when there are none.
   MaxOf max_of() const override;
   // z2 alone (sum of the peaks, eq. 2).
-  double peaks_height_km(double x_km, double y_km) const { return peaks_.height_km(x_km, y_km); }
+  double peaks_height_km(double x_km, double y_km) const { return peaks_->height_km(x_km, y_km); }
   std::string describe() const override;
   const Terrain& base() const { return *base_; }
-  const GaussianPeaksTerrain& peaks() const { return peaks_; }
+  const GaussianPeaksTerrain& peaks() const { return *peaks_; }
   const Threats& threats() const { return threats_; }
 
  private:
   std::shared_ptr<const Terrain> base_;
   Threats threats_;
-  GaussianPeaksTerrain peaks_;
+  std::shared_ptr<const GaussianPeaksTerrain> peaks_;  // shared with max_of()'s overlay
   bool all_peaks_non_negative_ = true;
 };
 
