@@ -123,14 +123,16 @@ if(UAVPLAN_PYTHON)
   add_subdirectory(python)
 endif()
 
-# uavplan-mpi: `batch` across MPI ranks (docs/batch.md). Optional: without MPI the build and the
-# `uavplan` program are as before; uavplan itself never links MPI (its start-up stays light).
+# uavplan-mpi: `batch` and `experiment` across MPI ranks (docs/batch.md, docs/experiments.md).
+# Optional: without MPI the build and the `uavplan` program are as before; uavplan itself never
+# links MPI (its start-up stays light).
 # Not under the sanitizers: Open MPI's own allocations would be reported as leaks.
 if(NOT UAVPLAN_SANITIZE AND NOT UAVPLAN_BUILD_FUZZ)
   find_package(MPI COMPONENTS CXX QUIET)
 endif()
 if(MPI_CXX_FOUND)
-  add_executable(uavplan_mpi apps/mpi_main.cpp apps/batch_cmd.cpp apps/cli_options.cpp)
+  add_executable(uavplan_mpi apps/mpi_main.cpp apps/batch_cmd.cpp apps/experiment_cmd.cpp
+                           apps/cli_options.cpp)
   set_target_properties(uavplan_mpi PROPERTIES OUTPUT_NAME uavplan-mpi)
   target_link_libraries(uavplan_mpi PRIVATE uavplan CLI11::CLI11 MPI::MPI_CXX)
   target_compile_options(uavplan_mpi PRIVATE -Wall -Wextra)

@@ -1,6 +1,10 @@
 // `uavplan experiment`: runs the paper's section V experiments (and the scaling study) through
 // the library and prints where it wrote them. SIGINT/SIGTERM stop it between runs with complete
-// files; the exit code is then 128 + the signal, the shell's convention.
+// files; the exit code is then 128 + the signal, the shell's convention. `uavplan-mpi experiment`
+// is the same command with the runs shared among MPI ranks (ExperimentRanks): rank 0 prints and
+// writes, every rank returns the same exit code.
+#include "experiment_cmd.hpp"
+
 #include <signal.h>
 
 #include <cmath>
@@ -10,7 +14,7 @@
 #include <iostream>
 #include <memory>
 
-#include "cli.hpp"
+#include "uavplan/core/error.hpp"
 #include "uavplan/core/parallel.hpp"
 #include "uavplan/experiment/experiment.hpp"
 
@@ -46,6 +50,7 @@ struct ExperimentArgs {
   std::string format = "svg";
   bool quiet = false;
   bool progress_log = false;
+  bool no_timings = false;
   std::string max_memory;
 };
 
@@ -76,8 +81,21 @@ std::function<void(const ExperimentProgress&)> make_experiment_progress(bool qui
   };
 }
 
-int run_experiment_cmd(ExperimentArgs& args) {
+void print_outputs(const ExperimentArgs& args, const ExperimentOutput& out) {
+  std::cout << "experiment " << args.name << " done"
+            << (args.no_timings ? std::string() : " in " + format_fixed(out.wall_seconds, 1) + " s")
+            << "\nreport     " << out.report_md << "\nruns       " << out.runs_csv
+            << "\nsummary    " << out.summary_json << '\n';
+  if (args.options.resume) {
+    std::cout << "planned    " << out.runs_planned << " runs now, " << out.runs_resumed
+              << " already done\n";
+  }
+  for (const std::string& f : out.figures) std::cout << "figure     " << f << '\n';
+}
+
+int run_experiment_cmd(ExperimentArgs& args, const ExperimentRanks& ranks) {
   ExperimentOptions& o = args.options;
+  const bool root = ranks.rank == 0;
   o.max_memory_bytes = memory_limit(args.max_memory);
   o.scenario = load_scenario(args.scenario);
   o.scenario_label = args.scenario.file.empty()
@@ -85,22 +103,28 @@ int run_experiment_cmd(ExperimentArgs& args) {
                          : std::filesystem::path(args.scenario.file).filename().string();
   o.plots = !args.no_plots;
   o.figure_format = args.format;
-  o.progress = make_experiment_progress(args.quiet, args.progress_log);
+  o.timings = !args.no_timings;
+  o.ranks = ranks;
+  o.progress = make_experiment_progress(args.quiet || !root, args.progress_log);
   install_stop_handlers();
   o.interrupted = [] { return static_cast<int>(g_stop_signal); };
   const ExperimentOutput out = run_experiment(args.name, o);
   if (o.progress && stderr_is_terminal()) std::fprintf(stderr, "\r\033[K");
-  if (!args.quiet) {
-    std::cout << "experiment " << args.name << " done in " << format_fixed(out.wall_seconds, 1)
-              << " s\nreport     " << out.report_md << "\nruns       " << out.runs_csv
-              << "\nsummary    " << out.summary_json << '\n';
-    for (const std::string& f : out.figures) std::cout << "figure     " << f << '\n';
-  }
+  if (root && !args.quiet) print_outputs(args, out);
   if (out.interrupted_by != 0) {
-    std::cerr << "interrupted by signal " << out.interrupted_by << "; " << out.runs_csv
-              << " holds the runs completed so far, " << out.report_md
-              << " is marked interrupted\n";
+    if (root) {
+      std::cerr << "interrupted by signal " << out.interrupted_by << "; " << out.runs_csv
+                << " holds the runs completed so far, " << out.report_md
+                << " is marked interrupted\n";
+    }
     return 128 + out.interrupted_by;
+  }
+  if (!out.failed_runs.empty()) {
+    // As a batch's failed job: named with its reason; the others' runs are in the files.
+    if (root) {
+      for (const std::string& f : out.failed_runs) std::cerr << "run " << f << '\n';
+    }
+    return out.failed_exit_code;
   }
   // Figures that could not be drawn: the data and report are written, the tool failed.
   for (const std::string& w : out.warnings) std::cerr << "error: " << w << '\n';
@@ -167,7 +191,7 @@ void add_study_options(CLI::App* cmd, ExperimentOptions& o) {
 
 }  // namespace
 
-Subcommand add_experiment_command(CLI::App& app) {
+Subcommand add_experiment_command(CLI::App& app, ExperimentRanks ranks) {
   auto args = std::make_shared<ExperimentArgs>();
   auto* cmd = app.add_subcommand(
       "experiment",
@@ -191,10 +215,22 @@ Subcommand add_experiment_command(CLI::App& app) {
   cmd->add_flag("--no-plots", args->no_plots,
                 "Write data and report only (no python3/matplotlib needed)");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr and no summary on stdout");
+  cmd->add_flag("--no-timings", args->no_timings,
+                "Record every measured time as 0 (runs.csv, summary.json, report, logs, data): "
+                "runs of the same experiment then write the same bytes, whatever the number of "
+                "MPI ranks and whether resumed; the scaling sweep stops on --max-r and "
+                "--max-lattice-mb only");
+  cmd->add_flag("--resume", args->options.resume,
+                "Keep every finished run in DIR/jobs/ and take the runs found there instead of "
+                "planning them again (run the same command after a kill)");
   cmd->add_flag("--progress", args->progress_log,
                 "Progress lines on stderr also when it is not a terminal (a log: one line every "
                 "15 s); on a terminal one line with elapsed and time left is always shown");
-  return {cmd, [args] { return run_experiment_cmd(*args); }};
+  return {cmd, [args, ranks] { return run_experiment_cmd(*args, ranks); }};
+}
+
+Subcommand add_experiment_command(CLI::App& app) {
+  return add_experiment_command(app, ExperimentRanks{});
 }
 
 }  // namespace uavplan::cli

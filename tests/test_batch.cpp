@@ -1,12 +1,16 @@
 // Batch planning through the command line: a job's result file is `uavplan plan --out`'s for the
 // same job (timings aside), a failed job is reported with its id and reason while the others
 // complete, a resumed run plans only what is missing (also after the run was killed), and, when
-// the MPI program is built, 1, 2 and 3 ranks write byte-identical files.
+// the MPI program is built, 1, 2 and 3 ranks write byte-identical files. The same for an
+// experiment's runs shared among ranks (`uavplan-mpi experiment`, docs/experiments.md): the
+// files of 1, 2 and 3 ranks are those of `uavplan experiment`, a failed run is named while the
+// others' runs are kept, and a killed run resumes without planning its finished runs again.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -367,6 +371,117 @@ TEST_F(BatchCli, MpiKilledRunResumesWithoutRedoingFinishedJobs) {
       run_cli(dir_, "batch " + quote(list) + " --no-timings --out " + quote(dir_.file("whole")));
   ASSERT_EQ(whole.code, 0) << whole.err;
   EXPECT_EQ(files_of(out), files_of(dir_.file("whole")));
+}
+
+// --- Experiments across ranks ---------------------------------------------------------------
+
+// table4 at n = 12 with 2 runs: DP, GA, DPGA (q = 4, two budgets), 8 runs of at most 0.1 s; the
+// GA's runs differ by seed, and the files hold costs, trajectories (data/table4_*_result.json),
+// histories and every summary.
+const std::string kExperiment = "experiment table4 --n 12 --runs 2 --no-plots --no-timings";
+
+std::string experiment_args(const fs::path& out, const std::string& extra = "") {
+  return kExperiment + " --out " + quote(out.string()) + extra;
+}
+
+// The names of the files that differ between two runs' outputs (or exist in one only), with
+// each run's own directory spelt DIR (a failure's message names its path): "" when the same.
+std::string differing(std::map<std::string, std::string> a, const fs::path& dir_a,
+                      std::map<std::string, std::string> b, const fs::path& dir_b) {
+  auto spell_dir = [](std::map<std::string, std::string>& files, const std::string& dir) {
+    for (auto& [name, text] : files) {
+      for (auto at = text.find(dir); at != std::string::npos; at = text.find(dir, at)) {
+        text.replace(at, dir.size(), "DIR");
+      }
+    }
+  };
+  spell_dir(a, dir_a.string());
+  spell_dir(b, dir_b.string());
+  std::string out;
+  for (const auto& [name, text] : a) {
+    if (!b.count(name) || b.at(name) != text) out += name + " ";
+  }
+  for (const auto& [name, text] : b) {
+    if (!a.count(name)) out += name + " ";
+  }
+  return out;
+}
+
+// The run file (DIR/jobs/*.json, --resume) whose key names this planner and run.
+std::string run_file_of(const fs::path& dir, const std::string& planner, int run) {
+  for (const auto& e : fs::directory_iterator(dir / "jobs")) {
+    const json key = read_json_file(e.path().string())["key"];
+    if (key["planner"] == planner && key["run"] == run) return e.path().filename().string();
+  }
+  return "";
+}
+
+TEST_F(BatchCli, MpiExperimentRankCountsGiveTheFilesOfOneProcess) {
+  const fs::path single = dir_.path() / "single";
+  const CliRun one = run_cli(dir_, experiment_args(single));
+  ASSERT_EQ(one.code, 0) << one.err;
+  const auto expected = files_of(single);
+  ASSERT_GT(expected.count("data/table4_dp_result.json"), 0u);
+  for (int ranks : {1, 2, 3}) {
+    const fs::path out = dir_.path() / ("np" + std::to_string(ranks));
+    const CliRun r = run_shell(dir_, mpirun(ranks, experiment_args(out)));
+    EXPECT_EQ(r.code, 0) << ranks << " ranks: " << r.err;
+    EXPECT_EQ(differing(files_of(out), out, expected, single), "") << ranks << " ranks";
+  }
+}
+
+// A run whose file cannot be written (a directory holds its name) fails, as a batch job whose
+// result cannot be written does: named with its reason, the other runs are kept, and the files
+// are still the same for every rank count. The GA's second run is job 5 of 8: rank 1 of 2, rank
+// 2 of 3.
+TEST_F(BatchCli, MpiExperimentFailedRunIsNamedAndTheOthersAreKept) {
+  const fs::path probe = dir_.path() / "probe";
+  ASSERT_EQ(run_cli(dir_, experiment_args(probe, " --resume")).code, 0);
+  const std::string blocked = run_file_of(probe, "ga", 1);
+  ASSERT_FALSE(blocked.empty());
+  auto run_blocked = [&](const fs::path& out, int ranks) {
+    fs::create_directories(out / "jobs" / blocked);
+    return ranks == 0 ? run_cli(dir_, experiment_args(out, " --resume"))
+                      : run_shell(dir_, mpirun(ranks, experiment_args(out, " --resume")));
+  };
+  const fs::path single = dir_.path() / "single";
+  const CliRun one = run_blocked(single, 0);
+  EXPECT_EQ(one.code, 5) << one.err;
+  EXPECT_TRUE(contains(one.err, "run table4 GA, table4, run 2 failed: ")) << one.err;
+  const auto expected = files_of(single);
+  const std::string csv = expected.at("runs.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 7) << csv;  // header + the 7 others
+  for (int ranks : {2, 3}) {
+    const fs::path out = dir_.path() / ("np" + std::to_string(ranks));
+    const CliRun r = run_blocked(out, ranks);
+    EXPECT_EQ(r.code, 5) << ranks << " ranks: " << r.err;
+    EXPECT_TRUE(contains(r.err, "run table4 GA, table4, run 2 failed: ")) << r.err;
+    EXPECT_EQ(differing(files_of(out), out, expected, single), "") << ranks << " ranks";
+  }
+}
+
+TEST_F(BatchCli, MpiKilledExperimentResumesWithoutRedoingFinishedRuns) {
+  // 24 runs of some 50 ms (6 runs of the 4 planners): killed after 2, a few more may finish.
+  const std::string args = "experiment table4 --n 12 --runs 6 --no-plots --no-timings --resume";
+  const fs::path out = dir_.path() / "out";
+  std::vector<std::string> argv = {
+      UAVPLAN_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", "2", UAVPLAN_MPI_CLI};
+  std::istringstream words(args);
+  for (std::string w; words >> w;) argv.push_back(w);
+  argv.insert(argv.end(), {"--out", out.string()});
+  const std::size_t left = kill_after(spawn(argv, dir_.file("killed.log")), out, 2);
+  ASSERT_GE(left, 2u);
+  ASSERT_LT(left, 24u) << "the run finished before it was killed; make the runs slower";
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  const CliRun resumed = run_shell(dir_, mpirun(3, args + " --out " + quote(out.string())));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_TRUE(contains(resumed.out, "planned    " + std::to_string(24 - left) + " runs now, " +
+                                        std::to_string(left) + " already done"))
+      << resumed.out;
+  const fs::path whole = dir_.path() / "whole";
+  const CliRun uninterrupted = run_cli(dir_, args + " --out " + quote(whole.string()));
+  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
+  EXPECT_EQ(differing(files_of(out), out, files_of(whole), whole), "");
 }
 #endif
 

@@ -226,9 +226,9 @@ std::string file_text(const json& j) {
   return j.dump(2, ' ', false, json::error_handler_t::replace) + '\n';
 }
 
-// A finished job's file read back: its content, or nothing when missing or not a complete JSON
-// object (then the job runs again).
-std::optional<json> read_done(const std::string& path) {
+}  // namespace
+
+std::optional<json> read_finished_file(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
@@ -236,8 +236,6 @@ std::optional<json> read_done(const std::string& path) {
   if (j.is_discarded() || !j.is_object()) return std::nullopt;
   return j;
 }
-
-}  // namespace
 
 BatchJobList read_batch_jobs(const std::string& path) {
   std::error_code ec;
@@ -273,7 +271,7 @@ BatchOutcome run_batch_job(const BatchJob& job, const BatchJobList& list,
   out.index = job.index;
   out.id = job.id;
   const std::string path = batch_result_path(options, job);
-  if (const std::optional<json> done = read_done(path)) {
+  if (const std::optional<json> done = read_finished_file(path)) {
     const bool failed = done->value("batch_status", "") == "failed";
     if (!failed || !options.retry_failed) {
       out.skipped = true;

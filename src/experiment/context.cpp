@@ -14,11 +14,13 @@
 #include <fstream>
 #include <optional>
 
+#include "experiment/run_store.hpp"
 #include "uavplan/core/budget.hpp"
 #include "uavplan/core/error.hpp"
 #include "uavplan/core/parallel.hpp"
 #include "uavplan/core/random.hpp"
 #include "uavplan/core/version.hpp"
+#include "uavplan/experiment/batch.hpp"
 #include "uavplan/experiment/ompl_log.hpp"
 #include "uavplan/io/atomic_file.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -93,7 +95,8 @@ namespace {
 // of an hour of experiments.
 std::optional<PlotEnvironment> plot_environment(const ExperimentOptions& options) {
   options.validate();
-  if (!options.plots) return std::nullopt;
+  // Only rank 0 draws (and writes); the other ranks need no matplotlib.
+  if (!options.plots || options.ranks.rank != 0) return std::nullopt;
   PlotEnvironment env = find_plot_environment(options.plots_dir);
   env.formats = figure_formats(options.figure_format);
   return env;
@@ -110,6 +113,8 @@ Context::Context(const ExperimentOptions& options, std::vector<std::string> expe
   check_output_dir(out_dir_, "--out");
   check_output_dir((fs::path(out_dir_) / "data").string(), "--out");
   check_output_dir((fs::path(out_dir_) / "figures").string(), "--out");
+  if (options.resume) check_output_dir((fs::path(out_dir_) / "jobs").string(), "--out");
+  if (!writer()) return;
   // From here on the folder says what it holds: a summary.json of an earlier run beside the
   // runs of this one would be a lie, so it goes; report.md says the run is in progress until
   // finish() replaces it.
@@ -162,6 +167,18 @@ std::string Context::figure_base(const std::string& stem) const {
 std::uint64_t Context::run_seed(int run) const {
   // The same seed for run i of every configuration: paired comparisons (common random numbers).
   return derive_seed(options_.seed, {static_cast<std::uint64_t>(run)});
+}
+
+double Context::lattice_seconds(const Problem& problem) const {
+  return options_.timings ? problem.lattice_build_seconds() : 0.0;
+}
+
+void Context::write_data(const std::string& path, const json& j) const {
+  if (!writer()) return;
+  if (options_.timings) return write_json_file(path, j);
+  json copy = j;
+  strip_timings(copy);
+  write_json_file(path, copy);
 }
 
 std::unique_ptr<Problem> Context::build_problem(const Scenario& scenario, double held_bytes) const {
@@ -226,22 +243,107 @@ void Context::report_progress(const std::string& what) {
   options_.progress(p);
 }
 
-std::vector<std::size_t> Context::run_jobs(const std::vector<RunJob>& jobs) {
-  std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (options_.interrupted) {
-      if (const int sig = options_.interrupted(); sig != 0) throw Interrupted{sig};
+RunOutcome Context::run_one(const RunJob& job, std::size_t index) {
+  RunOutcome out;
+  out.index = index;
+  const std::uint64_t seed = run_seed(job.run);
+  json key;
+  std::string path;
+  if (options_.resume) {
+    key = run_key(options_, experiment_, job, seed);
+    path = run_file(out_dir_, experiment_, key);
+    const std::optional<json> done = read_finished_file(path);
+    if (done && done->value("key", json()) == key && done->contains("record")) {
+      out.record = record_from_json(done->at("record"), *job.problem);
+      out.resumed = true;
+      return out;
     }
-    const RunJob& job = jobs[i];
-    Stopwatch watch;
-    RunRecord rec = runner_.run(job, run_seed(job.run));
+  }
+  try {
+    RunRecord rec = runner_.run(job, seed);
     rec.experiment = experiment_;
     rec.scenario = options_.scenario_label;
-    table_.add(std::move(rec));
-    out.push_back(table_.size() - 1);
+    if (!options_.timings) zero_timings(rec);
+    // A run's file that cannot be written is that run's failure, as a batch job's: every rank
+    // still reaches the exchange.
+    if (options_.resume) {
+      write_file_atomic(path, json{{"key", key}, {"record", record_to_json(rec)}}.dump() + "\n");
+    }
+    out.record = std::move(rec);
+  } catch (...) {
+    const ErrorExit e = exit_for(std::current_exception());
+    out.exit_code = static_cast<int>(e.code);
+    const std::string message =
+        e.message.rfind("error: ", 0) == 0 ? e.message.substr(7) : e.message;
+    out.error = experiment_ + " " + job.config.label + ", " + job.variant + ", run " +
+                std::to_string(job.run + 1) + " failed: " + message;
+  }
+  return out;
+}
 
+void Context::add_outcome(RunOutcome& o, std::vector<std::size_t>& indices, RunsFailed& failed) {
+  if (!o.record) {
+    failed.messages.push_back(o.error);
+    failed.exit_code = std::max(failed.exit_code, o.exit_code);
+    return;
+  }
+  (o.resumed ? runs_resumed_ : runs_planned_) += 1;
+  table_.add(std::move(*o.record));
+  indices.push_back(table_.size() - 1);
+}
+
+std::vector<RunOutcome> Context::exchange(std::vector<RunOutcome> mine,
+                                          const std::vector<RunJob>& jobs, int& stop) {
+  json sent = {{"stop", stop}, {"outcomes", json::array()}};
+  for (const RunOutcome& o : mine) {
+    sent["outcomes"].push_back({{"index", o.index},
+                                {"resumed", o.resumed},
+                                {"record", o.record ? record_to_json(*o.record) : json(nullptr)},
+                                {"exit_code", o.exit_code},
+                                {"error", o.error}});
+  }
+  const std::vector<std::string> texts =
+      options_.ranks.all_gather(sent.dump(-1, ' ', false, json::error_handler_t::replace));
+  for (std::size_t r = 0; r < texts.size(); ++r) {
+    const json got = json::parse(texts[r]);
+    if (stop == 0) stop = got.at("stop").get<int>();
+    if (static_cast<int>(r) == options_.ranks.rank) continue;  // its own records, as planned
+    for (const json& o : got.at("outcomes")) {
+      RunOutcome b;
+      b.index = o.at("index").get<std::size_t>();
+      b.resumed = o.at("resumed").get<bool>();
+      if (!o.at("record").is_null())
+        b.record = record_from_json(o["record"], *jobs.at(b.index).problem);
+      b.exit_code = o.at("exit_code").get<int>();
+      b.error = o.at("error").get<std::string>();
+      mine.push_back(std::move(b));
+    }
+  }
+  std::sort(mine.begin(), mine.end(),
+            [](const RunOutcome& a, const RunOutcome& b) { return a.index < b.index; });
+  return mine;
+}
+
+std::vector<std::size_t> Context::run_jobs(const std::vector<RunJob>& jobs) {
+  const ExperimentRanks& rk = options_.ranks;
+  const bool shared = rk.ranks > 1;
+  std::vector<std::size_t> out;
+  std::vector<RunOutcome> mine;
+  RunsFailed failed;
+  int stop = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (!batch_job_is_mine(i, rk.rank, rk.ranks)) continue;
+    if (options_.interrupted && (stop = options_.interrupted()) != 0) break;
+    const RunJob& job = jobs[i];
+    Stopwatch watch;
+    RunOutcome o = run_one(job, i);
+    if (shared) {
+      mine.push_back(std::move(o));
+    } else {
+      add_outcome(o, out, failed);
+      checkpoint(false);
+    }
     const double took = watch.seconds();
-    checkpoint(false);
     ++done_;
     done_seconds_ += took;
     auto& g = group_time_[group_key(job)];
@@ -249,6 +351,14 @@ std::vector<std::size_t> Context::run_jobs(const std::vector<RunJob>& jobs) {
     g.second += 1;
     report_run(job, jobs, i + 1);
   }
+  if (shared) {
+    const std::size_t own = mine.size();
+    for (RunOutcome& o : exchange(std::move(mine), jobs, stop)) add_outcome(o, out, failed);
+    done_ += static_cast<long>(out.size() + failed.messages.size() - own);
+    checkpoint(false);
+  }
+  if (!failed.messages.empty()) throw failed;
+  if (stop != 0) throw Interrupted{stop};
   return out;
 }
 
@@ -269,6 +379,7 @@ void Context::plot(const std::string& script, const std::vector<std::string>& ar
 }
 
 void Context::checkpoint(bool force) {
+  if (!writer()) return;
   const double now = clock_.seconds();
   // The first run is written at once, so that even a run killed early shows it began.
   if (!force && table_.size() != 1 && now - last_checkpoint_s_ < 10.0) return;
@@ -302,13 +413,13 @@ std::string start_date(double elapsed_s) {
 void Context::write_ompl_logs() const {
   OmplLogHeader h;
   h.host = host_name();
-  h.date = start_date(clock_.seconds());
+  h.date = options_.timings ? start_date(clock_.seconds()) : "unrecorded";
   h.setup = {"uavplan " + std::string(uavplan_version()), "scenario " + options_.scenario_label,
              "threads " + std::to_string(options_.threads), "machine " + machine_description()};
   h.seed = options_.seed;
   h.time_limit_s = std::numeric_limits<double>::infinity();
   h.memory_limit_mb = static_cast<double>(resolve_memory_limit(options_.max_memory_bytes)) / 1e6;
-  h.total_s = clock_.seconds();
+  h.total_s = wall_seconds();
   for (const std::string& e : experiments_) {
     h.experiment = e;
     write_file_atomic((fs::path(out_dir_) / ("benchmark_" + e + ".log")).string(),
@@ -317,13 +428,19 @@ void Context::write_ompl_logs() const {
 }
 
 ExperimentOutput Context::finish() {
-  if (!earlier_data_.empty()) {
-    add_warning("data/ also holds " + earlier_data_list() +
-                ", from an earlier run into this folder: this run did not write them.");
+  ExperimentOutput out;
+  if (writer()) {
+    if (!earlier_data_.empty()) {
+      add_warning("data/ also holds " + earlier_data_list() +
+                  ", from an earlier run into this folder: this run did not write them.");
+    }
+    write_file_atomic((fs::path(out_dir_) / "runs.csv").string(), table_.csv_text());
+    write_ompl_logs();
+    out = report_.write(options_, experiments_, wall_seconds());
   }
-  write_file_atomic((fs::path(out_dir_) / "runs.csv").string(), table_.csv_text());
-  write_ompl_logs();
-  return report_.write(options_, experiments_, clock_.seconds());
+  out.runs_planned = runs_planned_;
+  out.runs_resumed = runs_resumed_;
+  return out;
 }
 
 }  // namespace detail
@@ -344,6 +461,18 @@ ExperimentOutput run_list(const ExperimentOptions& options, const std::vector<st
       if (e == "table4") detail::table4(ctx);
       if (e == "scaling") detail::scaling(ctx);
     }
+  } catch (const detail::RunsFailed& failed) {
+    // Like a batch's failed job: the failure is reported with the run, the others' records are
+    // kept; the experiment stops after the group (its tables would lack the failed runs).
+    for (const std::string& m : failed.messages) ctx.add_warning("run " + m);
+    ctx.add_warning("experiment `" + current +
+                    "` stopped after the group of runs holding the "
+                    "failed run; runs.csv holds every run completed, the sections below are "
+                    "those of the experiments that finished.");
+    ExperimentOutput out = ctx.finish();
+    out.failed_runs = failed.messages;
+    out.failed_exit_code = failed.exit_code;
+    return out;
   } catch (const detail::Interrupted& stop) {
     // Not an error: the user asked to stop. What was measured is written, marked as such.
     ctx.mark_interrupted(stop.signal_number, current);

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -27,12 +28,35 @@ struct Interrupted {
   int signal_number = 0;
 };
 
+// Thrown by Context::run_jobs, on every rank alike, after a group of runs of which some failed
+// (their planner threw): the others are in the table; the experiment runner writes what it has
+// and reports these (ExperimentOutput::failed_runs).
+struct RunsFailed {
+  std::vector<std::string> messages;  // "<experiment> <label>, <variant>, run <k> failed: ..."
+  int exit_code = 0;                  // the largest
+};
+
+// What became of one run on the rank that planned it, or read it back (--resume).
+struct RunOutcome {
+  std::size_t index = 0;  // in the group of runs
+  bool resumed = false;
+  std::optional<RunRecord> record;  // none: failed
+  int exit_code = 0;
+  std::string error;  // when failed: "<experiment> <label>, <variant>, run <k> failed: ..."
+};
+
 class Context {
  public:
   Context(const ExperimentOptions& options, std::vector<std::string> experiments);
 
   const ExperimentOptions& options() const { return options_; }
   const std::string& out_dir() const { return out_dir_; }
+  // Rank 0 writes DIR's files; the other ranks only plan their share (ExperimentRanks).
+  bool writer() const { return options_.ranks.rank == 0; }
+  // The problem's lattice build time, 0 under --no-timings.
+  double lattice_seconds(const Problem& problem) const;
+  // A data file (writer only); under --no-timings without its "*_seconds" keys.
+  void write_data(const std::string& path, const nlohmann::json& j) const;
   std::string data_path(const std::string& file) const;
   std::string earlier_data_list() const;  // the names in earlier_data_, `quoted`, at most 20
   std::string figure_base(const std::string& stem) const;  // without extension
@@ -47,7 +71,9 @@ class Context {
   // Starts an experiment (for progress): `total` runs are expected (an estimate is fine).
   void begin(const std::string& experiment, long total);
   void add_to_total(long more) { total_ += more; }
-  // Runs the jobs in order, appends one record per job and returns their indices.
+  // Runs the jobs (this rank's share of them, ExperimentRanks), appends one record per job in
+  // job order on every rank and returns their indices. RunsFailed after the group when a run
+  // failed, Interrupted when a rank was asked to stop.
   std::vector<std::size_t> run_jobs(const std::vector<RunJob>& jobs);
 
   // The run table, seen from the current experiment.
@@ -84,6 +110,13 @@ class Context {
   void add_warning(std::string text) { report_.add_warning(std::move(text)); }
 
  private:
+  RunOutcome run_one(const RunJob& job, std::size_t index);
+  // Every rank's outcomes of a group, in job order, on every rank; `stop` becomes the first
+  // rank's nonzero stop signal.
+  std::vector<RunOutcome> exchange(std::vector<RunOutcome> mine, const std::vector<RunJob>& jobs,
+                                   int& stop);
+  void add_outcome(RunOutcome& outcome, std::vector<std::size_t>& indices, RunsFailed& failed);
+  double wall_seconds() const { return options_.timings ? clock_.seconds() : 0.0; }
   ExperimentProgress progress_now() const;  // where the current experiment stands
   void report_progress(const std::string& what);
   void report_run(const RunJob& job, const std::vector<RunJob>& jobs, std::size_t next);
@@ -104,6 +137,8 @@ class Context {
   ExperimentReport report_;
   Stopwatch clock_;
   double last_checkpoint_s_ = 0.0;
+  long runs_planned_ = 0;
+  long runs_resumed_ = 0;
   // Progress state of the current experiment.
   std::string experiment_;
   int experiment_index_ = 0;

@@ -143,7 +143,7 @@ void add_table2_entry(const Context& ctx, const Table2Entry& e, Table2Tables& t)
                     {"nodes", st.nodes},
                     {"edges", st.edges},
                     {"feasible_edges", st.feasible_edges},
-                    {"lattice_s", e.problem->lattice_build_seconds()},
+                    {"lattice_s", ctx.lattice_seconds(*e.problem)},
                     {"dp", to_json(dp)},
                     {"ga", to_json(ga)},
                     {"ga_over_dp_time_search", finite_or_null(r_search)},
@@ -336,7 +336,7 @@ std::string stages_markdown(const Context& ctx, int runs, int n, const GroupSumm
         "N = 200. DP optimum " +
         fmt(dp.best, 4) + ", DP search time " + fmt(dp.median_s, 4) +
         " s (median). Times exclude the shared lattice build (" +
-        fmt(problem.lattice_build_seconds(), 4) + " s).\n\n";
+        fmt(ctx.lattice_seconds(problem), 4) + " s).\n\n";
   if (!dropped.empty()) md += "q = " + dropped + " dropped: more stages than n - 1.\n\n";
   md += md_table({"budget", "q", "stage GA M1 x N1", "P(optimum) [95 % CI]", "mean gap",
                   "worst gap", "median time/s", "mean time/s", "median time / DP"},
@@ -403,7 +403,7 @@ void stages(Context& ctx) {
          {"dp_median_s", finite_or_null(dp.median_s)},
          {"budgets", jb}};
   const std::string data = ctx.data_path("stages_summary.json");
-  write_json_file(data, sum);
+  ctx.write_data(data, sum);
   const std::string figdir = std::filesystem::path(ctx.figure_base("x")).parent_path().string();
   ctx.plot("stages.py", {data, figdir},
            {ctx.figure_base("fig5_probability"), ctx.figure_base("fig6_time")});
@@ -465,8 +465,8 @@ void add_table4_config(Context& ctx, const Problem& problem, const RunConfig& co
   if (const RunRecord* m = median_run(rs)) {
     const std::string tag =
         config.planner + (config.options.value("equal_effort", false) ? "_eq18" : "");
-    write_json_file(ctx.data_path("table4_" + tag + "_result.json"),
-                    result_to_json(problem, m->result));
+    ctx.write_data(ctx.data_path("table4_" + tag + "_result.json"),
+                   result_to_json(problem, m->result));
     t.trajectories.push_back(
         {config.label +
              (config.planner == "dp" ? "" : " (median run " + std::to_string(m->run + 1) + ")"),
@@ -479,15 +479,15 @@ void table4_figures(Context& ctx, const Problem& problem, const Table4Tables& t,
                     const GroupSummary& dp) {
   if (!ctx.plotting()) return;
   const std::string terrain = ctx.data_path("terrain.json");
-  write_json_file(terrain, terrain_grid_json(problem));
+  ctx.write_data(terrain, terrain_grid_json(problem));
   ctx.plot("terrain.py", {terrain, ctx.figure_base("fig1_terrain")},
            {ctx.figure_base("fig1_terrain")});
   const std::string traj = ctx.data_path("fig7_trajectories.json");
-  write_json_file(traj, trajectory_plot_json(problem, t.trajectories));
+  ctx.write_data(traj, trajectory_plot_json(problem, t.trajectories));
   ctx.plot("trajectories.py", {traj, ctx.figure_base("fig7_trajectories")},
            {ctx.figure_base("fig7_trajectories")});
   const std::string cdata = ctx.data_path("convergence.json");
-  write_json_file(cdata, json{{"series", t.conv}, {"dp_optimum", finite_or_null(dp.best)}});
+  ctx.write_data(cdata, json{{"series", t.conv}, {"dp_optimum", finite_or_null(dp.best)}});
   ctx.plot("convergence.py", {cdata, ctx.figure_base("convergence")},
            {ctx.figure_base("convergence")});
 }
@@ -502,7 +502,7 @@ std::string table4_markdown(const Context& ctx, int runs, int q, const Problem& 
   md += "n = " + std::to_string(problem.n()) + ", " + std::to_string(runs) +
         " seeded runs per planner (the DP's time is the median of its runs). Values as `best / "
         "median`; times in s. Lattice build (shared by all): " +
-        fmt(problem.lattice_build_seconds(), 4) + " s.\n\n";
+        fmt(ctx.lattice_seconds(problem), 4) + " s.\n\n";
   md += md_table({"planner", "paper value", "paper gap", "paper time/s", "paper time / DP",
                   "our value", "our gap median [best, worst]", "P(optimum) [95 % CI]",
                   "our search time/s", "/ DP", "our time incl. lattice/s", "/ DP"},

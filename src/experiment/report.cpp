@@ -125,7 +125,10 @@ std::string ExperimentReport::report_text(const ExperimentOptions& options,
      << "* Paper's machine: " << PaperNumbers::machine << ".\n"
      << "* Scenario: " << options.scenario_label << " (" << options.scenario.name << "); base seed "
      << options.seed << "; run i of every configuration uses the seed derive_seed(base, {i}).\n"
-     << "* Wall time of this report: " << fmt(wall_seconds, 1) << " s (measured).\n\n"
+     << (options.timings
+             ? "* Wall time of this report: " + fmt(wall_seconds, 1) + " s (measured).\n\n"
+             : std::string("* Timings left out (--no-timings): every time below is "
+                           "recorded as 0.\n\n"))
      << "**What can be compared.** The paper's values (37.51, 39.89, 37.64, ...) come from a "
         "normalisation of eq. 4 it does not give (docs/problem.md section 3); our costs are eq. 4 "
         "of docs/problem.md "

@@ -220,7 +220,7 @@ ScalingPoint geometry_point(Context& ctx, const Scenario& s, const Problem& shap
   p.levels = lat.level_max() + 1;
   p.nodes = lat.stats().nodes;
   p.edges = lat.candidate_edges();
-  p.geometry_s = shape.lattice_build_seconds();
+  p.geometry_s = ctx.lattice_seconds(shape);
   const std::size_t astar_idx = ctx.run_jobs({{&shape, variant, kAstar, 0}}).front();
   const PlanResult& astar = ctx.records()[astar_idx].result;
   p.astar_status = to_string(astar.status);
@@ -239,7 +239,7 @@ const RunRecord& run_tabled(Context& ctx, const Scenario& s, const Problem& shap
       ctx.build_problem(s, static_cast<double>(shape.lattice_geometry().stats().memory_bytes));
   const Problem* problem = owned.get();
   const int q = std::min(o.table4_q, problem->n() - 1);
-  const double lattice_s = problem->lattice_build_seconds();
+  const double lattice_s = ctx.lattice_seconds(*problem);
   std::vector<RunJob> jobs;
   // The DP's limit covers build + search, so its search gets what the build left.
   jobs.push_back({problem, p.variant, kDp, 0, std::max(1e-3, o.dp_time_limit_s - lattice_s)});
@@ -605,7 +605,7 @@ void scaling(Context& ctx) {
          {"max_r", o.max_r},       {"machine", machine_description()},
          {"sweeps", jsweeps},      {"literal_b_r2", literal_b_message}};
   const std::string data = ctx.data_path("scaling_summary.json");
-  write_json_file(data, sum);
+  ctx.write_data(data, sum);
   ctx.plot("scaling.py", {data, ctx.figure_base("scaling_time")},
            {ctx.figure_base("scaling_time")});
   md += scaling_verdict(verdict, faster_anywhere);

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,7 +65,14 @@ std::string batch_result_path(const BatchOptions& options, const BatchJob& job);
 BatchOutcome run_batch_job(const BatchJob& job, const BatchJobList& list,
                            const BatchOptions& options);
 
-// True when job `index` belongs to `rank` of `ranks`.
+// A finished unit of work's file read back (a batch job's result, an experiment run's record):
+// its content, or nothing when it is missing or not a complete JSON object (then the unit is
+// done again). Every such file is written by write_file_atomic, so one that exists is complete;
+// the test for "complete" is only a guard against a file written by something else.
+std::optional<nlohmann::json> read_finished_file(const std::string& path);
+
+// True when job `index` belongs to `rank` of `ranks`: the static assignment of batch jobs and
+// of an experiment's runs (within each group of runs it plans together).
 inline bool batch_job_is_mine(std::size_t index, int rank, int ranks) {
   return static_cast<int>(index % static_cast<std::size_t>(ranks)) == rank;
 }

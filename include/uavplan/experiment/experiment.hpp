@@ -29,6 +29,20 @@ struct ExperimentProgress {
   std::string what;        // the run in hand, e.g. "dpga {"q":3} n=20 run 7"
 };
 
+// How the runs of an experiment are shared among processes. Every rank runs the same experiment
+// code (the same problems, the same decisions); of each group of runs the experiment plans
+// together, run i is planned by rank i mod ranks (batch_job_is_mine, experiment/batch.hpp), and
+// `all_gather` hands every rank every rank's records, so each continues from the same table.
+// Rank 0 alone writes DIR's files. One process: rank 0 of 1, no gather. The MPI program
+// (apps/mpi_main.cpp) supplies the gather; the library itself never links MPI.
+struct ExperimentRanks {
+  int rank = 0;
+  int ranks = 1;
+  // Called by every rank at the same point with its text; returns every rank's text, in rank
+  // order, on every rank.
+  std::function<std::vector<std::string>(const std::string&)> all_gather;
+};
+
 struct ExperimentOptions {
   Scenario scenario = Scenario::paper();
   std::string scenario_label = "paper";  // preset name or file name, copied into the CSV
@@ -59,6 +73,16 @@ struct ExperimentOptions {
   // so far are written with a report marked interrupted (ExperimentOutput::interrupted_by). The
   // command line sets it from its SIGINT/SIGTERM handler.
   std::function<int()> interrupted;
+  // false (--no-timings): every measured time is recorded as 0 (runs.csv, summary.json, the
+  // report's tables, the OMPL logs, the data files) and the report's wall time is left out, so
+  // that two runs of the same experiment write the same bytes whatever the number of ranks and
+  // whether they were resumed. The scaling sweep then stops on --max-r and --max-lattice-mb only.
+  bool timings = true;
+  // true (--resume): every finished run is kept in DIR/jobs/ (one file a run, written
+  // atomically), and a run whose file is there (same experiment, scenario, problem, planner,
+  // options, run, seed and timing mode) is read back instead of planned again.
+  bool resume = false;
+  ExperimentRanks ranks;
 
   // Throws InputError naming the option (as the command line spells it) on the first bad value.
   void validate() const;
@@ -77,6 +101,13 @@ struct ExperimentOutput {
   std::vector<std::string> warnings;
   double wall_seconds = 0.0;
   int interrupted_by = 0;  // nonzero: stopped early by ExperimentOptions::interrupted (its value)
+  long runs_planned = 0;   // runs planned by this call (every rank's)
+  long runs_resumed = 0;   // runs read back from DIR/jobs/ (--resume)
+  // Runs that failed (their planner threw: bad options, the memory limit, ...), each "run
+  // <experiment> <label>, <variant>, run <k>: <message>". The other runs of the group it
+  // belonged to are kept; the experiment stopped after that group, and the report says so.
+  std::vector<std::string> failed_runs;
+  int failed_exit_code = 0;  // the largest exit code of the failed runs (ExitCode), 0 without
 };
 
 // Each writes runs.csv, summary.json, report.md, data/ and figures/ into options.out_dir, every
