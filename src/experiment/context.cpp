@@ -254,9 +254,13 @@ RunOutcome Context::run_one(const RunJob& job, std::size_t index) {
     path = run_file(out_dir_, experiment_, key);
     const std::optional<json> done = read_finished_file(path);
     if (done && done->value("key", json()) == key && done->contains("record")) {
-      out.record = record_from_json(done->at("record"), *job.problem);
-      out.resumed = true;
-      return out;
+      try {
+        out.record = record_from_json(done->at("record"), *job.problem);
+        out.resumed = true;
+        return out;
+      } catch (const std::exception&) {
+        // A record this program did not write (edited, another version): planned again.
+      }
     }
   }
   try {

@@ -126,14 +126,8 @@ RunRecord record_from_json(const json& j, const Problem& problem) {
 
 json run_key(const ExperimentOptions& options, const std::string& experiment, const RunJob& job,
              std::uint64_t seed) {
-  static thread_local std::string last_scenario_text, last_scenario_hash;
-  const std::string text = scenario_to_json(options.scenario).dump();
-  if (text != last_scenario_text) {
-    last_scenario_text = text;
-    last_scenario_hash = hash_hex(text);
-  }
   return {{"experiment", experiment},
-          {"scenario", last_scenario_hash},
+          {"scenario", hash_hex(scenario_to_json(options.scenario).dump())},
           {"variant", job.variant},
           {"n", job.problem->n()},
           {"planner", job.config.planner},
