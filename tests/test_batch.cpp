@@ -305,6 +305,26 @@ TEST_F(BatchCli, AKilledRunResumesWithoutRedoingFinishedJobs) {
   EXPECT_EQ(resumed_files, files_of(dir_.file("whole")));
 }
 
+// One process, no MPI: an experiment run again with --resume reads every run back and writes
+// the same bytes; without --resume the same command writes them too, less DIR/jobs/.
+TEST_F(BatchCli, ExperimentResumeReadsBackEveryFinishedRun) {
+  const std::string args = "experiment table4 --n 8 --runs 1 --no-plots --no-timings";
+  const fs::path out = dir_.path() / "out", plain = dir_.path() / "plain";
+  const CliRun first = run_cli(dir_, args + " --resume --out " + quote(out.string()));
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_TRUE(contains(first.out, "planned    4 runs now, 0 already done")) << first.out;
+  const auto files = files_of(out);
+  const CliRun again = run_cli(dir_, args + " --resume --out " + quote(out.string()));
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(contains(again.out, "planned    0 runs now, 4 already done")) << again.out;
+  EXPECT_EQ(files_of(out), files);
+  ASSERT_EQ(run_cli(dir_, args + " --out " + quote(plain.string())).code, 0);
+  auto without_jobs = files;
+  std::erase_if(without_jobs, [](const auto& f) { return f.first.starts_with("jobs/"); });
+  EXPECT_EQ(without_jobs.size(), files.size() - 4);
+  EXPECT_EQ(files_of(plain), without_jobs);
+}
+
 #ifdef UAVPLAN_MPI_CLI
 // `mpirun -np N uavplan-mpi ARGS`.
 std::string mpirun(int ranks, const std::string& args) {
