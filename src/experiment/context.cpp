@@ -1,8 +1,10 @@
 // The experiment context: options, the output folder, the runs in order with their progress,
 // and the entry points. Runs are executed one at a time, run-major (run 0 of every
 // configuration, then run 1, ...), so that the time-left estimate sees every configuration early
-// and slow drifts of a shared machine spread over all of them alike. The records go to the run
-// table (run_table.cpp), the written side to the report (report.cpp).
+// and slow drifts of a shared machine spread over all of them alike. Across ranks
+// (ExperimentRanks) each rank runs its share of every group of runs and the records are
+// exchanged at the group's end, so every rank's table is the same; rank 0 alone writes. The
+// records go to the run table (run_table.cpp), the written side to the report (report.cpp).
 #include "experiment/context.hpp"
 
 #include <unistd.h>
@@ -316,8 +318,9 @@ std::vector<RunOutcome> Context::exchange(std::vector<RunOutcome> mine,
       RunOutcome b;
       b.index = o.at("index").get<std::size_t>();
       b.resumed = o.at("resumed").get<bool>();
-      if (!o.at("record").is_null())
+      if (!o.at("record").is_null()) {
         b.record = record_from_json(o["record"], *jobs.at(b.index).problem);
+      }
       b.exit_code = o.at("exit_code").get<int>();
       b.error = o.at("error").get<std::string>();
       mine.push_back(std::move(b));
