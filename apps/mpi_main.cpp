@@ -109,16 +109,19 @@ int main(int argc, char** argv) {
   } catch (...) {
     // The same bad input (jobs file, --out, an option) fails on every rank before the gather:
     // each exits with its code, and rank 0 says why. After a gather an error of the experiment's
-    // own code is still every rank's (the same records, the same decisions), but one of rank 0's
-    // writes (disk full: io) or a bug (internal) is rank 0's alone: it has written what it
-    // could, and ends the MPI job rather than leave the other ranks waiting in a gather.
+    // own logic is still every rank's (the same records, the same decisions), but a write that
+    // failed (io: rank 0's files, or a disk full) or a bug (internal) may be one rank's alone:
+    // that rank says so and ends the MPI job rather than leave the others waiting in a gather
+    // (the files written so far are complete, each having been renamed into place).
     const ErrorExit e = exit_for(std::current_exception());
-    if (rank == 0) std::cerr << e.message << '\n';
     code = exit_code(e.code);
-    if (rank == 0 && g_gathered && ranks > 1 &&
-        (e.code == ExitCode::io || e.code == ExitCode::internal)) {
-      MPI_Abort(MPI_COMM_WORLD, code);
+    const bool alone =
+        g_gathered && ranks > 1 && (e.code == ExitCode::io || e.code == ExitCode::internal);
+    if (rank == 0 || alone) {
+      std::cerr << (alone ? "rank " + std::to_string(rank) + ": " : std::string()) << e.message
+                << '\n';
     }
+    if (alone) MPI_Abort(MPI_COMM_WORLD, code);
   }
   MPI_Finalize();
   return code;

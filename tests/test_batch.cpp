@@ -480,6 +480,23 @@ TEST_F(BatchCli, MpiExperimentFailedRunIsNamedAndTheOthersAreKept) {
   }
 }
 
+// A file rank 0 alone fails to write after a gather (here stages' data, while rank 1 waits in
+// table4's gather) ends the MPI job with the write's exit code instead of leaving rank 1 waiting
+// (a hang would fail the test by its ctest timeout).
+TEST_F(BatchCli, MpiExperimentWriteFailureOnRankZeroEndsTheJob) {
+  const std::string cmd =
+      std::string(UAVPLAN_MPIEXEC) +
+      " --allow-run-as-root --oversubscribe -np 2 -x UAVPLAN_FAULT_WRITE_LIMIT_BYTES=1000 " +
+      quote(UAVPLAN_MPI_CLI) +
+      " experiment all --runs 1 --table2-n 6 --stages-q 1 --n 8 --max-r 1 --scaling-runs 1 "
+      "--no-plots --out " +
+      quote(dir_.file("out"));
+  const CliRun r = run_shell(dir_, cmd);
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_TRUE(contains(r.err, "rank 0: error: ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "stages_summary.json")) << r.err;
+}
+
 TEST_F(BatchCli, MpiKilledExperimentResumesWithoutRedoingFinishedRuns) {
   // 24 runs of some 50 ms (6 runs of the 4 planners): killed after 2, a few more may finish.
   const std::string args = "experiment table4 --n 12 --runs 6 --no-plots --no-timings --resume";
