@@ -5,16 +5,22 @@
 // progress (an atomic store, async-signal-safe) and then calls Python's handler, which records the
 // signal; when the call returns (CancelledError, within the planner's bounded step) the pending
 // signal is handled as Python would have, and KeyboardInterrupt is raised. The work runs on the
-// calling thread: no thread is started per call, which on a 1.4 ms plan was the largest part of
-// the binding's fixed cost. A Python whose SIGINT is not a handler (SIG_DFL, SIG_IGN) is left
-// alone.
+// calling thread: a thread started per call (the caller waking to poll for signals) cost A* on the
+// paper preset 5-8 %, and a pool of kept threads cost about as much in the hand-over
+// (docs/performance.md). A Python whose SIGINT is not a handler (SIG_DFL, SIG_IGN) is left alone.
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <cstdlib>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <optional>
+#include <thread>
+#include <vector>
 
 namespace uavplan::python {
 
