@@ -300,50 +300,183 @@ class JoinedTiles {
   std::vector<double> z_;
 };
 
-TEST(TileSeam, ARouteAcrossASeamIsClearOverBothTiles) {
-  uavplan_test::TempDir dir("seam");
-  GDALAllRegister();
-  const std::string west = dir.file("west.tif"), east = dir.file("east.tif");
-  write_tile(west, 7.0, false);
-  write_tile(east, 7.05, true);
-  const std::string vrt = dir.file("mosaic.vrt");
-  const char* tiles[] = {west.c_str(), east.c_str()};
-  GDALDatasetH v = GDALBuildVRT(vrt.c_str(), 2, nullptr, tiles, nullptr, nullptr);
-  ASSERT_NE(v, nullptr);
-  GDALClose(v);
-  json j = geo_scenario(vrt, 7.02, 46.025, 7.08, 46.025, 1500, 50);
-  j["terrain"]["allow_remote"] = true;  // a VRT names other files: opened only when allowed
-  const Problem problem = Problem::build(scenario_from_json(j));
-  PlanRequest req;
-  const PlanResult r = make_planner("astar")->plan(problem, req);
-  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-  const std::vector<LonLatAlt> wp = read_geojson_line(export_geojson(problem, r, dir, "seam"));
-  ASSERT_EQ(wp.size(), r.nodes.size());
-  const JoinedTiles ground(west, east);
-  double over_ridge = std::numeric_limits<double>::infinity();
-  double lowest = std::numeric_limits<double>::infinity();
+// The seam route planned over `path` (the VRT, or the list of the two tiles), exported and
+// checked every metre by the independent reader over the two tiles joined by hand.
+struct SeamRoute {
+  PlanResult result;
+  double lowest_m = std::numeric_limits<double>::infinity();
+  double over_ridge_m = std::numeric_limits<double>::infinity();
   long samples = 0;
+};
+
+SeamRoute plan_seam_route(const json& path, bool allow_remote, const std::string& west,
+                          const std::string& east, const uavplan_test::TempDir& dir) {
+  json j = geo_scenario("", 7.02, 46.025, 7.08, 46.025, 1500, 50);
+  j["terrain"]["path"] = path;
+  if (allow_remote) j["terrain"]["allow_remote"] = true;
+  const Problem problem = Problem::build(scenario_from_json(j));
+  SeamRoute out;
+  PlanRequest req;
+  out.result = make_planner("astar")->plan(problem, req);
+  if (out.result.status != PlanStatus::solved) return out;
+  const std::vector<LonLatAlt> wp =
+      read_geojson_line(export_geojson(problem, out.result, dir, "seam"));
+  EXPECT_EQ(wp.size(), out.result.nodes.size());
+  const JoinedTiles ground(west, east);
   for (std::size_t i = 0; i + 1 < wp.size(); ++i) {
     double e, n;
     east_north_m(wp[i], wp[i + 1], e, n);
     const int m = std::max(1, static_cast<int>(std::ceil(std::hypot(e, n))));
-    for (int k = 0; k <= m; ++k, ++samples) {
+    for (int k = 0; k <= m; ++k, ++out.samples) {
       const double t = static_cast<double>(k) / m;
       const double lon = wp[i].lon + (wp[i + 1].lon - wp[i].lon) * t;
       const double lat = wp[i].lat + (wp[i + 1].lat - wp[i].lat) * t;
       const double above = wp[i].alt + (wp[i + 1].alt - wp[i].alt) * t - ground.ground_m(lon, lat);
-      lowest = std::min(lowest, above);
+      out.lowest_m = std::min(out.lowest_m, above);
       // The ridge: cells 3..8 of the east tile (centres 7.05 + (c + 0.5) * 0.05 / 300).
       if (lon > 7.05 + 3.5 * 0.05 / 300 && lon < 7.05 + 7.5 * 0.05 / 300) {
-        over_ridge = std::min(over_ridge, above);
+        out.over_ridge_m = std::min(out.over_ridge_m, above);
       }
     }
   }
-  EXPECT_GT(samples, 4500);  // the 4.6 km route, every metre
-  EXPECT_LT(over_ridge, std::numeric_limits<double>::infinity())
+  return out;
+}
+
+void expect_clear_across_the_seam(const SeamRoute& s) {
+  ASSERT_EQ(s.result.status, PlanStatus::solved) << s.result.message;
+  EXPECT_GT(s.samples, 4500);  // the 4.6 km route, every metre
+  EXPECT_LT(s.over_ridge_m, std::numeric_limits<double>::infinity())
       << "the route never crossed the ridge";
-  EXPECT_GE(lowest, 50.0 - 1e-3);
-  EXPECT_NEAR(lowest, r.evaluation.source_min_clearance_km * 1e3, 0.01);
+  EXPECT_GE(s.lowest_m, 50.0 - 1e-3);
+  EXPECT_NEAR(s.lowest_m, s.result.evaluation.source_min_clearance_km * 1e3, 0.01);
+}
+
+struct SeamTiles {
+  uavplan_test::TempDir dir{"seam"};
+  std::string west = dir.file("west.tif"), east = dir.file("east.tif");
+  SeamTiles() {
+    GDALAllRegister();
+    write_tile(west, 7.0, false);
+    write_tile(east, 7.05, true);
+  }
+  std::string vrt() const {
+    const std::string out = dir.file("mosaic.vrt");
+    const char* tiles[] = {west.c_str(), east.c_str()};
+    GDALDatasetH v = GDALBuildVRT(out.c_str(), 2, nullptr, tiles, nullptr, nullptr);
+    EXPECT_NE(v, nullptr);
+    GDALClose(v);
+    return out;
+  }
+};
+
+TEST(TileSeam, ARouteAcrossASeamIsClearOverBothTiles) {
+  const SeamTiles t;
+  // A VRT names other files: opened only when allowed.
+  expect_clear_across_the_seam(plan_seam_route(t.vrt(), true, t.west, t.east, t.dir));
+}
+
+// terrain.path as a list of the two tiles: GDAL mosaics them in memory, each tile passes the
+// single-path rules (so no allow_remote is needed), and the plan is clear over both tiles.
+TEST(TileSeam, AListOfTilesIsClearOverBothTiles) {
+  const SeamTiles t;
+  expect_clear_across_the_seam(
+      plan_seam_route(json::array({t.west, t.east}), false, t.west, t.east, t.dir));
+}
+
+TEST(TileSeam, TheListPlansWhatTheEquivalentVrtPlans) {
+  const SeamTiles t;
+  const SeamRoute list =
+      plan_seam_route(json::array({t.west, t.east}), false, t.west, t.east, t.dir);
+  const SeamRoute vrt = plan_seam_route(t.vrt(), true, t.west, t.east, t.dir);
+  ASSERT_EQ(list.result.status, PlanStatus::solved) << list.result.message;
+  ASSERT_EQ(vrt.result.status, PlanStatus::solved) << vrt.result.message;
+  EXPECT_EQ(list.result.evaluation.cost, vrt.result.evaluation.cost);
+  ASSERT_EQ(list.result.nodes.size(), vrt.result.nodes.size());
+  for (std::size_t i = 0; i < list.result.nodes.size(); ++i) {
+    EXPECT_EQ(list.result.nodes[i].x, vrt.result.nodes[i].x) << i;
+    EXPECT_EQ(list.result.nodes[i].y, vrt.result.nodes[i].y) << i;
+    EXPECT_EQ(list.result.nodes[i].z, vrt.result.nodes[i].z) << i;
+  }
+  EXPECT_EQ(list.result.evaluation.source_min_clearance_km,
+            vrt.result.evaluation.source_min_clearance_km);
+}
+
+// The InputError of building the seam scenario over terrain.path = list.
+InputError seam_list_error(const json& list) {
+  json j = geo_scenario("", 7.02, 46.025, 7.08, 46.025, 1500, 50);
+  j["terrain"]["path"] = list;
+  try {
+    Problem::build(scenario_from_json(j));
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted " << list.dump();
+  return InputError("", "", "");
+}
+
+// Every tile of a list is held to the single-path rules, and to the rules that keep GDAL's
+// mosaic the tiles themselves (GDALBuildVRT would leave such a tile out or resample it without
+// an error): each refusal names the entry, its value and the rule.
+TEST(TileSeam, BadEntriesOfAListAreRefusedByIndex) {
+  const SeamTiles t;
+  auto variant = [&](const std::string& name, const std::function<void(GDALDataset&)>& edit) {
+    const std::string path = t.dir.file(name);
+    write_tile(path, 7.05, true);
+    std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_Update)));
+    edit(*ds);
+    return path;
+  };
+  struct Case {
+    json list;
+    std::string field, rule;
+  };
+  const std::vector<Case> cases = {
+      {json::array({t.west, 3}), "terrain.path[1]", "expected a string"},
+      {json::array({t.west, ""}), "terrain.path[1]", "must name a raster file"},
+      {json::array(), "terrain.path", "at least one raster"},
+      {json::array({t.west, t.dir.file("missing.tif")}), "terrain.path[1]", "does not exist"},
+      {json::array({t.west, "/vsicurl/http://127.0.0.1/x.tif"}), "terrain.path[1]",
+       "not a local file"},
+      {json::array({t.west, variant("etrs.tif",
+                                    [](GDALDataset& d) {
+                                      OGRSpatialReference s;
+                                      s.importFromEPSG(4258);
+                                      d.SetSpatialRef(&s);
+                                    })}),
+       "terrain.path[1]", "share one CRS"},
+      {json::array({t.west, variant("shifted.tif",
+                                    [](GDALDataset& d) {
+                                      double g[6];
+                                      d.GetGeoTransform(g);
+                                      g[0] += 0.3 * g[1];
+                                      d.SetGeoTransform(g);
+                                    })}),
+       "terrain.path[1]", "not on tile 0's grid"},
+      {json::array(
+           {t.west, variant("void.tif",
+                            [](GDALDataset& d) { d.GetRasterBand(1)->SetNoDataValue(-9999); })}),
+       "terrain.path[1]", "declares a no-data value while tile 0 declares none"},
+      {json::array(
+           {t.west,
+            variant("feet.tif", [](GDALDataset& d) { d.GetRasterBand(1)->SetUnitType("ft"); })}),
+       "terrain.path[1]", "share one unit"},
+      {json::array({t.west, variant("scaled.tif",
+                                    [](GDALDataset& d) { d.GetRasterBand(1)->SetScale(0.5); })}),
+       "terrain.path[1]", "share them"},
+      {json::array({t.west, variant("gap.tif",
+                                    [](GDALDataset& d) {
+                                      double g[6];
+                                      d.GetGeoTransform(g);
+                                      g[0] += 30 * g[1];
+                                      d.SetGeoTransform(g);
+                                    })}),
+       "terrain.path", "gap between the tiles"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = seam_list_error(c.list);
+    EXPECT_EQ(e.field(), c.field) << e.what();
+    EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
+  }
 }
 
 // ---- A route across the antimeridian. ----

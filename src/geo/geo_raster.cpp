@@ -129,12 +129,19 @@ CrsPtr source_crs(const detail::GdalBackend& gdal, const GdalRaster& ds, const G
 // An open raster with its geotransform and CRS, what both the endpoint check and the load start
 // from. The error scope outlives the dataset (members are destroyed in reverse order), so every
 // later failure can give GDAL's reason too; the host program's handler is never replaced.
+// A tile's cells in the mosaic's pixels.
+struct TileRect {
+  long x0, y0, w, h;
+};
+
 struct OpenRaster {
   const detail::GdalBackend* gdal = nullptr;
   std::unique_ptr<detail::GdalErrorScope> errors;
   std::unique_ptr<GdalRaster> ds;
   Geotransform gt{};
   CrsPtr crs;
+  std::string name;             // how messages name it (raster_list_name)
+  std::vector<TileRect> tiles;  // a mosaic's tiles; empty for one raster
 };
 
 constexpr double kNoWrap = std::numeric_limits<double>::quiet_NaN();
@@ -148,7 +155,7 @@ double wrap_longitude(const OpenRaster& r) {
   return r.gt[0] + p * r.gt[1] + l * r.gt[2];
 }
 
-OpenRaster open_geo_raster(const std::string& path, const GeoRasterOptions& options,
+OpenRaster open_one_raster(const std::string& path, const GeoRasterOptions& options,
                            GeoRasterInfo& info) {
   check_raster_path(path, options.allow_remote);
   OpenRaster r;
@@ -158,15 +165,221 @@ OpenRaster open_geo_raster(const std::string& path, const GeoRasterOptions& opti
   info.driver = r.ds->driver();
   if (!r.ds->geotransform(r.gt)) fail(path, "raster has no geotransform (not geo-referenced)");
   r.crs = source_crs(*r.gdal, *r.ds, r.gt, path, options, info);
+  r.name = path;
   return r;
+}
+
+// What a tile of a list must share with tile 0 so that GDAL's mosaic is the tiles themselves:
+// GDALBuildVRT (GDAL 3.6) leaves out, with a warning only, a tile of another CRS, band type,
+// offset or scale; resamples a tile of another cell size onto an average grid; drops the band
+// unit; reads the voids of a tile with a no-data value as height 0 when tile 0 has none; and
+// does not carry an alpha or per-band mask.
+struct TileFacts {
+  bool declares_crs = false;
+  std::string type;
+  double unit_m = 1.0, offset = 0.0, scale = 1.0;
+  bool has_nodata = false;
+  std::string unit;
+};
+
+TileFacts tile_facts(const GdalRaster& ds, const std::string& path) {
+  TileFacts f;
+  f.declares_crs = ds.crs() != nullptr;
+  f.type = ds.band_type();
+  f.unit_m = detail::band_unit_m(ds, path);
+  f.unit = ds.band_unit();
+  f.offset = ds.offset();
+  f.scale = ds.scale();
+  double v = 0.0;
+  f.has_nodata = ds.nodata(v);
+  const int m = ds.mask_flags();
+  const bool carried =
+      m == detail::kMaskAllValid || (m & detail::kMaskNodata) != 0 || m == detail::kMaskPerDataset;
+  if (!carried) {
+    fail(path,
+         "its mask is an alpha band or a per-band mask, which GDAL's mosaic of a list does not "
+         "carry (its voids would read as ground); give its voids as a no-data value, or give "
+         "the tile alone");
+  }
+  return f;
+}
+
+// The rules of a mosaic, tile i against tile 0 (see TileFacts).
+void check_tile_matches(const TileFacts& f, const TileFacts& f0, const Geotransform& gt,
+                        const Geotransform& gt0, const GdalCrs& crs, const GdalCrs& crs0,
+                        const std::string& path) {
+  const std::string redo =
+      "; bring it onto tile 0's grid first (gdalwarp -t_srs, -tr, -tap) "
+      "and give the result, so that the surface certified is the one given";
+  if (f.declares_crs != f0.declares_crs) {
+    fail(path, std::string(f.declares_crs ? "declares a CRS while tile 0 declares none"
+                                          : "declares no CRS while tile 0 declares one") +
+                   "; every tile of a list declares its CRS, or none does (then terrain.crs)");
+  }
+  if (!crs.same_as(crs0)) {
+    fail(path, "its CRS (" + crs.proj4() + ") is not tile 0's (" + crs0.proj4() +
+                   "): the tiles of a list share one CRS (GDAL's mosaic would leave this one "
+                   "out)" +
+                   redo);
+  }
+  if (gt[2] != 0.0 || gt[4] != 0.0) {
+    fail(path, "its geotransform is rotated; the tiles of a list are north-up");
+  }
+  auto near = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(b); };
+  const double ox = (gt[0] - gt0[0]) / gt0[1], oy = (gt[3] - gt0[3]) / gt0[5];
+  if (!near(gt[1], gt0[1]) || !near(gt[5], gt0[5]) || std::abs(ox - std::round(ox)) > 1e-6 ||
+      std::abs(oy - std::round(oy)) > 1e-6) {
+    fail(path, "its cells (" + format_number(gt[1]) + " x " + format_number(gt[5]) +
+                   " from origin " + format_number(gt[0]) + ", " + format_number(gt[3]) +
+                   ") are not on tile 0's grid (" + format_number(gt0[1]) + " x " +
+                   format_number(gt0[5]) + " from " + format_number(gt0[0]) + ", " +
+                   format_number(gt0[3]) +
+                   "): the tiles of a list share one cell size and origins a whole number of "
+                   "cells apart (GDAL's mosaic would resample this one, and the clearance would "
+                   "be certified over the resampled cells, not this tile's)" +
+                   redo);
+  }
+  if (f.type != f0.type || f.offset != f0.offset || f.scale != f0.scale) {
+    fail(path, "band 1 is " + f.type + " with offset " + format_number(f.offset) + ", scale " +
+                   format_number(f.scale) + " while tile 0's is " + f0.type + " with offset " +
+                   format_number(f0.offset) + ", scale " + format_number(f0.scale) +
+                   ": the tiles of a list share them (GDAL's mosaic would leave this one out); "
+                   "convert it (gdal_translate -ot, -a_offset, -a_scale)");
+  }
+  if (f.unit_m != f0.unit_m) {
+    fail(path, "band 1's height unit \"" + printable(f.unit) + "\" is not tile 0's (\"" +
+                   printable(f0.unit) + "\"): the tiles of a list share one unit");
+  }
+  if (f.has_nodata != f0.has_nodata) {
+    fail(path, std::string(f.has_nodata ? "declares a no-data value while tile 0 declares none"
+                                        : "declares no no-data value while tile 0 declares one") +
+                   ": every tile of a list declares one, or none does (in GDAL's mosaic the "
+                   "voids of such a tile would read as height 0)");
+  }
+}
+
+// InputError of a tile: "terrain.path" becomes "terrain.path[i]".
+template <class F>
+auto for_tile(std::size_t i, F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    if (e.field() != "terrain.path") throw;
+    throw InputError("terrain.path[" + std::to_string(i) + "]", e.value(), e.rule());
+  }
+}
+
+// Each tile opened and checked as a single raster would be, then against tile 0, then mosaicked
+// by GDAL; the tiles' cells in the mosaic's pixels are kept for the gap check.
+OpenRaster open_mosaic(const std::vector<std::string>& paths, const GeoRasterOptions& options,
+                       GeoRasterInfo& info) {
+  OpenRaster r;
+  r.name = raster_list_name(paths);
+  std::vector<std::unique_ptr<GdalRaster>> tiles;
+  std::vector<Geotransform> gts;
+  TileFacts f0;
+  std::string opened;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    for_tile(i, [&] {
+      GeoRasterInfo ti;
+      OpenRaster t = open_one_raster(paths[i], options, ti);
+      const TileFacts f = tile_facts(*t.ds, paths[i]);
+      if (i == 0) {
+        f0 = f;
+        r.gdal = t.gdal;
+        r.errors = std::move(t.errors);
+        r.crs = std::move(t.crs);
+        info = ti;
+      } else {
+        check_tile_matches(f, f0, t.gt, gts[0], *t.crs, *r.crs, paths[i]);
+      }
+      opened += (i == 0 ? "[" : ", ") + ti.opened_path;
+      gts.push_back(t.gt);
+      tiles.push_back(std::move(t.ds));
+      return 0;
+    });
+  }
+  info.opened_path = opened + "]";
+  info.driver = "VRT of " + std::to_string(paths.size()) + " " + info.driver + " tiles";
+  std::vector<std::pair<long, long>> sizes;
+  for (const auto& t : tiles) sizes.emplace_back(t->cols(), t->rows());
+  r.ds = r.gdal->build_mosaic(std::move(tiles), f0.unit);
+  if (!r.ds) fail(r.name, "GDAL cannot mosaic the tiles: " + r.errors->reason());
+  if (!r.ds->geotransform(r.gt)) fail(r.name, "GDAL's mosaic of the tiles has no geotransform");
+  long cols = 0, rows = 0;
+  for (std::size_t i = 0; i < gts.size(); ++i) {
+    const TileRect t{std::lround((gts[i][0] - r.gt[0]) / r.gt[1]),
+                     std::lround((gts[i][3] - r.gt[3]) / r.gt[5]), sizes[i].first, sizes[i].second};
+    cols = std::max(cols, t.x0 + t.w), rows = std::max(rows, t.y0 + t.h);
+    r.tiles.push_back(t);
+  }
+  // A tile GDAL left out would shrink the mosaic or leave its cells unread: refused, not planned.
+  if (cols != r.ds->cols() || rows != r.ds->rows()) {
+    fail(r.name, "GDAL's mosaic (" + std::to_string(r.ds->cols()) + " x " +
+                     std::to_string(r.ds->rows()) + " cells) is not the tiles' union (" +
+                     std::to_string(cols) + " x " + std::to_string(rows) +
+                     "): GDAL left a tile out (" + r.errors->reason() + ")");
+  }
+  return r;
+}
+
+OpenRaster open_geo_raster(const std::vector<std::string>& paths, const GeoRasterOptions& options,
+                           GeoRasterInfo& info) {
+  if (paths.empty()) throw InputError("terrain.path", "[]", "must name at least one raster file");
+  if (paths.size() == 1) return open_one_raster(paths[0], options, info);
+  return open_mosaic(paths, options, info);
+}
+
+// A mosaic's planning window must lie in its tiles: a gap between tiles holds no cells (GDAL
+// gives no-data or 0 there), so a region that reaches one is refused, naming a cell of the gap.
+void check_window_in_tiles(const OpenRaster& r, long x0, long y0, long w, long h) {
+  if (r.tiles.empty()) return;
+  std::vector<long> xs = {x0, x0 + w}, ys = {y0, y0 + h};
+  for (const TileRect& t : r.tiles) {
+    for (long x : {t.x0, t.x0 + t.w})
+      if (x > x0 && x < x0 + w) xs.push_back(x);
+    for (long y : {t.y0, t.y0 + t.h})
+      if (y > y0 && y < y0 + h) ys.push_back(y);
+  }
+  std::sort(xs.begin(), xs.end());
+  std::sort(ys.begin(), ys.end());
+  for (std::size_t a = 0; a + 1 < xs.size(); ++a) {
+    for (std::size_t b = 0; b + 1 < ys.size(); ++b) {
+      if (xs[a] == xs[a + 1] || ys[b] == ys[b + 1]) continue;
+      const bool in = std::any_of(r.tiles.begin(), r.tiles.end(), [&](const TileRect& t) {
+        return t.x0 <= xs[a] && xs[a + 1] <= t.x0 + t.w && t.y0 <= ys[b] && ys[b + 1] <= t.y0 + t.h;
+      });
+      if (!in) {
+        fail(r.name,
+             "the planning region reaches a gap between the tiles: mosaic cells from "
+             "column " +
+                 std::to_string(xs[a]) + ", row " + std::to_string(ys[b]) +
+                 " lie in no tile; add the missing tile, or keep the corridor inside the "
+                 "tiles given");
+      }
+    }
+  }
 }
 
 }  // namespace
 
+std::string raster_list_name(const std::vector<std::string>& paths) {
+  if (paths.size() == 1) return paths[0];
+  std::string out = "[";
+  for (std::size_t i = 0; i < paths.size(); ++i) out += (i ? ", " : "") + paths[i];
+  return out + "]";
+}
+
 void check_points_on_raster(const std::string& path, const GeoRasterOptions& options,
                             const std::vector<GeoPoint>& points) {
+  check_points_on_raster(std::vector<std::string>{path}, options, points);
+}
+
+void check_points_on_raster(const std::vector<std::string>& paths, const GeoRasterOptions& options,
+                            const std::vector<GeoPoint>& points) {
   GeoRasterInfo info;
-  const OpenRaster r = open_geo_raster(path, options, info);
+  const OpenRaster r = open_geo_raster(paths, options, info);
+  const std::string& path = r.name;
   const CrsPtr wgs84 = r.gdal->wgs84();
   const auto to_src = r.gdal->transformation(*wgs84, *r.crs, wrap_longitude(r));
   const auto to_wgs = r.gdal->transformation(*r.crs, *wgs84, kNoWrap);
@@ -739,8 +952,14 @@ std::string VoidInfo::describe(int id) const {
 
 GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const Extent& region,
                           const GeoRasterOptions& options) {
+  return load_geo_raster(std::vector<std::string>{path}, frame, region, options);
+}
+
+GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame& frame,
+                          const Extent& region, const GeoRasterOptions& options) {
   GeoRasterInfo info;
-  const OpenRaster r = open_geo_raster(path, options, info);
+  const OpenRaster r = open_geo_raster(paths, options, info);
+  const std::string& path = r.name;
   const double cell_area_m2 = source_cell_size(*r.crs, r.gt, frame, info);
   const PlanningGrid grid = planning_grid(region, options, path, info);
   std::unique_ptr<detail::GdalTransform> to_src =
@@ -754,6 +973,7 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
   const Pads pads = footprint_pads(grid, P, L, info.cell_m, options.track_tolerance_m);
   Window window{};
   const std::vector<Box> boxes = footprint_boxes(grid, P, L, pads, *r.ds, options, path, window);
+  check_window_in_tiles(r, window.x0, window.y0, window.w, window.h);
   // Known only now that the nodes are traced; counted with the grid, which is still held.
   check_memory(MemoryEstimate{}
                    .add(static_cast<double>(grid.nodes()), kGeoGridBytesPerNode)

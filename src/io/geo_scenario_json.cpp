@@ -136,6 +136,48 @@ bool is_geo_scenario_json(const nlohmann::json& j) {
 
 namespace {
 
+// One raster path made absolute against the scenario's folder (a /vsi path is kept).
+std::string absolute_raster_path(const std::string& given, const std::string& base_dir) {
+  std::filesystem::path p(given);
+  if (!p.empty() && p.is_relative() && p.string().rfind("/vsi", 0) != 0) {
+    p = std::filesystem::absolute(std::filesystem::path(base_dir.empty() ? "." : base_dir) / p)
+            .lexically_normal();
+  }
+  return detail::resolve_archive_path(p.string(), base_dir);
+}
+
+// terrain.path: a string, or an array of strings (tiles GDAL mosaics); a list of one is that
+// path. Each entry is refused by its index: not a string, empty.
+void read_raster_paths(const ObjectReader& t, const std::string& base_dir, GeoSpec& g) {
+  const json& v = t.require("path");
+  if (!v.is_array()) {
+    g.raster_path = absolute_raster_path(t.string("path"), base_dir);
+    return;
+  }
+  if (v.empty()) {
+    throw InputError(t.child("path"), "[]",
+                     "must name at least one raster file (a string, or an array of tiles)");
+  }
+  std::vector<std::string> tiles;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string field = t.child("path") + "[" + std::to_string(i) + "]";
+    if (!v[i].is_string()) {
+      throw InputError(field, quote_value(v[i]),
+                       std::string("expected a string (a raster file), got ") + v[i].type_name());
+    }
+    if (v[i].get_ref<const std::string&>().empty()) {
+      throw InputError(field, "\"\"", "must name a raster file");
+    }
+    tiles.push_back(absolute_raster_path(v[i].get<std::string>(), base_dir));
+  }
+  if (tiles.size() == 1) {
+    g.raster_path = tiles[0];
+  } else {
+    g.raster_tiles = tiles;
+    g.raster_path = raster_list_name(tiles);
+  }
+}
+
 // terrain: the raster (made absolute against the scenario's folder), its no-data policy,
 // planning-grid step and CRS.
 void read_geo_terrain(const ObjectReader& root, const std::string& base_dir, GeoSpec& g) {
@@ -153,12 +195,7 @@ void read_geo_terrain(const ObjectReader& root, const std::string& base_dir, Geo
                 "crs", "allow_remote", "vertical_datum"},
                " for kind \"geo_raster\"");
   if (t.find("allow_remote") != nullptr) g.raster.allow_remote = t.boolean("allow_remote");
-  std::filesystem::path p(t.string("path"));
-  if (!p.empty() && p.is_relative() && p.string().rfind("/vsi", 0) != 0) {
-    p = std::filesystem::absolute(std::filesystem::path(base_dir.empty() ? "." : base_dir) / p)
-            .lexically_normal();
-  }
-  g.raster_path = detail::resolve_archive_path(p.string(), base_dir);
+  read_raster_paths(t, base_dir, g);
   if (const json* nd = t.find("nodata"); nd != nullptr) {
     const std::string replaced =
         "; no fill of a void is a statement about its ground (the real ground may stand above "
@@ -331,6 +368,7 @@ nlohmann::ordered_json geo_scenario_to_json(const Scenario& s) {
   using json = nlohmann::ordered_json;  // keys in the documented order
   const GeoSpec& g = *s.geo;
   json terrain = {{"kind", "geo_raster"}, {"path", g.raster_path}};
+  if (!g.raster_tiles.empty()) terrain["path"] = g.raster_tiles;
   terrain["nodata"] = to_string(g.raster.nodata);
   if (g.raster.void_ground_max_m) terrain["void_ground_max_m"] = *g.raster.void_ground_max_m;
   if (g.raster.void_rim_allowance_m) {

@@ -74,7 +74,7 @@ GeoResolution resolve_geo_scenario(const Scenario& in, std::uint64_t max_memory_
   // raster is read or anything planned.
   vertical_shift_m(g.vertical_datum, g.mission_datum(), {g.start.lon_deg}, {g.start.lat_deg});
   // S and T first: off the raster, the user hears which endpoint and how far, not a pixel range.
-  check_points_on_raster(g.raster_path, g.raster,
+  check_points_on_raster(g.rasters(), g.raster,
                          {{"start", g.start.lon_deg, g.start.lat_deg},
                           {"target", g.target.lon_deg, g.target.lat_deg}});
   GeoRasterOptions raster_options = g.raster;
@@ -82,7 +82,7 @@ GeoResolution resolve_geo_scenario(const Scenario& in, std::uint64_t max_memory_
   // Unknown ground is a wall above the airspace: no edge over it passes any clearance check.
   raster_options.void_wall_m = g.z_max_m + 1000.0;
   raster_options.lower_envelope = g.max_agl_m.has_value();
-  GeoRaster loaded = load_geo_raster(g.raster_path, *frame, region, raster_options);
+  GeoRaster loaded = load_geo_raster(g.rasters(), *frame, region, raster_options);
   auto raster = std::make_shared<RasterTerrain>(std::move(loaded.planning));
   out.source = std::move(loaded.source);
   out.raster = std::move(loaded.info);

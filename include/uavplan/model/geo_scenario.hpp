@@ -80,7 +80,14 @@ struct VehicleSpec {
 };
 
 struct GeoSpec {
+  // terrain.path: one raster, or (raster_tiles, two or more) the tiles GDAL mosaics, in order;
+  // then raster_path is how messages name them (raster_list_name, "[a, b]").
   std::string raster_path;
+  std::vector<std::string> raster_tiles;
+  // The rasters to open: raster_tiles, or raster_path alone.
+  std::vector<std::string> rasters() const {
+    return raster_tiles.empty() ? std::vector<std::string>{raster_path} : raster_tiles;
+  }
   GeoRasterOptions raster;
   StageAxis stage_axis = StageAxis::s_to_t;
   double corridor_half_width_m = 1000.0;  // map extends this far either side of S and T (local y)

@@ -23,7 +23,7 @@ namespace uavplan::detail {
 
 // Bumped whenever a class below changes; the loader refuses a module built with another value
 // (a stale build tree or install), so a mismatched vtable is never called.
-inline constexpr int kGdalBackendAbi = 4;
+inline constexpr int kGdalBackendAbi = 5;
 // The module's one exported symbol: extern "C" const GdalBackend* uavplan_gdal_backend(int abi),
 // null when abi differs from the module's kGdalBackendAbi.
 inline constexpr const char* kGdalModuleEntry = "uavplan_gdal_backend";
@@ -81,6 +81,7 @@ class GdalRaster {
   // The file's CRS; null when it declares none (or an empty one).
   virtual std::unique_ptr<GdalCrs> crs() const = 0;
   virtual std::string band_unit() const = 0;  // band 1's unit type, "" when unset
+  virtual std::string band_type() const = 0;  // band 1's data type as GDAL names it ("Float32")
   // Band 1's no-data value; false when it has none.
   virtual bool nodata(double& value) const = 0;
   // Band 1's window (x0, y0, w, h) as doubles, row-major; false when GDAL's read fails. These are
@@ -139,6 +140,15 @@ class GdalBackend {
   // check made on the path.
   virtual std::unique_ptr<GdalRaster> open_raster(const std::string& path, bool verbose_errors,
                                                   bool pam, bool any_driver) const = 0;
+  // The tiles as one raster, mosaicked by GDAL: GDALBuildVRT of band 1 of each into an in-memory
+  // VRT (no file is written), in the order given, so that where tiles overlap the later one is
+  // read. The mosaic owns the tiles (the VRT reads through them) and states `unit` as its band
+  // unit (GDALBuildVRT drops the tiles' unit type). The caller checks first that the tiles share
+  // one CRS, one grid, one band type, no-data, offset and scale: GDALBuildVRT would otherwise
+  // leave a tile out with only a warning, or resample it onto another grid. Null, with GDAL's
+  // reason in the caller's error scope, when GDAL fails.
+  virtual std::unique_ptr<GdalRaster> build_mosaic(std::vector<std::unique_ptr<GdalRaster>> tiles,
+                                                   const std::string& unit) const = 0;
   // Why libzip's consistency check (ZIP_CHECKCONS) refuses the local zip file `archive`, or ""
   // when it passes. GDAL's own zip reader, handed a central directory whose lengths overrun it,
   // falls back to scanning the archive a byte at a time (six system calls a byte: a minute for a

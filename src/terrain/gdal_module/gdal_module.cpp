@@ -9,6 +9,7 @@
 #include <cpl_error.h>
 #include <cpl_string.h>
 #include <gdal_priv.h>
+#include <gdal_utils.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 #include <proj.h>
@@ -132,11 +133,16 @@ struct NoPam {
 class Dataset final : public GdalRaster {
  public:
   // no_pam is set before the dataset opens and is released after it closes (member order).
-  Dataset(std::unique_ptr<NoPam> no_pam, GDALDataset* ds) : no_pam_(std::move(no_pam)), ds_(ds) {}
+  // tiles: the datasets a mosaic reads through, closed after it.
+  Dataset(std::unique_ptr<NoPam> no_pam, GDALDataset* ds,
+          std::vector<std::unique_ptr<GdalRaster>> tiles = {})
+      : no_pam_(std::move(no_pam)), ds_(ds), tiles_(std::move(tiles)) {}
   ~Dataset() override {
     GDALClose(ds_);
+    tiles_.clear();
     no_pam_.reset();
   }
+  GDALDataset* dataset() const { return ds_; }
   std::string driver() const override {
     return ds_->GetDriver() ? ds_->GetDriver()->GetDescription() : "?";
   }
@@ -154,6 +160,9 @@ class Dataset final : public GdalRaster {
   std::string band_unit() const override {
     const char* unit = ds_->GetRasterBand(1)->GetUnitType();
     return unit ? unit : "";
+  }
+  std::string band_type() const override {
+    return GDALGetDataTypeName(ds_->GetRasterBand(1)->GetRasterDataType());
   }
   bool nodata(double& value) const override {
     int has = 0;
@@ -176,6 +185,7 @@ class Dataset final : public GdalRaster {
  private:
   std::unique_ptr<NoPam> no_pam_;
   GDALDataset* ds_;
+  std::vector<std::unique_ptr<GdalRaster>> tiles_;
 };
 
 CPLStringList string_list(const GdalOptions& options) {
@@ -261,6 +271,26 @@ class Backend final : public GdalBackend {
       return nullptr;
     }
     return std::make_unique<Dataset>(std::move(no_pam), ds);
+  }
+
+  std::unique_ptr<GdalRaster> build_mosaic(std::vector<std::unique_ptr<GdalRaster>> tiles,
+                                           const std::string& unit) const override {
+    std::vector<GDALDatasetH> handles;
+    for (const auto& t : tiles) handles.push_back(static_cast<const Dataset&>(*t).dataset());
+    // Band 1 only: a tile's further bands (or a differing band count, which GDALBuildVRT would
+    // skip the tile for) are not heights.
+    const char* const argv[] = {"-b", "1", nullptr};
+    GDALBuildVRTOptions* options = GDALBuildVRTOptionsNew(const_cast<char**>(argv), nullptr);
+    int usage_error = 0;
+    GDALDatasetH vrt = GDALBuildVRT("", static_cast<int>(handles.size()), handles.data(), nullptr,
+                                    options, &usage_error);
+    GDALBuildVRTOptionsFree(options);
+    if (vrt == nullptr) return nullptr;
+    auto* ds = static_cast<GDALDataset*>(vrt);
+    if (!unit.empty()) ds->GetRasterBand(1)->SetUnitType(unit.c_str());
+    // PAM stays off while the tiles are read through the mosaic (the tiles' own guards are
+    // released with them, after the mosaic closes).
+    return std::make_unique<Dataset>(std::make_unique<NoPam>(), ds, std::move(tiles));
   }
 
   std::string zip_inconsistency(const std::string& archive) const override {
