@@ -1,9 +1,10 @@
 // A deterministic synthetic mosaic for the long-route benchmark (docs/performance.md, "Long
 // routes"): 2 x 2 tiles of 1 x 1 degree (3601 x 3601 cells at 1 arc-second, or 10801 x 10801 at
 // 1/3) of fractal relief with ridges and valleys, written as GeoTIFFs with GDAL's C++ API at run
-// time, a VRT over them, and geo scenarios of S-T routes of the given lengths across the tile
-// seams. The relief is a sum of hashed value-noise octaves, half of them folded into ridges
-// (1 - |n|): the same files on every machine, nothing committed.
+// time, a VRT over them (the equivalent of the list, for comparison), and geo scenarios of S-T
+// routes of the given lengths across the tile seams, over the list of the four tiles. The relief is
+// a sum of hashed value-noise octaves, half of them folded into ridges (1 - |n|): the same files on
+// every machine, nothing committed.
 //   uavplan_make_mosaic DIR [--third] [--routes 25,50,100,150]
 #include <gdal_priv.h>
 #include <gdal_utils.h>
@@ -86,15 +87,17 @@ std::string write_tile(const std::string& dir, int lon0, int lat0, int cells) {
 }
 
 // S and T on the line through the mosaic's centre (7.0 E, 46.0 N), crossing both seams.
-nlohmann::json route(const std::string& vrt, double length_km) {
+// The terrain is the list of the four tiles (terrain.path as an array: GDAL mosaics them in
+// memory). Lattice: lambda_z = LAMBDA_Z levels of 50 m per 1 km plane caps the climb at
+// atan(LAMBDA_Z * 50 / 1000); at 2 (5.7 deg) the 50 and 150 km routes met slopes no path could
+// climb, so it is 4 (11.3 deg), still within the 20 deg climb and 15 deg dive limits.
+constexpr int kLambdaZ = 4;
+
+nlohmann::json route(const std::vector<std::string>& tiles, double length_km) {
   const double half_deg_lat = length_km / 2 / 111.32 / std::sqrt(2.0);
   const double half_deg_lon = half_deg_lat / std::cos(46.0 * M_PI / 180.0);
   return {{"name", "synthetic-" + std::to_string(static_cast<int>(length_km)) + "km"},
-          {"terrain",
-           {{"kind", "geo_raster"},
-            {"path", vrt},
-            {"nodata", "error"},
-            {"allow_remote", true}}},  // a VRT names its tiles: opened when allowed
+          {"terrain", {{"kind", "geo_raster"}, {"path", tiles}, {"nodata", "error"}}},
           {"frame", {{"stage_axis", "s_to_t"}, {"corridor_half_width_m", 600}, {"margin_m", 200}}},
           {"threats",
            {{"gaussian_peaks", nlohmann::json::array()},
@@ -115,7 +118,7 @@ nlohmann::json route(const std::string& vrt, double length_km) {
             {"h_y_m", 200},
             {"h_z_m", 50},
             {"lambda_y", 2},
-            {"lambda_z", 2}}},
+            {"lambda_z", kLambdaZ}}},
           {"constraints",
            {{"min_segment_m", 500},
             {"max_turn_deg", 45},
@@ -169,7 +172,9 @@ int main(int argc, char** argv) {
     const std::string path =
         (std::filesystem::path(dir) / ("route_" + std::to_string(static_cast<int>(km)) + "km.json"))
             .string();
-    std::ofstream(path) << route("mosaic.vrt", km).dump(2) << '\n';
+    std::vector<std::string> names;
+    for (const std::string& t : tiles) names.push_back(std::filesystem::path(t).filename());
+    std::ofstream(path) << route(names, km).dump(2) << '\n';
     std::printf("%s\n", path.c_str());
   }
   return 0;

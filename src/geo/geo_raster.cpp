@@ -979,10 +979,13 @@ GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame&
                    .add(static_cast<double>(grid.nodes()), kGeoGridBytesPerNode)
                    .add(static_cast<double>(window.w) * window.h, kGeoWindowBytesPerCell),
                options.max_memory_bytes,
-               "source window of " + path + " (" + std::to_string(window.w) + " x " +
-                   std::to_string(window.h) + " cells, " + format_number(kGeoWindowBytesPerCell) +
-                   " B a cell) with the planning grid (" + std::to_string(grid.cols) + " x " +
-                   std::to_string(grid.rows) + " nodes)",
+               "source window of " +
+                   (r.tiles.empty() ? path
+                                    : "the mosaic of " + std::to_string(r.tiles.size()) +
+                                          " tiles (terrain.path)") +
+                   " (" + std::to_string(window.w) + " x " + std::to_string(window.h) + " cells, " +
+                   format_number(kGeoWindowBytesPerCell) + " B a cell) with the planning grid (" +
+                   std::to_string(grid.cols) + " x " + std::to_string(grid.rows) + " nodes)",
                kGeoSizeKeys);
   SourceWindow src = read_window(*r.ds, window, options, *r.errors, path, info);
   std::vector<double> floor;

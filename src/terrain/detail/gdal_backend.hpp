@@ -140,13 +140,12 @@ class GdalBackend {
   // check made on the path.
   virtual std::unique_ptr<GdalRaster> open_raster(const std::string& path, bool verbose_errors,
                                                   bool pam, bool any_driver) const = 0;
-  // The tiles as one raster, mosaicked by GDAL: GDALBuildVRT of band 1 of each into an in-memory
-  // VRT (no file is written), in the order given, so that where tiles overlap the later one is
-  // read. The mosaic owns the tiles (the VRT reads through them) and states `unit` as its band
-  // unit (GDALBuildVRT drops the tiles' unit type). The caller checks first that the tiles share
-  // one CRS, one grid, one band type, no-data, offset and scale: GDALBuildVRT would otherwise
-  // leave a tile out with only a warning, or resample it onto another grid. Null, with GDAL's
-  // reason in the caller's error scope, when GDAL fails.
+  // The tiles as one raster, mosaicked by GDAL: an in-memory VRT (nothing written) whose
+  // sources are band 1 of each tile, as GDALBuildVRT would make it, in the order given, so that
+  // where tiles overlap the later one is read. The mosaic owns the tiles (the VRT reads through
+  // their open bands) and states `unit` as its band unit. The caller checks first that the tiles
+  // share one CRS, one grid, one band type, no-data, offset and scale (docs/real-terrain.md,
+  // "Tiles"). Null, with GDAL's reason in the caller's error scope, when GDAL fails.
   virtual std::unique_ptr<GdalRaster> build_mosaic(std::vector<std::unique_ptr<GdalRaster>> tiles,
                                                    const std::string& unit) const = 0;
   // Why libzip's consistency check (ZIP_CHECKCONS) refuses the local zip file `archive`, or ""

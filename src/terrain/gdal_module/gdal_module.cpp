@@ -9,12 +9,14 @@
 #include <cpl_error.h>
 #include <cpl_string.h>
 #include <gdal_priv.h>
-#include <gdal_utils.h>
+#include <gdal_vrt.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 #include <proj.h>
+#include <vrtdataset.h>
 #include <zip.h>
 
+#include <climits>
 #include <cmath>
 #include <memory>
 
@@ -274,24 +276,7 @@ class Backend final : public GdalBackend {
   }
 
   std::unique_ptr<GdalRaster> build_mosaic(std::vector<std::unique_ptr<GdalRaster>> tiles,
-                                           const std::string& unit) const override {
-    std::vector<GDALDatasetH> handles;
-    for (const auto& t : tiles) handles.push_back(static_cast<const Dataset&>(*t).dataset());
-    // Band 1 only: a tile's further bands (or a differing band count, which GDALBuildVRT would
-    // skip the tile for) are not heights.
-    const char* const argv[] = {"-b", "1", nullptr};
-    GDALBuildVRTOptions* options = GDALBuildVRTOptionsNew(const_cast<char**>(argv), nullptr);
-    int usage_error = 0;
-    GDALDatasetH vrt = GDALBuildVRT("", static_cast<int>(handles.size()), handles.data(), nullptr,
-                                    options, &usage_error);
-    GDALBuildVRTOptionsFree(options);
-    if (vrt == nullptr) return nullptr;
-    auto* ds = static_cast<GDALDataset*>(vrt);
-    if (!unit.empty()) ds->GetRasterBand(1)->SetUnitType(unit.c_str());
-    // PAM stays off while the tiles are read through the mosaic (the tiles' own guards are
-    // released with them, after the mosaic closes).
-    return std::make_unique<Dataset>(std::make_unique<NoPam>(), ds, std::move(tiles));
-  }
+                                           const std::string& unit) const override;
 
   std::string zip_inconsistency(const std::string& archive) const override {
     int code = 0;
@@ -369,6 +354,78 @@ class Backend final : public GdalBackend {
   std::string geoid_height_m(const std::string& grid, int n, const double* lon_deg,
                              const double* lat_deg, double* n_m) const override;
 };
+
+// The mosaic as GDALBuildVRT makes it (one VRT band, a simple source per tile, a complex source
+// with the tile's no-data value when it has one, a per-dataset mask band when a tile has one), but
+// each source is the tile's open band, not its file name: GDALBuildVRT would reopen every tile
+// by name through its dataset pool with every driver, past the driver restriction the tile was
+// opened under. Tile i's cells go to its offset from tile 0 in tile 0's cells (the caller has
+// checked that they lie on one grid).
+std::unique_ptr<GdalRaster> Backend::build_mosaic(std::vector<std::unique_ptr<GdalRaster>> tiles,
+                                                  const std::string& unit) const {
+  std::vector<GDALRasterBand*> bands;
+  std::vector<long> ox, oy;
+  double gt0[6];
+  static_cast<const Dataset&>(*tiles[0]).dataset()->GetGeoTransform(gt0);
+  long x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool masks = false;
+  for (const auto& t : tiles) {
+    GDALDataset* ds = static_cast<const Dataset&>(*t).dataset();
+    double gt[6];
+    ds->GetGeoTransform(gt);
+    ox.push_back(std::lround((gt[0] - gt0[0]) / gt0[1]));
+    oy.push_back(std::lround((gt[3] - gt0[3]) / gt0[5]));
+    x0 = std::min(x0, ox.back()), y0 = std::min(y0, oy.back());
+    x1 = std::max(x1, ox.back() + ds->GetRasterXSize());
+    y1 = std::max(y1, oy.back() + ds->GetRasterYSize());
+    bands.push_back(ds->GetRasterBand(1));
+    masks = masks || bands.back()->GetMaskFlags() == GMF_PER_DATASET;
+  }
+  if (x1 - x0 > INT_MAX || y1 - y0 > INT_MAX) {
+    CPLError(CE_Failure, CPLE_AppDefined, "the tiles span more than 2^31 cells");
+    return nullptr;
+  }
+  auto* vrt =
+      static_cast<VRTDataset*>(VRTCreate(static_cast<int>(x1 - x0), static_cast<int>(y1 - y0)));
+  double gt[6] = {gt0[0] + x0 * gt0[1], gt0[1], 0.0, gt0[3] + y0 * gt0[5], 0.0, gt0[5]};
+  vrt->SetGeoTransform(gt);
+  if (const OGRSpatialReference* srs = bands[0]->GetDataset()->GetSpatialRef()) {
+    vrt->SetSpatialRef(srs);
+  }
+  vrt->AddBand(bands[0]->GetRasterDataType(), nullptr);
+  auto* band = static_cast<VRTSourcedRasterBand*>(vrt->GetRasterBand(1));
+  int has_nodata = 0;
+  const double nodata = bands[0]->GetNoDataValue(&has_nodata);
+  if (has_nodata) band->SetNoDataValue(nodata);
+  band->SetOffset(bands[0]->GetOffset());
+  band->SetScale(bands[0]->GetScale());
+  if (!unit.empty()) band->SetUnitType(unit.c_str());
+  VRTSourcedRasterBand* mask = nullptr;
+  if (masks && vrt->CreateMaskBand(GMF_PER_DATASET) == CE_None) {
+    mask = dynamic_cast<VRTSourcedRasterBand*>(band->GetMaskBand());
+  }
+  if (masks && mask == nullptr) {
+    GDALClose(vrt);
+    CPLError(CE_Failure, CPLE_AppDefined, "cannot give the mosaic a mask band");
+    return nullptr;
+  }
+  for (std::size_t i = 0; i < bands.size(); ++i) {
+    GDALRasterBand* src = bands[i];
+    const double w = src->GetXSize(), h = src->GetYSize();
+    const double dx = static_cast<double>(ox[i] - x0), dy = static_cast<double>(oy[i] - y0);
+    int has = 0;
+    const double v = src->GetNoDataValue(&has);
+    const CPLErr e = has ? band->AddComplexSource(src, 0, 0, w, h, dx, dy, w, h, 0.0, 1.0, v)
+                         : band->AddSimpleSource(src, 0, 0, w, h, dx, dy, w, h);
+    if (e != CE_None || (mask && mask->AddMaskBandSource(src, 0, 0, w, h, dx, dy, w, h))) {
+      GDALClose(vrt);
+      return nullptr;
+    }
+  }
+  // PAM stays off while the tiles are read through the mosaic (the tiles' own guards are
+  // released with them, after the mosaic closes).
+  return std::make_unique<Dataset>(std::make_unique<NoPam>(), vrt, std::move(tiles));
+}
 
 std::string Backend::geoid_height_m(const std::string& grid, int n, const double* lon_deg,
                                     const double* lat_deg, double* n_m) const {
