@@ -401,6 +401,19 @@ TEST(TileSeam, TheListPlansWhatTheEquivalentVrtPlans) {
             vrt.result.evaluation.source_min_clearance_km);
 }
 
+// The scenario writer gives the list back as a list (a list of one as its path), so that
+// `uavplan scenario` of a tiled scenario is a scenario file that reads the same tiles.
+TEST(TileSeam, AListRoundTripsThroughTheScenarioWriter) {
+  json j = geo_scenario("", 7.02, 46.025, 7.08, 46.025, 1500, 50);
+  j["terrain"]["path"] = json::array({"/a/west.tif", "/a/east.tif"});
+  const Scenario s = scenario_from_json(j);
+  ASSERT_TRUE(s.geo.has_value());
+  EXPECT_EQ(s.geo->raster_tiles, (std::vector<std::string>{"/a/west.tif", "/a/east.tif"}));
+  EXPECT_EQ(scenario_to_json(s)["terrain"]["path"].dump(), j["terrain"]["path"].dump());
+  j["terrain"]["path"] = json::array({"/a/west.tif"});
+  EXPECT_EQ(scenario_to_json(scenario_from_json(j))["terrain"]["path"].dump(), "\"/a/west.tif\"");
+}
+
 // The InputError of building the seam scenario over terrain.path = list.
 InputError seam_list_error(const json& list) {
   json j = geo_scenario("", 7.02, 46.025, 7.08, 46.025, 1500, 50);

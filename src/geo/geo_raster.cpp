@@ -169,8 +169,9 @@ OpenRaster open_one_raster(const std::string& path, const GeoRasterOptions& opti
   return r;
 }
 
-// What a tile of a list must share with tile 0 so that GDAL's mosaic is the tiles themselves:
-// GDALBuildVRT (GDAL 3.6) leaves out, with a warning only, a tile of another CRS, band type,
+// What a tile of a list must share with tile 0 so that one VRT grid holds its cells as they are
+// (no resampling, no reprojection; docs/real-terrain.md, "Tiles"). GDALBuildVRT (GDAL 3.6), for
+// comparison, leaves out, with a warning only, a tile of another CRS, band type,
 // offset or scale; resamples a tile of another cell size onto an average grid; drops the band
 // unit; reads the voids of a tile with a no-data value as height 0 when tile 0 has none; and
 // does not carry an alpha or per-band mask.

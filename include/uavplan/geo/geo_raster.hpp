@@ -185,13 +185,13 @@ GeoRaster load_geo_raster(const std::string& path, const GeoFrame& frame, const 
                           const GeoRasterOptions& options);
 
 // The same over tiles (terrain.path as a list; one entry is the single path above): GDAL mosaics
-// them (GDALBuildVRT, in memory) once each tile has passed every rule of a single raster, each
-// error naming "terrain.path[i]", and the rules of a mosaic that GDAL would otherwise break
-// without an error: every tile in the CRS of tile 0, north-up, on tile 0's grid (the same cell
-// size, origins a whole number of cells apart), with tile 0's band type, unit, offset and scale,
-// a no-data value on every tile or on none, and no alpha or per-band mask. Where tiles overlap the
-// later one is read; a planning region that reaches a gap between tiles is refused.
-// docs/real-terrain.md, "Tiles".
+// them (an in-memory VRT over the tiles' open bands) once each tile has passed every rule of a
+// single raster, each error naming "terrain.path[i]", and the rules of a mosaic that GDAL would
+// otherwise break without an error: every tile in the CRS of tile 0, north-up, on tile 0's grid
+// (the same cell size, origins a whole number of cells apart), with tile 0's band type, unit,
+// offset and scale, a no-data value on every tile or on none, and no alpha or per-band mask. Where
+// tiles overlap the later one is read; a planning region that reaches a gap between tiles is
+// refused. docs/real-terrain.md, "Tiles".
 void check_points_on_raster(const std::vector<std::string>& paths, const GeoRasterOptions& options,
                             const std::vector<GeoPoint>& points);
 GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame& frame,
