@@ -359,6 +359,15 @@ struct SeamTiles {
     write_tile(west, 7.0, false);
     write_tile(east, 7.05, true);
   }
+  // The east tile written again under `name` and changed by `edit`.
+  std::string east_variant(const std::string& name,
+                           const std::function<void(GDALDataset&)>& edit) const {
+    const std::string path = dir.file(name);
+    write_tile(path, 7.05, true);
+    std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_Update)));
+    edit(*ds);
+    return path;
+  }
   std::string vrt() const {
     const std::string out = dir.file("mosaic.vrt");
     const char* tiles[] = {west.c_str(), east.c_str()};
@@ -432,12 +441,8 @@ InputError seam_list_error(const json& list) {
 // an error): each refusal names the entry, its value and the rule.
 TEST(TileSeam, BadEntriesOfAListAreRefusedByIndex) {
   const SeamTiles t;
-  auto variant = [&](const std::string& name, const std::function<void(GDALDataset&)>& edit) {
-    const std::string path = t.dir.file(name);
-    write_tile(path, 7.05, true);
-    std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_Update)));
-    edit(*ds);
-    return path;
+  auto variant = [&t](const std::string& name, const std::function<void(GDALDataset&)>& edit) {
+    return t.east_variant(name, edit);
   };
   struct Case {
     json list;
@@ -490,6 +495,65 @@ TEST(TileSeam, BadEntriesOfAListAreRefusedByIndex) {
     EXPECT_EQ(e.field(), c.field) << e.what();
     EXPECT_NE(e.rule().find(c.rule), std::string::npos) << e.what();
   }
+}
+
+// The voids of a tile stay voids in the list's mosaic, whether a no-data value (the tiles'
+// values differ) or a per-dataset mask says so: under terrain.nodata "error" each is refused
+// (had the mosaic read them as ground, the plan would pass). An alpha band, which the mosaic
+// would not carry, is refused naming the tile.
+TEST(TileSeam, VoidsOfEveryTileAreVoidsOfTheList) {
+  const SeamTiles t;
+  // Cells 145..155 x 55..65 of the east tile lie under the route (lon 7.06, lat 46.025).
+  auto void_block = [](GDALRasterBand& band, double value) {
+    std::vector<double> v(11 * 11, value);
+    ASSERT_EQ(
+        band.RasterIO(GF_Write, 55, 145, 11, 11, v.data(), 11, 11, GDT_Float64, 0, 0, nullptr),
+        CE_None);
+  };
+  const std::string masked = t.east_variant("masked.tif", [&](GDALDataset& d) {
+    ASSERT_EQ(d.CreateMaskBand(GMF_PER_DATASET), CE_None);
+    std::vector<std::uint8_t> all(300 * 300, 255);
+    GDALRasterBand* mask = d.GetRasterBand(1)->GetMaskBand();
+    ASSERT_EQ(
+        mask->RasterIO(GF_Write, 0, 0, 300, 300, all.data(), 300, 300, GDT_Byte, 0, 0, nullptr),
+        CE_None);
+    void_block(*mask, 0.0);
+  });
+  const InputError by_mask = seam_list_error(json::array({t.west, masked}));
+  EXPECT_NE(by_mask.rule().find("no-data"), std::string::npos) << by_mask.what();
+
+  const std::string west_nd = t.dir.file("west_nd.tif");
+  write_tile(west_nd, 7.0, false);
+  {
+    std::unique_ptr<GDALDataset> w(static_cast<GDALDataset*>(GDALOpen(west_nd.c_str(), GA_Update)));
+    w->GetRasterBand(1)->SetNoDataValue(-9999);
+  }
+  const std::string east_nd = t.east_variant("east_nd.tif", [&](GDALDataset& d) {
+    d.GetRasterBand(1)->SetNoDataValue(-32768);
+    void_block(*d.GetRasterBand(1), -32768);
+  });
+  const InputError by_value = seam_list_error(json::array({west_nd, east_nd}));
+  EXPECT_NE(by_value.rule().find("no-data"), std::string::npos) << by_value.what();
+
+  // Both tiles as UInt16 (GDAL takes an alpha band as a mask only for Byte and UInt16 bands), the
+  // east one with a copy of band 1 as an alpha band 2.
+  auto translate = [&](const std::string& from, const std::string& to,
+                       std::vector<const char*> args) {
+    args.push_back(nullptr);
+    GDALTranslateOptions* o = GDALTranslateOptionsNew(const_cast<char**>(args.data()), nullptr);
+    std::unique_ptr<GDALDataset> src(
+        static_cast<GDALDataset*>(GDALOpen(from.c_str(), GA_ReadOnly)));
+    GDALDatasetH out = GDALTranslate(to.c_str(), src.get(), o, nullptr);
+    GDALTranslateOptionsFree(o);
+    ASSERT_NE(out, nullptr);
+    GDALClose(out);
+  };
+  const std::string west16 = t.dir.file("west16.tif"), alpha = t.dir.file("alpha.tif");
+  translate(t.west, west16, {"-ot", "UInt16"});
+  translate(t.east, alpha, {"-ot", "UInt16", "-b", "1", "-b", "1", "-colorinterp_2", "alpha"});
+  const InputError by_alpha = seam_list_error(json::array({west16, alpha}));
+  EXPECT_EQ(by_alpha.field(), "terrain.path[1]") << by_alpha.what();
+  EXPECT_NE(by_alpha.rule().find("alpha band"), std::string::npos) << by_alpha.what();
 }
 
 // ---- A route across the antimeridian. ----
