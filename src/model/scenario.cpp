@@ -181,7 +181,15 @@ void validate_flight(const VehicleSpec& v) {
 // ones (angles, lambda, n, cost), each named by its JSON path.
 void validate_geo_scenario(const Scenario& s) {
   const GeoSpec& g = *s.geo;
-  if (g.raster_path.empty()) throw InputError("terrain.path", "", "must name a raster file");
+  if (g.raster_path.empty() && g.raster_tiles.empty()) {
+    throw InputError("terrain.path", "", "must name a raster file");
+  }
+  for (std::size_t i = 0; i < g.raster_tiles.size(); ++i) {
+    if (g.raster_tiles[i].empty()) {
+      throw InputError("terrain.path[" + std::to_string(i) + "]", "\"\"",
+                       "must name a raster file");
+    }
+  }
   if (g.raster.cell_m) positive("terrain.cell_m", *g.raster.cell_m);
   validate_void_statement(g.raster);
   positive("frame.corridor_half_width_m", g.corridor_half_width_m);
