@@ -24,6 +24,7 @@ UAVPLAN_PACKAGES_TEST=(
   clang-format python3  # style checks run by ctest (scripts/check_format.sh, function_sizes.py)
   chromium             # headless browser test of `uavplan view` (tests/view_browser_test.py)
   python3-pytest       # the Python suite (python/tests, ctest python_pytest)
+  python3-gdal         # the independent tile reader of scripts/measure/mosaic_check.py
 )
 
 # The sanitizer and fuzz jobs (scripts/sanitize.sh, scripts/fuzz.sh, docs/reliability.md).
