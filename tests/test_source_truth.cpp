@@ -499,8 +499,8 @@ TEST(TileSeam, BadEntriesOfAListAreRefusedByIndex) {
 
 // The voids of a tile stay voids in the list's mosaic, whether a no-data value (the tiles'
 // values differ) or a per-dataset mask says so: under terrain.nodata "error" each is refused
-// (had the mosaic read them as ground, the plan would pass). An alpha band, which the mosaic
-// would not carry, is refused naming the tile.
+// (had the mosaic read them as ground, the plan would pass). An alpha band or a per-band mask,
+// which the mosaic would not carry, is refused naming the tile.
 TEST(TileSeam, VoidsOfEveryTileAreVoidsOfTheList) {
   const SeamTiles t;
   // Cells 145..155 x 55..65 of the east tile lie under the route (lon 7.06, lat 46.025).
@@ -554,6 +554,21 @@ TEST(TileSeam, VoidsOfEveryTileAreVoidsOfTheList) {
   const InputError by_alpha = seam_list_error(json::array({west16, alpha}));
   EXPECT_EQ(by_alpha.field(), "terrain.path[1]") << by_alpha.what();
   EXPECT_NE(by_alpha.rule().find("alpha band"), std::string::npos) << by_alpha.what();
+
+  // A per-band mask (GDAL keeps it in a .msk file beside the tile), which the mosaic would not
+  // carry either.
+  const std::string per_band = t.east_variant("per_band.tif", [&](GDALDataset& d) {
+    ASSERT_EQ(d.GetRasterBand(1)->CreateMaskBand(0), CE_None);
+    void_block(*d.GetRasterBand(1)->GetMaskBand(), 0.0);
+  });
+  {
+    std::unique_ptr<GDALDataset> d(
+        static_cast<GDALDataset*>(GDALOpen(per_band.c_str(), GA_ReadOnly)));
+    ASSERT_EQ(d->GetRasterBand(1)->GetMaskFlags(), 0) << "the tile has no per-band mask";
+  }
+  const InputError by_band = seam_list_error(json::array({t.west, per_band}));
+  EXPECT_EQ(by_band.field(), "terrain.path[1]") << by_band.what();
+  EXPECT_NE(by_band.rule().find("per-band mask"), std::string::npos) << by_band.what();
 }
 
 // ---- A route across the antimeridian. ----
