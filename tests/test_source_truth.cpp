@@ -444,6 +444,15 @@ TEST(TileSeam, BadEntriesOfAListAreRefusedByIndex) {
   auto variant = [&t](const std::string& name, const std::function<void(GDALDataset&)>& edit) {
     return t.east_variant(name, edit);
   };
+  // The east tile moved east by `cells` of its own cells.
+  auto shifted = [&](const std::string& name, double cells) {
+    return variant(name, [cells](GDALDataset& d) {
+      double g[6];
+      d.GetGeoTransform(g);
+      g[0] += cells * g[1];
+      d.SetGeoTransform(g);
+    });
+  };
   struct Case {
     json list;
     std::string field, rule;
@@ -462,14 +471,8 @@ TEST(TileSeam, BadEntriesOfAListAreRefusedByIndex) {
                                       d.SetSpatialRef(&s);
                                     })}),
        "terrain.path[1]", "share one CRS"},
-      {json::array({t.west, variant("shifted.tif",
-                                    [](GDALDataset& d) {
-                                      double g[6];
-                                      d.GetGeoTransform(g);
-                                      g[0] += 0.3 * g[1];
-                                      d.SetGeoTransform(g);
-                                    })}),
-       "terrain.path[1]", "not on tile 0's grid"},
+      {json::array({t.west, shifted("shifted.tif", 0.3)}), "terrain.path[1]",
+       "not on tile 0's grid"},
       {json::array(
            {t.west, variant("void.tif",
                             [](GDALDataset& d) { d.GetRasterBand(1)->SetNoDataValue(-9999); })}),
@@ -481,14 +484,7 @@ TEST(TileSeam, BadEntriesOfAListAreRefusedByIndex) {
       {json::array({t.west, variant("scaled.tif",
                                     [](GDALDataset& d) { d.GetRasterBand(1)->SetScale(0.5); })}),
        "terrain.path[1]", "share them"},
-      {json::array({t.west, variant("gap.tif",
-                                    [](GDALDataset& d) {
-                                      double g[6];
-                                      d.GetGeoTransform(g);
-                                      g[0] += 30 * g[1];
-                                      d.SetGeoTransform(g);
-                                    })}),
-       "terrain.path", "gap between the tiles"},
+      {json::array({t.west, shifted("gap.tif", 30)}), "terrain.path", "gap between the tiles"},
   };
   for (const Case& c : cases) {
     const InputError e = seam_list_error(c.list);

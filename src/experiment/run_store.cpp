@@ -62,7 +62,6 @@ json result_to_record_json(const PlanResult& r) {
           {"status", to_string(r.status)},
           {"message", r.message},
           {"nodes", nodes},
-          {"cost", number(r.cost())},
           {"seed", r.seed},
           {"evaluations", r.evaluations},
           {"wall_seconds", number(r.wall_seconds)},
@@ -85,8 +84,7 @@ PlanResult result_from_record_json(const json& j, const Problem& problem) {
   for (const json& h : j.at("history")) r.history.push_back(number_of(h));
   r.details = j.at("details");
   // As Planner::plan's re-check (finalize_result) computed it: a pure function of the problem
-  // and the trajectory; the cost (PlanResult::cost()) is the evaluation's, so the stored "cost"
-  // is only for a reader of the file.
+  // and the trajectory, and the cost (PlanResult::cost()) is the evaluation's.
   if (!r.nodes.empty()) r.evaluation = evaluate(problem, r.nodes);
   return r;
 }

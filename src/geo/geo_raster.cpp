@@ -126,14 +126,14 @@ CrsPtr source_crs(const detail::GdalBackend& gdal, const GdalRaster& ds, const G
   return src;
 }
 
-// An open raster with its geotransform and CRS, what both the endpoint check and the load start
-// from. The error scope outlives the dataset (members are destroyed in reverse order), so every
-// later failure can give GDAL's reason too; the host program's handler is never replaced.
 // A tile's cells in the mosaic's pixels.
 struct TileRect {
   long x0, y0, w, h;
 };
 
+// An open raster with its geotransform and CRS, what both the endpoint check and the load start
+// from. The error scope outlives the dataset (members are destroyed in reverse order), so every
+// later failure can give GDAL's reason too; the host program's handler is never replaced.
 struct OpenRaster {
   const detail::GdalBackend* gdal = nullptr;
   std::unique_ptr<detail::GdalErrorScope> errors;

@@ -123,24 +123,22 @@ std::unique_ptr<GdalRaster> open_local_raster(const GdalBackend& gdal, const std
   // Verbose errors: a file no driver recognises says so, for the caller's message.
   // No PAM inside an archive: GDAL would try to write its .aux.xml into the zip.
   if (zip) pam = false;
-  if (zip) {
-    // A zip of one file: its member by name first. Probed as a bare archive, every driver reads
-    // through it as a folder, re-inflating the member at each backward seek (a 2.9 MB HGT tile:
-    // 4.7 s an open; by name 15 ms; docs/performance.md, "Real terrain").
-    const std::vector<std::string> entries = gdal.read_dir(opened);
-    if (entries.size() == 1) {
-      const std::string member = opened + "/" + entries.front();
-      if (std::unique_ptr<GdalRaster> ds = gdal.open_raster(member, true, pam, any_driver)) {
-        opened = member;
-        return ds;
-      }
+  // A zip of one file: its member by name first. Probed as a bare archive, every driver reads
+  // through it as a folder, re-inflating the member at each backward seek (a 2.9 MB HGT tile:
+  // 4.7 s an open; by name 15 ms; docs/performance.md, "Real terrain").
+  const std::vector<std::string> entries = zip ? gdal.read_dir(opened) : std::vector<std::string>{};
+  if (entries.size() == 1) {
+    const std::string member = opened + "/" + entries.front();
+    if (std::unique_ptr<GdalRaster> ds = gdal.open_raster(member, true, pam, any_driver)) {
+      opened = member;
+      return ds;
     }
   }
   std::unique_ptr<GdalRaster> ds = gdal.open_raster(opened, true, pam, any_driver);
-  if (!ds && zip) {
+  if (!ds && entries.size() > 1) {
     // A zip with several members: open the first one GDAL reads as a raster. Verbose: a member
     // in a format that names other files (VRT) says why it is not read.
-    for (const std::string& entry : gdal.read_dir(opened)) {
+    for (const std::string& entry : entries) {
       const std::string member = opened + "/" + entry;
       ds = gdal.open_raster(member, true, pam, any_driver);
       if (ds) {
