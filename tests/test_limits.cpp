@@ -642,7 +642,7 @@ TEST_F(LimitsCli, GeoSourceWindowIsCountedWithTheGrid) {
   uavplan_test::write_text(path, g.dump());
   const CliRun r = run_cli(dir_, "plan --quiet --max-memory 3K --scenario " + quote(path));
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "source window of ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "source cells of ")) << r.err;
   EXPECT_TRUE(contains(r.err, "with the planning grid")) << r.err;
 }
 

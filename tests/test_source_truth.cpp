@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <limits>
@@ -820,6 +821,52 @@ TEST(Envelope, PlanningGridIsAboveTheSourceEverywhere) {
     // The envelope costs something but not absurdly much (mean raise in metres).
     EXPECT_LT(raise / 5000, cell_m > 0 ? 150.0 : 60.0) << "cell_m " << cell_m;
   }
+}
+
+// ---- The source cells read: a band along the corridor, not its bounding box. ----
+
+// A diagonal corridor reads a band of the source, far fewer cells than their bounding box, and
+// still every point of the planning region samples the source as the independent reader does
+// (1 mm) with the planning grid above it; a point of the box outside the band is reported as
+// unread ground of unknown height (which the evaluator refuses a leg over), never as a height.
+TEST(SourceBand, ADiagonalCorridorReadsABandAndEveryPointOfItIsTheSource) {
+  UAVPLAN_REQUIRE_DATA();
+  const std::string file = data_file("srtmgl3_boulder_co.asc");
+  const IndependentDem dem(file);
+  json j = geo_scenario(file, -105.54, 40.10, -105.46, 40.20, 3800);
+  j["frame"]["corridor_half_width_m"] = 300;
+  const Problem problem = Problem::build(scenario_from_json(j), ProblemOptions{1, false});
+  const GeoRasterInfo& info = problem.geo_raster_info();
+  EXPECT_GT(info.source_cells_read, 0);
+  EXPECT_LT(info.source_cells_read * 2, info.source_box_cells)
+      << info.source_cells_read << " of " << info.source_box_cells;
+  const geo_test::IndependentFrame frame(geo_frame_to_json(*problem.geo_frame()));
+  const SourceRaster& src = *problem.source_raster();
+  const Extent e = problem.terrain().extent();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(e.x_min_km, e.x_max_km), uy(e.y_min_km, e.y_max_km);
+  for (int i = 0; i < 5000; ++i) {
+    double x = ux(rng), y = uy(rng), z = 0.0, lon, lat;
+    // The region's border too, where the band is narrowest.
+    if (i % 4 == 1) y = i % 8 == 1 ? e.y_min_km : e.y_max_km;
+    std::int32_t id = 0;
+    src.sample(1, &x, &y, &z, &id);
+    frame.to_lonlat(x, y, lon, lat);
+    const double truth_m = dem.ground_m(lon, lat);
+    ASSERT_EQ(id, -1) << "x " << x << " y " << y;
+    ASSERT_NEAR(z * 1e3, truth_m, 1e-3) << "x " << x << " y " << y;
+    ASSERT_GE(problem.terrain().height_km(x, y) * 1e3 - truth_m, -1e-6);
+  }
+  // Beside the corridor's middle, inside the bounding box of what was read (the corridor runs
+  // at about 45 degrees to the raster's axes) but outside the band.
+  double x = 0.5 * (e.x_min_km + e.x_max_km), y = e.y_max_km + 1.5, z = 0.0;
+  std::int32_t id = -1;
+  src.sample(1, &x, &y, &z, &id);
+  ASSERT_GE(id, 0);
+  EXPECT_TRUE(src.void_unknown(id));
+  EXPECT_TRUE(src.void_info(id).unread);
+  EXPECT_NE(src.void_info(id).describe(id).find("not read"), std::string::npos);
+  EXPECT_FALSE(src.has_voids());
 }
 
 // ---- No-data: unknown ground by default, a stated bound to fly over it. ----

@@ -2,8 +2,9 @@
 // through /vsizip/, PAM off so that read-only data is never written to), find the CRS (the file's;
 // else the scenario's terrain.crs; else an ESRI ASCII grid without .prj whose corners are valid
 // longitudes/latitudes is taken as WGS 84 geographic), trace every planning node into source pixel
-// coordinates (one batched PROJ call), read the source window that the nodes' footprints need
-// (heights as GDAL defines them: offset, scale, unit, mask), label its voids and bound them by the
+// coordinates (one batched PROJ call), read the source cells that the nodes' footprints need (per
+// source row the columns under the corridor, SourceCells, a chunk of rows at a time; heights as
+// GDAL defines them: offset, scale, unit, mask), label their voids and bound them by the
 // user's statement (or wall them off as unknown ground), then give each node the maximum of the
 // source cell-centre values whose bilinear support touches its footprint (the four planning cells
 // around it, padded for the map's curvature and the track tolerance). docs/real-terrain.md proves
@@ -331,34 +332,37 @@ OpenRaster open_geo_raster(const std::vector<std::string>& paths, const GeoRaste
   return open_mosaic(paths, options, info);
 }
 
-// A mosaic's planning window must lie in its tiles: a gap between tiles holds no cells (GDAL
-// gives no-data or 0 there), so a region that reaches one is refused, naming a cell of the gap.
-void check_window_in_tiles(const OpenRaster& r, long x0, long y0, long w, long h) {
-  if (r.tiles.empty()) return;
-  std::vector<long> xs = {x0, x0 + w}, ys = {y0, y0 + h};
+// A mosaic's cells read must lie in its tiles: a gap between tiles holds no cells (GDAL gives
+// no-data or 0 there), so a region that reaches one is refused, naming a cell of the gap.
+void check_row_in_tiles(const OpenRaster& r, long x0, long x1, long row) {
+  // The row's columns x0 .. x1 - 1, cut where a tile of the row starts or ends.
+  std::vector<long> xs = {x0, x1};
   for (const TileRect& t : r.tiles) {
+    if (row < t.y0 || row >= t.y0 + t.h) continue;
     for (long x : {t.x0, t.x0 + t.w})
-      if (x > x0 && x < x0 + w) xs.push_back(x);
-    for (long y : {t.y0, t.y0 + t.h})
-      if (y > y0 && y < y0 + h) ys.push_back(y);
+      if (x > x0 && x < x1) xs.push_back(x);
   }
   std::sort(xs.begin(), xs.end());
-  std::sort(ys.begin(), ys.end());
   for (std::size_t a = 0; a + 1 < xs.size(); ++a) {
-    for (std::size_t b = 0; b + 1 < ys.size(); ++b) {
-      if (xs[a] == xs[a + 1] || ys[b] == ys[b + 1]) continue;
-      const bool in = std::any_of(r.tiles.begin(), r.tiles.end(), [&](const TileRect& t) {
-        return t.x0 <= xs[a] && xs[a + 1] <= t.x0 + t.w && t.y0 <= ys[b] && ys[b + 1] <= t.y0 + t.h;
-      });
-      if (!in) {
-        fail(r.name,
-             "the planning region reaches a gap between the tiles: mosaic cells from "
-             "column " +
-                 std::to_string(xs[a]) + ", row " + std::to_string(ys[b]) +
-                 " lie in no tile; add the missing tile, or keep the corridor inside the "
-                 "tiles given");
-      }
+    if (xs[a] == xs[a + 1]) continue;
+    const bool in = std::any_of(r.tiles.begin(), r.tiles.end(), [&](const TileRect& t) {
+      return t.x0 <= xs[a] && xs[a + 1] <= t.x0 + t.w && t.y0 <= row && row < t.y0 + t.h;
+    });
+    if (!in) {
+      fail(r.name,
+           "the planning region reaches a gap between the tiles: mosaic cells from column " +
+               std::to_string(xs[a]) + ", row " + std::to_string(row) +
+               " lie in no tile; add the missing tile, or keep the corridor inside the tiles "
+               "given");
     }
+  }
+}
+
+void check_cells_in_tiles(const OpenRaster& r, const SourceCells& cells) {
+  if (r.tiles.empty()) return;
+  for (int i = 0; i < cells.rows(); ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    check_row_in_tiles(r, cells.col_lo[u], cells.col_hi[u], cells.y0 + static_cast<long>(i));
   }
 }
 
@@ -444,22 +448,28 @@ void check_points_on_raster(const std::vector<std::string>& paths, const GeoRast
 }
 
 SourceRaster::SourceRaster(const GeoFrame& frame, std::unique_ptr<detail::GdalTransform> to_source,
-                           const double inv_geotransform[6], int x0, int y0, int cols, int rows,
+                           const double inv_geotransform[6], SourceCells cells,
                            std::vector<double> heights_km, std::vector<std::int32_t> void_id,
                            std::vector<VoidInfo> voids, double cell_area_m2, std::string source)
     : cos_(std::cos(deg_to_rad(frame.rotation_deg()))),
       sin_(std::sin(deg_to_rad(frame.rotation_deg()))),
       to_source_(std::move(to_source)),
-      x0_(x0),
-      y0_(y0),
-      cols_(cols),
-      rows_(rows),
+      cells_(std::move(cells)),
       z_km_(std::move(heights_km)),
       void_id_(std::move(void_id)),
       voids_(std::move(voids)),
+      unread_id_(static_cast<std::int32_t>(voids_.size())),
       cell_area_m2_(cell_area_m2),
       source_(std::move(source)) {
+  if (cells_.rows() < 2 || z_km_.size() != cells_.count() || void_id_.size() != cells_.count()) {
+    throw std::logic_error("SourceRaster: the heights and labels do not match the cells read");
+  }
   std::copy(inv_geotransform, inv_geotransform + 6, inv_);
+  VoidInfo unread;
+  unread.unread = true;
+  unread.rim_complete = false;
+  unread.rim_max_m = std::numeric_limits<double>::quiet_NaN();
+  voids_.push_back(unread);
 }
 
 SourceRaster::~SourceRaster() = default;
@@ -489,23 +499,31 @@ void SourceRaster::sample(int n, const double* x_km, const double* y_km, double*
                           std::int32_t* void_out) const {
   std::vector<double> p(static_cast<std::size_t>(n)), l(static_cast<std::size_t>(n));
   to_pixel(n, x_km, y_km, p.data(), l.data());
+  const SourceCells& sc = cells_;
   for (int i = 0; i < n; ++i) {
-    // Cell centre (c, r) of the window sits at pixel coordinate (x0 + c + 0.5, y0 + r + 0.5).
-    // The window covers every footprint of the planning grid, so the clamp only guards rounding.
-    const double fx = std::clamp(p[i] - 0.5 - x0_, 0.0, cols_ - 1.0);
-    const double fy = std::clamp(l[i] - 0.5 - y0_, 0.0, rows_ - 1.0);
-    const int c = std::min(static_cast<int>(fx), cols_ - 2);
-    const int r = std::min(static_cast<int>(fy), rows_ - 2);
+    // Cell centre (col, row) sits at pixel coordinate (col + 0.5, row + 0.5). The cells read
+    // cover every footprint of the planning grid; a point beyond them is clamped onto the
+    // nearest cells read, and reported as over unread (unknown) ground.
+    const double gx = p[i] - 0.5, gy = l[i] - 0.5;
+    const double fy = std::clamp(gy, static_cast<double>(sc.y0), sc.y0 + sc.rows() - 1.0);
+    const int r = std::min(static_cast<int>(std::floor(fy)), sc.y0 + sc.rows() - 2);
+    const auto ur = static_cast<std::size_t>(r - sc.y0);
+    // The columns read in both rows of the support.
+    const int lo = std::max(sc.col_lo[ur], sc.col_lo[ur + 1]);
+    const int hi = std::min(sc.col_hi[ur], sc.col_hi[ur + 1]);
+    const double fx = std::clamp(gx, static_cast<double>(lo), hi - 1.0);
+    const int c = std::min(static_cast<int>(std::floor(fx)), hi - 2);
+    const bool unread = fy != gy || fx != gx || hi - lo < 2;
     const double tx = fx - c, ty = fy - r;
-    const std::size_t k = static_cast<std::size_t>(r) * cols_ + c;
+    const std::size_t k = sc.index(c, r), k1 = sc.index(c, r + 1);
     const double* z0 = &z_km_[k];
-    const double* z1 = z0 + cols_;
+    const double* z1 = &z_km_[k1];
     const double top = z0[0] + (z0[1] - z0[0]) * tx;
     const double bottom = z1[0] + (z1[1] - z1[0]) * tx;
     z_km[i] = top + (bottom - top) * ty;
     if (void_out != nullptr) {
-      std::int32_t best = -1;
-      const std::size_t cells[4] = {k, k + 1, k + cols_, k + cols_ + 1};
+      std::int32_t best = unread ? unread_id_ : -1;
+      const std::size_t cells[4] = {k, k + 1, k1, k1 + 1};
       const double w[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
       for (int q = 0; q < 4; ++q) {
         const std::int32_t id = void_id_[cells[q]];
@@ -651,15 +669,22 @@ Pads footprint_pads(const PlanningGrid& g, const std::vector<double>& P,
 }
 
 // Per node, its padded footprint's box in source centre coordinates (fx = p - 0.5: centre i at
-// fx = i); the window is the source cells all boxes need (fx lies between centres floor(fx) and
-// that + 1), origin and size in source pixels, refused unless the raster holds it.
+// fx = i). A box needs the cells floor(fx0) .. floor(fx1) + 1 of the rows floor(fy0) ..
+// floor(fy1) + 1 (fx lies between centres floor(fx) and that + 1), so every box spans at least
+// two columns of two rows.
 struct Box {
   double fx0, fx1, fy0, fy1;
+  long col0() const { return static_cast<long>(std::floor(fx0)); }
+  long col1() const { return static_cast<long>(std::floor(fx1)) + 1; }
+  long row0() const { return static_cast<long>(std::floor(fy0)); }
+  long row1() const { return static_cast<long>(std::floor(fy1)) + 1; }
 };
+// The bounding box of the cells all boxes need, in source pixels.
 struct Window {
   int x0, y0, w, h;
 };
 
+// The boxes and their bounding window, refused unless the raster holds it.
 std::vector<Box> footprint_boxes(const PlanningGrid& g, const std::vector<double>& P,
                                  const std::vector<double>& L, const Pads& pad,
                                  const GdalRaster& ds, const GeoRasterOptions& options,
@@ -681,10 +706,8 @@ std::vector<Box> footprint_boxes(const PlanningGrid& g, const std::vector<double
       Box& b = boxes[static_cast<std::size_t>(r) * g.cols + c];
       b.fx0 = p_lo - pad.p - 0.5, b.fx1 = p_hi + pad.p - 0.5;
       b.fy0 = l_lo - pad.l - 0.5, b.fy1 = l_hi + pad.l - 0.5;
-      gi0 = std::min(gi0, static_cast<long>(std::floor(b.fx0)));
-      gi1 = std::max(gi1, static_cast<long>(std::floor(b.fx1)) + 1);
-      gj0 = std::min(gj0, static_cast<long>(std::floor(b.fy0)));
-      gj1 = std::max(gj1, static_cast<long>(std::floor(b.fy1)) + 1);
+      gi0 = std::min(gi0, b.col0()), gi1 = std::max(gi1, b.col1());
+      gj0 = std::min(gj0, b.row0()), gj1 = std::max(gj1, b.row1());
     }
   }
   const int src_cols = ds.cols(), src_rows = ds.rows();
@@ -701,57 +724,110 @@ std::vector<Box> footprint_boxes(const PlanningGrid& g, const std::vector<double
   return boxes;
 }
 
-// The source window's voids: 4-connected groups of no-data cells, labelled in scan order
+// The cells the boxes need, row by row: per row of the window, from the least to the greatest
+// column any box needs there. Two rows in a row always share at least two columns (a bilinear
+// support spans two columns of two rows; every box gives its rows that, and a pair of rows no one
+// box spans is widened to the union of the two), so SourceRaster::sample finds a support in any
+// pair.
+SourceCells cells_of_boxes(const std::vector<Box>& boxes, const Window& w) {
+  SourceCells out;
+  out.y0 = w.y0;
+  const auto rows = static_cast<std::size_t>(w.h);
+  out.col_lo.assign(rows, std::numeric_limits<int>::max());
+  out.col_hi.assign(rows, std::numeric_limits<int>::min());
+  for (const Box& b : boxes) {
+    const auto c0 = static_cast<int>(b.col0()), c1 = static_cast<int>(b.col1()) + 1;
+    for (long r = b.row0(); r <= b.row1(); ++r) {
+      const auto i = static_cast<std::size_t>(r - w.y0);
+      out.col_lo[i] = std::min(out.col_lo[i], c0);
+      out.col_hi[i] = std::max(out.col_hi[i], c1);
+    }
+  }
+  for (std::size_t i = 0; i + 1 < rows; ++i) {
+    const int lo = std::max(out.col_lo[i], out.col_lo[i + 1]);
+    const int hi = std::min(out.col_hi[i], out.col_hi[i + 1]);
+    if (hi - lo >= 2) continue;
+    out.col_lo[i] = out.col_lo[i + 1] = std::min(out.col_lo[i], out.col_lo[i + 1]);
+    out.col_hi[i] = out.col_hi[i + 1] = std::max(out.col_hi[i], out.col_hi[i + 1]);
+  }
+  out.row_start.resize(rows);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
+    // Every row of the window lies in some box (the boxes of neighbouring nodes overlap).
+    if (out.col_lo[i] >= out.col_hi[i]) {
+      throw std::logic_error("source row " + std::to_string(w.y0 + static_cast<long>(i)) +
+                             " lies in no footprint box");
+    }
+    out.row_start[i] = n;
+    n += static_cast<std::size_t>(out.col_hi[i] - out.col_lo[i]);
+  }
+  return out;
+}
+
+// The index of a cell the construction guarantees was read (a footprint box's, or a neighbour
+// in the band); a miss is a defect of this file, never a height to guess.
+std::size_t read_index(const SourceCells& cells, long col, long row) {
+  const std::size_t k = cells.index(col, row);
+  if (k == SourceCells::npos) {
+    throw std::logic_error("source cell (column " + std::to_string(col) + ", row " +
+                           std::to_string(row) + ") is needed but was not read");
+  }
+  return k;
+}
+
+// The source cells' voids: 4-connected groups of no-data cells, labelled in scan order
 // (deterministic). Per void, its size, its pixel box, the highest valid cell 8-bordering it (its
-// rim) and whether it reaches an edge of the window that is not the raster's own (then part of
-// its rim may lie outside what was read).
+// rim) and whether it borders a cell of the raster that was not read (then part of its rim may
+// lie outside what was read).
 struct VoidLabels {
-  std::vector<std::int32_t> void_id;  // per window cell, -1 for a valid cell
+  std::vector<std::int32_t> void_id;  // per cell read, -1 for a valid cell
   std::vector<VoidInfo> voids;
 };
 
-VoidLabels label_voids(const std::vector<double>& win, const Window& w,
+VoidLabels label_voids(const std::vector<double>& z, const SourceCells& cells,
                        const std::vector<std::uint8_t>& valid, int raster_cols, int raster_rows) {
   VoidLabels out;
-  out.void_id.assign(win.size(), -1);
-  const int ww = w.w, wh = w.h;
-  std::vector<std::size_t> stack;
-  for (std::size_t seed = 0; seed < win.size(); ++seed) {
-    if (valid[seed] || out.void_id[seed] >= 0) continue;
-    const auto id = static_cast<std::int32_t>(out.voids.size());
-    VoidInfo v;
-    v.rim_max_m = -std::numeric_limits<double>::infinity();
-    v.col_min = v.row_min = std::numeric_limits<int>::max();
-    v.col_max = v.row_max = std::numeric_limits<int>::min();
-    out.void_id[seed] = id;
-    stack.assign(1, seed);
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      ++v.cells;
-      const int c = static_cast<int>(i % ww), r = static_cast<int>(i / ww);
-      v.col_min = std::min(v.col_min, w.x0 + c), v.col_max = std::max(v.col_max, w.x0 + c);
-      v.row_min = std::min(v.row_min, w.y0 + r), v.row_max = std::max(v.row_max, w.y0 + r);
-      const bool inner_edge = (c == 0 && w.x0 > 0) || (r == 0 && w.y0 > 0) ||
-                              (c == ww - 1 && w.x0 + ww < raster_cols) ||
-                              (r == wh - 1 && w.y0 + wh < raster_rows);
-      if (inner_edge) v.rim_complete = false;
-      for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) {
-          const int nc = c + dc, nr = r + dr;
-          if ((dc == 0 && dr == 0) || nc < 0 || nc >= ww || nr < 0 || nr >= wh) continue;
-          const std::size_t j = static_cast<std::size_t>(nr) * ww + nc;
-          if (valid[j]) {
-            v.rim_max_m = std::max(v.rim_max_m, win[j]);
-          } else if ((dc == 0 || dr == 0) && out.void_id[j] < 0) {
-            out.void_id[j] = id;
-            stack.push_back(j);
+  out.void_id.assign(z.size(), -1);
+  std::vector<std::pair<int, int>> stack;  // (column, row) of the raster
+  for (int r0 = 0; r0 < cells.rows(); ++r0) {
+    const auto ur = static_cast<std::size_t>(r0);
+    for (int c0 = cells.col_lo[ur]; c0 < cells.col_hi[ur]; ++c0) {
+      const std::size_t seed =
+          cells.row_start[ur] + static_cast<std::size_t>(c0 - cells.col_lo[ur]);
+      if (valid[seed] || out.void_id[seed] >= 0) continue;
+      const auto id = static_cast<std::int32_t>(out.voids.size());
+      VoidInfo v;
+      v.rim_max_m = -std::numeric_limits<double>::infinity();
+      v.col_min = v.row_min = std::numeric_limits<int>::max();
+      v.col_max = v.row_max = std::numeric_limits<int>::min();
+      out.void_id[seed] = id;
+      stack.assign(1, {c0, cells.y0 + r0});
+      while (!stack.empty()) {
+        const auto [c, r] = stack.back();
+        stack.pop_back();
+        ++v.cells;
+        v.col_min = std::min(v.col_min, c), v.col_max = std::max(v.col_max, c);
+        v.row_min = std::min(v.row_min, r), v.row_max = std::max(v.row_max, r);
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int nc = c + dc, nr = r + dr;
+            if ((dc == 0 && dr == 0) || nc < 0 || nc >= raster_cols || nr < 0 || nr >= raster_rows)
+              continue;
+            const std::size_t j = cells.index(nc, nr);
+            if (j == SourceCells::npos) {
+              v.rim_complete = false;  // a neighbour of the raster that was not read
+            } else if (valid[j]) {
+              v.rim_max_m = std::max(v.rim_max_m, z[j]);
+            } else if ((dc == 0 || dr == 0) && out.void_id[j] < 0) {
+              out.void_id[j] = id;
+              stack.emplace_back(nc, nr);
+            }
           }
         }
       }
+      if (!std::isfinite(v.rim_max_m)) v.rim_max_m = std::numeric_limits<double>::quiet_NaN();
+      out.voids.push_back(v);
     }
-    if (!std::isfinite(v.rim_max_m)) v.rim_max_m = std::numeric_limits<double>::quiet_NaN();
-    out.voids.push_back(v);
   }
   return out;
 }
@@ -768,15 +844,15 @@ void bound_voids(std::vector<VoidInfo>& voids, const GeoRasterOptions& options) 
   }
 }
 
-// A void's cells take its stated bound; cells of unknown ground take the window's highest valid
-// height as a placeholder (no planning node over them is passable and the evaluator refuses a
-// leg whose samples touch them, so the value is never trusted as ground).
-void fill_voids(std::vector<double>& win, const VoidLabels& labels, double placeholder_m) {
-  for (std::size_t i = 0; i < win.size(); ++i) {
+// A void's cells take its stated bound; cells of unknown ground take the highest valid height
+// read as a placeholder (no planning node over them is passable and the evaluator refuses a leg
+// whose samples touch them, so the value is never trusted as ground).
+void fill_voids(std::vector<double>& z, const VoidLabels& labels, double placeholder_m) {
+  for (std::size_t i = 0; i < z.size(); ++i) {
     const std::int32_t id = labels.void_id[i];
     if (id < 0) continue;
     const VoidInfo& v = labels.voids[static_cast<std::size_t>(id)];
-    win[i] = v.ground_max_m ? *v.ground_max_m : placeholder_m;
+    z[i] = v.ground_max_m ? *v.ground_max_m : placeholder_m;
   }
 }
 
@@ -804,38 +880,95 @@ void locate_voids(std::vector<VoidInfo>& voids, const detail::GdalBackend& gdal,
   }
 }
 
-// The source window's heights (metres, as GDAL defines them: terrain/detail/band_heights.hpp)
-// with its voids labelled and bounded by the user's statement.
+// The source cells' heights (metres, as GDAL defines them: terrain/detail/band_heights.hpp) with
+// their voids labelled and bounded by the user's statement.
 struct SourceWindow {
-  Window at;
+  SourceCells cells;
   std::vector<double> z;
   VoidLabels labels;
 };
 
-SourceWindow read_window(const GdalRaster& ds, const Window& w, const GeoRasterOptions& options,
+// Rows per read: the cells of a chunk's bounding box (its buffer) stay within kChunkCells, and a
+// chunk is at most kChunkRows high (a few GeoTIFF blocks, so a block is decoded about once).
+constexpr std::size_t kChunkCells = std::size_t{1} << 22;
+constexpr int kChunkRows = 256;
+
+// A chunk of rows r0 .. r1 - 1 (of the cells read) and its bounding columns.
+struct Chunk {
+  int r0, r1, c0, c1;
+  std::size_t cells() const { return static_cast<std::size_t>(r1 - r0) * (c1 - c0); }
+};
+
+std::vector<Chunk> read_chunks(const SourceCells& cells) {
+  std::vector<Chunk> out;
+  for (int r = 0; r < cells.rows();) {
+    const auto ur = static_cast<std::size_t>(r);
+    Chunk ch{r, r + 1, cells.col_lo[ur], cells.col_hi[ur]};
+    while (ch.r1 < cells.rows() && ch.r1 - ch.r0 < kChunkRows) {
+      const auto u = static_cast<std::size_t>(ch.r1);
+      const int c0 = std::min(ch.c0, cells.col_lo[u]), c1 = std::max(ch.c1, cells.col_hi[u]);
+      if (static_cast<std::size_t>(ch.r1 + 1 - ch.r0) * (c1 - c0) > kChunkCells) break;
+      ch.c0 = c0, ch.c1 = c1, ++ch.r1;
+    }
+    out.push_back(ch);
+    r = ch.r1;
+  }
+  return out;
+}
+
+// The largest chunk buffer a read of these cells holds (cells), for the memory estimate.
+std::size_t largest_chunk(const SourceCells& cells) {
+  std::size_t most = 0;
+  for (const Chunk& ch : read_chunks(cells)) most = std::max(most, ch.cells());
+  return most;
+}
+
+SourceWindow read_window(const GdalRaster& ds, SourceCells cells, const GeoRasterOptions& options,
                          const detail::GdalErrorScope& errors, const std::string& path,
                          GeoRasterInfo& info) {
-  detail::BandWindow band = detail::read_band_window(ds, w.x0, w.y0, w.w, w.h, errors, path);
-  SourceWindow out{w, std::move(band.z_m), {}};
-  info.nodata_filled = band.invalid;
-  if (band.invalid == static_cast<long>(out.z.size())) {
+  SourceWindow out{std::move(cells), {}, {}};
+  const SourceCells& sc = out.cells;
+  out.z.resize(sc.count());
+  std::vector<std::uint8_t> valid(sc.count());
+  long invalid = 0, first_bad_col = -1, first_bad_row = -1;
+  for (const Chunk& ch : read_chunks(sc)) {
+    const detail::BandWindow band = detail::read_band_window(
+        ds, ch.c0, sc.y0 + ch.r0, ch.c1 - ch.c0, ch.r1 - ch.r0, errors, path);
+    for (int r = ch.r0; r < ch.r1; ++r) {
+      const auto ur = static_cast<std::size_t>(r);
+      const std::size_t from = static_cast<std::size_t>(r - ch.r0) * (ch.c1 - ch.c0) +
+                               static_cast<std::size_t>(sc.col_lo[ur] - ch.c0);
+      const std::size_t width = sc.row_width(r);
+      std::copy_n(band.z_m.begin() + static_cast<std::ptrdiff_t>(from), width,
+                  out.z.begin() + static_cast<std::ptrdiff_t>(sc.row_start[ur]));
+      std::copy_n(band.valid.begin() + static_cast<std::ptrdiff_t>(from), width,
+                  valid.begin() + static_cast<std::ptrdiff_t>(sc.row_start[ur]));
+      for (std::size_t k = 0; k < width; ++k) {
+        if (band.valid[from + k] != 0) continue;
+        if (invalid++ == 0) {
+          first_bad_col = sc.col_lo[ur] + static_cast<long>(k), first_bad_row = sc.y0 + r;
+        }
+      }
+    }
+  }
+  info.nodata_filled = invalid;
+  info.source_cells_read = static_cast<long long>(sc.count());
+  if (invalid == static_cast<long>(out.z.size())) {
     fail(path, "every cell of the planning region is no-data");
   }
-  if (band.invalid > 0 && options.nodata == NodataPolicy::error) {
-    std::size_t i = 0;
-    while (band.valid[i] != 0) ++i;
-    const long c = w.x0 + static_cast<long>(i % w.w), r = w.y0 + static_cast<long>(i / w.w);
-    fail(path, "no-data value at cell (column " + std::to_string(c) + ", row " + std::to_string(r) +
+  if (invalid > 0 && options.nodata == NodataPolicy::error) {
+    fail(path, "no-data value at cell (column " + std::to_string(first_bad_col) + ", row " +
+                   std::to_string(first_bad_row) +
                    ") inside the planning region, which terrain.nodata \"error\" refuses; "
                    "without it, legs over voids are infeasible unless "
                    "terrain.void_ground_max_m or terrain.void_rim_allowance_m states an upper "
                    "bound of their ground");
   }
-  out.labels = label_voids(out.z, w, band.valid, ds.cols(), ds.rows());
+  out.labels = label_voids(out.z, sc, valid, ds.cols(), ds.rows());
   bound_voids(out.labels.voids, options);
   double top = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < out.z.size(); ++i) {
-    if (band.valid[i] != 0) top = std::max(top, out.z[i]);
+    if (valid[i] != 0) top = std::max(top, out.z[i]);
   }
   fill_voids(out.z, out.labels, top);
   info.nodata_voids = static_cast<long>(out.labels.voids.size());
@@ -858,49 +991,48 @@ struct BoxExtremes {
 };
 
 BoxExtremes box_extremes(const SourceWindow& src, const Box& b) {
-  const int ww = src.at.w, wh = src.at.h;
-  const std::vector<double>& win = src.z;
+  const SourceCells& sc = src.cells;
+  const std::vector<double>& z = src.z;
   const std::vector<std::int32_t>& void_id = src.labels.void_id;
   auto unknown = [&](std::size_t q) {
     return void_id[q] >= 0 && !src.labels.voids[static_cast<std::size_t>(void_id[q])].ground_max_m;
   };
   BoxExtremes out;
-  const double ax0 = b.fx0 - src.at.x0, ax1 = b.fx1 - src.at.x0;
-  const double ay0 = b.fy0 - src.at.y0, ay1 = b.fy1 - src.at.y0;
-  const int c0 = static_cast<int>(std::floor(ax0)), r0 = static_cast<int>(std::floor(ay0));
-  const int c1 = std::min(static_cast<int>(std::floor(ax1)), ww - 2);
-  const int r1 = std::min(static_cast<int>(std::floor(ay1)), wh - 2);
-  for (int j = r0; j <= r1; ++j) {
-    const double ty0 = std::max(ay0, static_cast<double>(j)) - j;
-    const double ty1 = std::min(ay1, j + 1.0) - j;
-    for (int k = c0; k <= c1; ++k) {
-      const double tx0 = std::max(ax0, static_cast<double>(k)) - k;
-      const double tx1 = std::min(ax1, k + 1.0) - k;
-      const std::size_t q = static_cast<std::size_t>(j) * ww + k;
-      const double z00 = win[q], z10 = win[q + 1], z01 = win[q + ww], z11 = win[q + ww + 1];
+  const long c0 = b.col0(), r0 = b.row0(), c1 = b.col1() - 1, r1 = b.row1() - 1;
+  for (long j = r0; j <= r1; ++j) {
+    const double ty0 = std::max(b.fy0, static_cast<double>(j)) - j;
+    const double ty1 = std::min(b.fy1, j + 1.0) - j;
+    for (long k = c0; k <= c1; ++k) {
+      const double tx0 = std::max(b.fx0, static_cast<double>(k)) - k;
+      const double tx1 = std::min(b.fx1, k + 1.0) - k;
+      // The cell's corners: (k, j), (k + 1, j) and the two below, all read (cells_of_boxes).
+      const std::size_t q0 = read_index(sc, k, j), q1 = read_index(sc, k, j + 1);
+      read_index(sc, k + 1, j + 1);
+      const double z00 = z[q0], z10 = z[q0 + 1], z01 = z[q1], z11 = z[q1 + 1];
       auto at = [&](double tx, double ty) {
         return z00 + (z10 - z00) * tx + (z01 - z00) * ty + (z11 - z10 - z01 + z00) * tx * ty;
       };
       const double v[4] = {at(tx0, ty0), at(tx1, ty0), at(tx0, ty1), at(tx1, ty1)};
       out.top = std::max({out.top, v[0], v[1], v[2], v[3]});
       out.bottom = std::min({out.bottom, v[0], v[1], v[2], v[3]});
-      out.over_unknown = out.over_unknown || unknown(q) || unknown(q + 1) || unknown(q + ww) ||
-                         unknown(q + ww + 1);
-      out.over_void = out.over_void || void_id[q] >= 0 || void_id[q + 1] >= 0 ||
-                      void_id[q + ww] >= 0 || void_id[q + ww + 1] >= 0;
+      out.over_unknown =
+          out.over_unknown || unknown(q0) || unknown(q0 + 1) || unknown(q1) || unknown(q1 + 1);
+      out.over_void = out.over_void || void_id[q0] >= 0 || void_id[q0 + 1] >= 0 ||
+                      void_id[q1] >= 0 || void_id[q1 + 1] >= 0;
     }
   }
   return out;
 }
 
-// The source's bilinear height at source pixel coordinates (p, l), metres.
+// The source's bilinear height at source pixel coordinates (p, l) of a node, metres (inside its
+// own box, so read).
 double source_at(const SourceWindow& src, double p, double l) {
-  const int ww = src.at.w, wh = src.at.h;
-  const double fx = std::clamp(p - 0.5 - src.at.x0, 0.0, ww - 1.0);
-  const double fy = std::clamp(l - 0.5 - src.at.y0, 0.0, wh - 1.0);
-  const int c = std::min(static_cast<int>(fx), ww - 2), r = std::min(static_cast<int>(fy), wh - 2);
-  const double* z0 = &src.z[static_cast<std::size_t>(r) * ww + c];
-  const double* z1 = z0 + ww;
+  const double fx = p - 0.5, fy = l - 0.5;
+  const auto c = static_cast<long>(std::floor(fx)), r = static_cast<long>(std::floor(fy));
+  const std::size_t q0 = read_index(src.cells, c, r), q1 = read_index(src.cells, c, r + 1);
+  read_index(src.cells, c + 1, r + 1);
+  const double* z0 = &src.z[q0];
+  const double* z1 = &src.z[q1];
   const double tx = fx - c, ty = fy - r;
   const double a = z0[0] + (z0[1] - z0[0]) * tx, d = z1[0] + (z1[1] - z1[0]) * tx;
   return a + (d - a) * ty;
@@ -941,6 +1073,10 @@ std::vector<double> upper_envelope(const std::vector<Box>& boxes, const std::vec
 }  // namespace
 
 std::string VoidInfo::describe(int id) const {
+  if (unread) {
+    return "source cells that were not read (outside the band of the raster under the planning "
+           "region), whose ground is unknown";
+  }
   auto deg = [](double d) { return format_number(std::round(d * 1e5) / 1e5); };
   std::string out = "no-data void " + std::to_string(id) + " (" + std::to_string(cells) +
                     " cells, ~" + format_fixed(area_m2, 0) + " m^2; source columns " +
@@ -974,21 +1110,27 @@ GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame&
   const Pads pads = footprint_pads(grid, P, L, info.cell_m, options.track_tolerance_m);
   Window window{};
   const std::vector<Box> boxes = footprint_boxes(grid, P, L, pads, *r.ds, options, path, window);
-  check_window_in_tiles(r, window.x0, window.y0, window.w, window.h);
+  SourceCells cells = cells_of_boxes(boxes, window);
+  check_cells_in_tiles(r, cells);
+  info.source_box_cells = static_cast<long long>(window.w) * window.h;
+  const double read_cells = static_cast<double>(cells.count());
   // Known only now that the nodes are traced; counted with the grid, which is still held.
   check_memory(MemoryEstimate{}
                    .add(static_cast<double>(grid.nodes()), kGeoGridBytesPerNode)
-                   .add(static_cast<double>(window.w) * window.h, kGeoWindowBytesPerCell),
+                   .add(read_cells, kGeoWindowBytesPerCell)
+                   .add(static_cast<double>(largest_chunk(cells)), kGeoChunkBytesPerCell)
+                   .add(static_cast<double>(cells.rows()), 2 * sizeof(int) + sizeof(std::size_t)),
                options.max_memory_bytes,
-               "source window of " +
+               "source cells of " +
                    (r.tiles.empty() ? path
                                     : "the mosaic of " + std::to_string(r.tiles.size()) +
                                           " tiles (terrain.path)") +
-                   " (" + std::to_string(window.w) + " x " + std::to_string(window.h) + " cells, " +
-                   format_number(kGeoWindowBytesPerCell) + " B a cell) with the planning grid (" +
-                   std::to_string(grid.cols) + " x " + std::to_string(grid.rows) + " nodes)",
+                   " (" + format_number(read_cells) + " cells in " + std::to_string(cells.rows()) +
+                   " rows under the corridor, " + format_number(kGeoWindowBytesPerCell) +
+                   " B a cell) with the planning grid (" + std::to_string(grid.cols) + " x " +
+                   std::to_string(grid.rows) + " nodes)",
                kGeoSizeKeys);
-  SourceWindow src = read_window(*r.ds, window, options, *r.errors, path, info);
+  SourceWindow src = read_window(*r.ds, std::move(cells), options, *r.errors, path, info);
   std::vector<double> floor;
   std::vector<double> z =
       upper_envelope(boxes, P, L, src, options, info, options.lower_envelope ? &floor : nullptr);
@@ -1003,10 +1145,9 @@ GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame&
   }
   return {RasterTerrain(grid.cols, grid.rows, grid.x0_km, grid.y0_km, grid.cell_km, grid.cell_km,
                         std::move(z), path),
-          std::make_shared<SourceRaster>(frame, std::move(to_src), inv.data(), window.x0, window.y0,
-                                         window.w, window.h, std::move(src.z),
-                                         std::move(src.labels.void_id), std::move(src.labels.voids),
-                                         cell_area_m2, path),
+          std::make_shared<SourceRaster>(frame, std::move(to_src), inv.data(), std::move(src.cells),
+                                         std::move(src.z), std::move(src.labels.void_id),
+                                         std::move(src.labels.voids), cell_area_m2, path),
           std::move(info), std::move(negated_floor)};
 }
 

@@ -143,6 +143,8 @@ json geo_result_json(const Problem& problem, const Trajectory& nodes) {
             {"crs_from_scenario", r.crs_from_scenario},
             {"source_cell_m", r.source_cell_m},
             {"cell_m", r.cell_m},
+            {"source_cells_read", r.source_cells_read},
+            {"source_box_cells", r.source_box_cells},
             {"nodata_filled", r.nodata_filled},
             {"nodata_voids", r.nodata_voids},
             {"largest_void_cells", r.largest_void_cells},

@@ -9,6 +9,7 @@
 // evaluator samples to report the clearance over the user's DEM.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -66,10 +67,13 @@ struct GeoRasterOptions {
 // Bytes a planning-grid node takes while the grid is built: its source pixel coordinates (16),
 // its footprint box (32) and its height (8).
 constexpr double kGeoGridBytesPerNode = 56.0;
-// Bytes a source-window cell takes while it is read and filled: heights (8), void labels (4), the
+// Bytes a source cell read takes while it is read and filled: heights (8), void labels (4), the
 // valid mask and its copy (2), the no-data fill's queue or stack (8) and GDAL's decoded block of
-// it (8, a Float64 band at most).
+// it (8, a Float64 band at most). The rows are read a chunk at a time (SourceCells' bounding box
+// of the chunk), whose buffer is counted apart (kGeoChunkBytesPerCell).
 constexpr double kGeoWindowBytesPerCell = 30.0;
+// A chunk's buffer: the heights as doubles (8) and GDAL's mask bytes (1).
+constexpr double kGeoChunkBytesPerCell = 9.0;
 
 struct GeoRasterInfo {
   std::string opened_path;         // what GDAL opened (a .zip becomes /vsizip/...)
@@ -79,8 +83,13 @@ struct GeoRasterInfo {
   bool crs_from_scenario = false;  // no CRS in the file; terrain.crs used
   double source_cell_m = 0.0;
   double cell_m = 0.0;     // the planning grid's step
-  long nodata_filled = 0;  // no-data cells of the source window (by value or GDAL's mask)
-  long nodata_voids = 0;   // connected voids among them
+  long nodata_filled = 0;  // no-data cells of the source cells read (by value or GDAL's mask)
+  // The source cells read (SourceCells: per row, the columns the planning grid's footprints need)
+  // and the cells of their bounding box, which a corridor across the raster's axes mostly leaves
+  // out.
+  long long source_cells_read = 0;
+  long long source_box_cells = 0;
+  long nodata_voids = 0;  // connected voids among them
   long largest_void_cells = 0;
   long unknown_voids = 0;  // voids whose ground no statement bounds (walled)
   double track_tolerance_m = 0.0;
@@ -101,20 +110,49 @@ struct VoidInfo {
   double rim_max_m = 0.0;    // highest valid cell 8-bordering it (NaN: none in the window)
   bool rim_complete = true;  // false: the void reaches the edge of the window read
   std::optional<double> ground_max_m;  // the stated upper bound of its ground; unset: unknown
+  // Not a void of the file: the source cells that were not read (outside the planning region's
+  // band, SourceCells). Their ground is unknown, so a leg over them is refused (fail closed).
+  bool unread = false;
   // "no-data void 3 (12 cells, ~97200 m^2; source columns 10..13, rows 4..6; lon ... lat ...)"
   std::string describe(int id) const;
 };
 
-// The source raster window, read as GDAL-based tools read it: bilinear between cell centres in
-// the raster's own CRS (pixel coordinate p lies between centres floor(p - 0.5) and one more).
-// Local km -> projected (GeoFrame) -> raster CRS (PROJ, batched) -> pixel. Heights in km.
+// The source cells read, in pixels of the full raster: rows y0 .. y0 + rows() - 1, and in row
+// y0 + r the columns col_lo[r] .. col_hi[r] - 1, stored row after row (row_start[r] is the index
+// of the row's first cell). The planning grid's footprints decide them, so a corridor that
+// crosses the raster's axes reads a band of cells along it, not its bounding box.
+struct SourceCells {
+  int y0 = 0;
+  std::vector<int> col_lo, col_hi;
+  std::vector<std::size_t> row_start;
+  int rows() const { return static_cast<int>(col_lo.size()); }
+  std::size_t count() const { return rows() == 0 ? 0 : row_start.back() + row_width(rows() - 1); }
+  std::size_t row_width(int r) const {
+    return static_cast<std::size_t>(col_hi[static_cast<std::size_t>(r)] -
+                                    col_lo[static_cast<std::size_t>(r)]);
+  }
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  // Index of full-raster cell (col, row) in the stored arrays; npos when it was not read.
+  std::size_t index(long col, long row) const {
+    const long r = row - y0;
+    if (r < 0 || r >= rows()) return npos;
+    const auto ur = static_cast<std::size_t>(r);
+    if (col < col_lo[ur] || col >= col_hi[ur]) return npos;
+    return row_start[ur] + static_cast<std::size_t>(col - col_lo[ur]);
+  }
+};
+
+// The source raster's cells read, sampled as GDAL-based tools read it: bilinear between cell
+// centres in the raster's own CRS (pixel coordinate p lies between centres floor(p - 0.5) and one
+// more). Local km -> projected (GeoFrame) -> raster CRS (PROJ, batched) -> pixel. Heights in km.
 // Thread-safe: the PROJ transform is serialised.
 class SourceRaster {
  public:
+  // heights_km and void_id hold one value per cell of `cells`.
   SourceRaster(const GeoFrame& frame, std::unique_ptr<detail::GdalTransform> to_source,
-               const double inv_geotransform[6], int x0, int y0, int cols, int rows,
-               std::vector<double> heights_km, std::vector<std::int32_t> void_id,
-               std::vector<VoidInfo> voids, double cell_area_m2, std::string source);
+               const double inv_geotransform[6], SourceCells cells, std::vector<double> heights_km,
+               std::vector<std::int32_t> void_id, std::vector<VoidInfo> voids, double cell_area_m2,
+               std::string source);
   ~SourceRaster();
   SourceRaster(const SourceRaster&) = delete;
   SourceRaster& operator=(const SourceRaster&) = delete;
@@ -122,7 +160,8 @@ class SourceRaster {
   // Heights under n local points (a void's cells hold its stated bound, or a placeholder when its
   // ground is unknown); void_out (optional) gets, per point, the id of a void among the four
   // cells of its bilinear support (one of unknown ground first, else the largest), -1 when all
-  // four are valid.
+  // four are valid. A point whose support was not read (outside the planning region) gets the
+  // height of the nearest cells read and the id of a void of unknown ground (VoidInfo::unread).
   void sample(int n, const double* x_km, const double* y_km, double* z_km,
               std::int32_t* void_out = nullptr) const;
   double height_km(double x_km, double y_km) const;
@@ -133,7 +172,7 @@ class SourceRaster {
   const VoidInfo& void_info(std::int32_t id) const { return voids_[static_cast<std::size_t>(id)]; }
   bool void_unknown(std::int32_t id) const { return !void_info(id).ground_max_m.has_value(); }
   double cell_area_m2() const { return cell_area_m2_; }
-  bool has_voids() const { return !voids_.empty(); }
+  bool has_voids() const { return unread_id_ > 0; }  // voids of the file among the cells read
   const std::string& source() const { return source_; }
 
  private:
@@ -141,10 +180,11 @@ class SourceRaster {
   std::unique_ptr<detail::GdalTransform> to_source_;
   mutable std::mutex mutex_;
   double inv_[6];
-  int x0_, y0_, cols_, rows_;  // window origin and size in source pixels
-  std::vector<double> z_km_;   // window heights, row-major; voids as sample() says
+  SourceCells cells_;
+  std::vector<double> z_km_;  // per cell read; voids as sample() says
   std::vector<std::int32_t> void_id_;
-  std::vector<VoidInfo> voids_;
+  std::vector<VoidInfo> voids_;  // the file's voids, then the unread cells' (unread_id_)
+  std::int32_t unread_id_;
   double cell_area_m2_;
   std::string source_;
 };
