@@ -4,8 +4,10 @@
 // time, a VRT over them (the equivalent of the list, for comparison), and geo scenarios of S-T
 // routes of the given lengths across the tile seams, over the list of the four tiles. The relief is
 // a sum of hashed value-noise octaves, half of them folded into ridges (1 - |n|): the same files on
-// every machine, nothing committed.
-//   uavplan_make_mosaic DIR [--third] [--routes 25,50,100,150]
+// every machine, nothing committed. With --flight linear|early the routes carry a fixed wing's
+// vehicle.flight (the path as flown, docs/real-terrain.md) with that altitude rule, written as
+// route_<km>km_flight_<rule>.json beside the tiles, so the routes without it stay as they were.
+//   uavplan_make_mosaic DIR [--third] [--routes 25,50,100,150] [--flight linear|early]
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 
@@ -93,52 +95,76 @@ std::string write_tile(const std::string& dir, int lon0, int lat0, int cells) {
 // climb, so it is 4 (11.3 deg), still within the 20 deg climb and 15 deg dive limits.
 constexpr int kLambdaZ = 4;
 
-nlohmann::json route(const std::vector<std::string>& tiles, double length_km) {
+// A survey fixed wing cruising at 20 m/s airspeed (such aircraft cruise at about 15-25 m/s) banking
+// at most 30 deg in a mission turn: well inside the autopilots' roll limits (PX4 FW_R_LIM 50 deg,
+// ArduPilot ROLL_LIMIT_DEG 45 deg by default), leaving the rest for gusts and wind. R = v^2 / (g
+// tan(bank)) = 70.65 m, so a 45 deg turn (the routes' max_turn_deg) cuts d = R tan(22.5 deg) = 29.3
+// m of each leg, well within the 1 km planes' legs.
+nlohmann::json fixed_wing(const std::string& altitude) {
+  return {{"type", "fixed_wing"},
+          {"cruise_speed_mps", 20},
+          {"takeoff", false},
+          {"flight", {{"bank_deg", 30}, {"altitude", altitude}}}};
+}
+
+// flight_altitude: empty for no vehicle section (the polyline is judged), else the flight model's
+// altitude rule.
+nlohmann::json route(const std::vector<std::string>& tiles, double length_km,
+                     const std::string& flight_altitude) {
   const double half_deg_lat = length_km / 2 / 111.32 / std::sqrt(2.0);
   const double half_deg_lon = half_deg_lat / std::cos(46.0 * M_PI / 180.0);
-  return {{"name", "synthetic-" + std::to_string(static_cast<int>(length_km)) + "km"},
-          {"terrain", {{"kind", "geo_raster"}, {"path", tiles}, {"nodata", "error"}}},
-          {"frame", {{"stage_axis", "s_to_t"}, {"corridor_half_width_m", 600}, {"margin_m", 200}}},
-          {"threats",
-           {{"gaussian_peaks", nlohmann::json::array()},
-            {"no_fly_cylinders", nlohmann::json::array()}}},
-          {"start",
-           {{"lon_deg", 7.0 - half_deg_lon},
-            {"lat_deg", 46.0 - half_deg_lat},
-            {"alt_m", 80},
-            {"alt_ref", "agl"}}},
-          {"target",
-           {{"lon_deg", 7.0 + half_deg_lon},
-            {"lat_deg", 46.0 + half_deg_lat},
-            {"alt_m", 80},
-            {"alt_ref", "agl"}}},
-          {"lattice",
-           {{"n", "auto"},
-            {"h_x_m", 1000},
-            {"h_y_m", 200},
-            {"h_z_m", 50},
-            {"lambda_y", 2},
-            {"lambda_z", kLambdaZ}}},
-          {"constraints",
-           {{"min_segment_m", 500},
-            {"max_turn_deg", 45},
-            {"max_climb_deg", 20},
-            {"max_dive_deg", 15},
-            {"clearance_m", 80},
-            {"z_max_m", 4500},
-            {"sampling_step_m", 30}}},
-          {"cost", {{"w1", 0.2}, {"w2", 0.8}}}};
+  nlohmann::json j = {
+      {"name", "synthetic-" + std::to_string(static_cast<int>(length_km)) + "km"},
+      {"terrain", {{"kind", "geo_raster"}, {"path", tiles}, {"nodata", "error"}}},
+      {"frame", {{"stage_axis", "s_to_t"}, {"corridor_half_width_m", 600}, {"margin_m", 200}}},
+      {"threats",
+       {{"gaussian_peaks", nlohmann::json::array()},
+        {"no_fly_cylinders", nlohmann::json::array()}}},
+      {"start",
+       {{"lon_deg", 7.0 - half_deg_lon},
+        {"lat_deg", 46.0 - half_deg_lat},
+        {"alt_m", 80},
+        {"alt_ref", "agl"}}},
+      {"target",
+       {{"lon_deg", 7.0 + half_deg_lon},
+        {"lat_deg", 46.0 + half_deg_lat},
+        {"alt_m", 80},
+        {"alt_ref", "agl"}}},
+      {"lattice",
+       {{"n", "auto"},
+        {"h_x_m", 1000},
+        {"h_y_m", 200},
+        {"h_z_m", 50},
+        {"lambda_y", 2},
+        {"lambda_z", kLambdaZ}}},
+      {"constraints",
+       {{"min_segment_m", 500},
+        {"max_turn_deg", 45},
+        {"max_climb_deg", 20},
+        {"max_dive_deg", 15},
+        {"clearance_m", 80},
+        {"z_max_m", 4500},
+        {"sampling_step_m", 30}}},
+      {"cost", {{"w1", 0.2}, {"w2", 0.8}}}};
+  if (!flight_altitude.empty()) {
+    j["name"] = j["name"].get<std::string>() + "-flight-" + flight_altitude;
+    j["vehicle"] = fixed_wing(flight_altitude);
+  }
+  return j;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s DIR [--third] [--routes 25,50,100,150]\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s DIR [--third] [--routes 25,50,100,150] [--flight linear|early]\n",
+                 argv[0]);
     return 2;
   }
   const std::string dir = argv[1];
   bool third = false;
+  std::string flight;  // the altitude rule of the routes' vehicle.flight; empty: none
   std::vector<double> routes = {25, 50, 100, 150};
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -148,6 +174,12 @@ int main(int argc, char** argv) {
       routes.clear();
       std::stringstream list(argv[++i]);
       for (std::string v; std::getline(list, v, ',');) routes.push_back(std::stod(v));
+    } else if (a == "--flight" && i + 1 < argc) {
+      flight = argv[++i];
+      if (flight != "linear" && flight != "early") {
+        std::fprintf(stderr, "--flight: %s: expected linear or early\n", flight.c_str());
+        return 2;
+      }
     } else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -169,12 +201,12 @@ int main(int argc, char** argv) {
   if (v == nullptr || failed) return 1;
   GDALClose(v);
   for (const double km : routes) {
-    const std::string path =
-        (std::filesystem::path(dir) / ("route_" + std::to_string(static_cast<int>(km)) + "km.json"))
-            .string();
+    const std::string stem = "route_" + std::to_string(static_cast<int>(km)) + "km" +
+                             (flight.empty() ? "" : "_flight_" + flight);
+    const std::string path = (std::filesystem::path(dir) / (stem + ".json")).string();
     std::vector<std::string> names;
     for (const std::string& t : tiles) names.push_back(std::filesystem::path(t).filename());
-    std::ofstream(path) << route(names, km).dump(2) << '\n';
+    std::ofstream(path) << route(names, km, flight).dump(2) << '\n';
     std::printf("%s\n", path.c_str());
   }
   return 0;
