@@ -597,7 +597,7 @@ double needed_mib(const std::string& msg) {
 
 TEST_F(LimitsCli, GeoPlanningGridIsRefusedBeforeItIsAllocated) {
   // The planning grid was outside --max-memory: at 8M with a 2 m grid a geo plan exited 0 at
-  // 268 MB. The grid is now estimated (56 B a node) and refused before any of it exists.
+  // 268 MB. The grid is now estimated (32 B a node) and refused before any of it exists.
   UAVPLAN_REQUIRE_DATA();
   json g = geo_test::geo_scenario(geo_test::data_file("srtmgl3_boulder_co.asc"), -105.53, 40.12,
                                   -105.49, 40.15, 3800);
@@ -612,8 +612,8 @@ TEST_F(LimitsCli, GeoPlanningGridIsRefusedBeforeItIsAllocated) {
   EXPECT_TRUE(contains(refused.err, "8.0 MiB")) << refused.err;
   EXPECT_TRUE(contains(refused.err, "terrain.cell_m (coarser)")) << refused.err;
   const double grid_mib = needed_mib(refused.err);
-  // About 5 km x 1.4 km of nodes 1 m apart, 56 B each.
-  EXPECT_GT(grid_mib, 250.0) << refused.err;
+  // About 5 km x 1.2 km of nodes 1 m apart, 32 B each.
+  EXPECT_GT(grid_mib, 150.0) << refused.err;
   EXPECT_LT(refused.peak_mib, grid_mib / 3.0) << "refused after allocating: " << refused.err;
 
   // A grid that fits plans, and really takes about what was estimated.

@@ -684,31 +684,44 @@ struct Window {
   int x0, y0, w, h;
 };
 
-// The boxes and their bounding window, refused unless the raster holds it.
-std::vector<Box> footprint_boxes(const PlanningGrid& g, const std::vector<double>& P,
-                                 const std::vector<double>& L, const Pads& pad,
-                                 const GdalRaster& ds, const GeoRasterOptions& options,
-                                 const std::string& path, Window& window) {
-  std::vector<Box> boxes(g.nodes());
+// Node i's box, from the pixel coordinates of the nodes around it (computed when asked, so that
+// no box is stored: a grid of 10^7 nodes would hold 320 MB of them).
+class FootprintBoxes {
+ public:
+  FootprintBoxes(const PlanningGrid& g, const std::vector<double>& P, const std::vector<double>& L,
+                 const Pads& pad)
+      : g_(g), P_(P), L_(L), pad_(pad) {}
+  std::size_t size() const { return g_.nodes(); }
+  Box operator[](std::size_t i) const {
+    const int r = static_cast<int>(i / static_cast<std::size_t>(g_.cols));
+    const int c = static_cast<int>(i % static_cast<std::size_t>(g_.cols));
+    double p_lo = std::numeric_limits<double>::infinity(), p_hi = -p_lo, l_lo = p_lo, l_hi = -p_lo;
+    for (int rr = std::max(0, r - 1); rr <= std::min(g_.rows - 1, r + 1); ++rr) {
+      for (int cc = std::max(0, c - 1); cc <= std::min(g_.cols - 1, c + 1); ++cc) {
+        const std::size_t k = static_cast<std::size_t>(rr) * g_.cols + cc;
+        p_lo = std::min(p_lo, P_[k]), p_hi = std::max(p_hi, P_[k]);
+        l_lo = std::min(l_lo, L_[k]), l_hi = std::max(l_hi, L_[k]);
+      }
+    }
+    return {p_lo - pad_.p - 0.5, p_hi + pad_.p - 0.5, l_lo - pad_.l - 0.5, l_hi + pad_.l - 0.5};
+  }
+
+ private:
+  const PlanningGrid& g_;
+  const std::vector<double>& P_;
+  const std::vector<double>& L_;
+  Pads pad_;
+};
+
+// The bounding window of the boxes, refused unless the raster holds it.
+Window footprint_window(const FootprintBoxes& boxes, const GdalRaster& ds,
+                        const GeoRasterOptions& options, const std::string& path) {
   long gi0 = std::numeric_limits<long>::max(), gj0 = gi0, gi1 = std::numeric_limits<long>::min(),
        gj1 = gi1;
-  for (int r = 0; r < g.rows; ++r) {
-    for (int c = 0; c < g.cols; ++c) {
-      double p_lo = std::numeric_limits<double>::infinity(), p_hi = -p_lo, l_lo = p_lo,
-             l_hi = -p_lo;
-      for (int rr = std::max(0, r - 1); rr <= std::min(g.rows - 1, r + 1); ++rr) {
-        for (int cc = std::max(0, c - 1); cc <= std::min(g.cols - 1, c + 1); ++cc) {
-          const std::size_t k = static_cast<std::size_t>(rr) * g.cols + cc;
-          p_lo = std::min(p_lo, P[k]), p_hi = std::max(p_hi, P[k]);
-          l_lo = std::min(l_lo, L[k]), l_hi = std::max(l_hi, L[k]);
-        }
-      }
-      Box& b = boxes[static_cast<std::size_t>(r) * g.cols + c];
-      b.fx0 = p_lo - pad.p - 0.5, b.fx1 = p_hi + pad.p - 0.5;
-      b.fy0 = l_lo - pad.l - 0.5, b.fy1 = l_hi + pad.l - 0.5;
-      gi0 = std::min(gi0, b.col0()), gi1 = std::max(gi1, b.col1());
-      gj0 = std::min(gj0, b.row0()), gj1 = std::max(gj1, b.row1());
-    }
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const Box b = boxes[i];
+    gi0 = std::min(gi0, b.col0()), gi1 = std::max(gi1, b.col1());
+    gj0 = std::min(gj0, b.row0()), gj1 = std::max(gj1, b.row1());
   }
   const int src_cols = ds.cols(), src_rows = ds.rows();
   if (gi0 < 0 || gj0 < 0 || gi1 > src_cols - 1 || gj1 > src_rows - 1) {
@@ -719,9 +732,8 @@ std::vector<Box> footprint_boxes(const PlanningGrid& g, const std::vector<double
                    ".." + std::to_string(gj1) + " of 0.." + std::to_string(src_cols - 1) +
                    " x 0.." + std::to_string(src_rows - 1));
   }
-  window = {static_cast<int>(gi0), static_cast<int>(gj0), static_cast<int>(gi1 - gi0) + 1,
-            static_cast<int>(gj1 - gj0) + 1};
-  return boxes;
+  return {static_cast<int>(gi0), static_cast<int>(gj0), static_cast<int>(gi1 - gi0) + 1,
+          static_cast<int>(gj1 - gj0) + 1};
 }
 
 // The cells the boxes need, row by row: per row of the window, from the least to the greatest
@@ -729,13 +741,14 @@ std::vector<Box> footprint_boxes(const PlanningGrid& g, const std::vector<double
 // support spans two columns of two rows; every box gives its rows that, and a pair of rows no one
 // box spans is widened to the union of the two), so SourceRaster::sample finds a support in any
 // pair.
-SourceCells cells_of_boxes(const std::vector<Box>& boxes, const Window& w) {
+SourceCells cells_of_boxes(const FootprintBoxes& boxes, const Window& w) {
   SourceCells out;
   out.y0 = w.y0;
   const auto rows = static_cast<std::size_t>(w.h);
   out.col_lo.assign(rows, std::numeric_limits<int>::max());
   out.col_hi.assign(rows, std::numeric_limits<int>::min());
-  for (const Box& b : boxes) {
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const Box b = boxes[k];
     const auto c0 = static_cast<int>(b.col0()), c1 = static_cast<int>(b.col1()) + 1;
     for (long r = b.row0(); r <= b.row1(); ++r) {
       const auto i = static_cast<std::size_t>(r - w.y0);
@@ -1045,7 +1058,7 @@ double source_at(const SourceWindow& src, double p, double l) {
 // any void gets kNoFloorKm below every altitude, since a void's ground has no lower bound.
 constexpr double kNoFloorKm = -10.0;
 
-std::vector<double> upper_envelope(const std::vector<Box>& boxes, const std::vector<double>& P,
+std::vector<double> upper_envelope(const FootprintBoxes& boxes, const std::vector<double>& P,
                                    const std::vector<double>& L, const SourceWindow& src,
                                    const GeoRasterOptions& options, GeoRasterInfo& info,
                                    std::vector<double>* floor_out) {
@@ -1108,8 +1121,8 @@ GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame&
   std::vector<double> P, L;
   trace_nodes(grid, frame, *to_src, inv, path, P, L);
   const Pads pads = footprint_pads(grid, P, L, info.cell_m, options.track_tolerance_m);
-  Window window{};
-  const std::vector<Box> boxes = footprint_boxes(grid, P, L, pads, *r.ds, options, path, window);
+  const FootprintBoxes boxes(grid, P, L, pads);
+  const Window window = footprint_window(boxes, *r.ds, options, path);
   SourceCells cells = cells_of_boxes(boxes, window);
   check_cells_in_tiles(r, cells);
   info.source_box_cells = static_cast<long long>(window.w) * window.h;

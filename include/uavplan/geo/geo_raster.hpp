@@ -65,8 +65,9 @@ struct GeoRasterOptions {
 };
 
 // Bytes a planning-grid node takes while the grid is built: its source pixel coordinates (16),
-// its footprint box (32) and its height (8).
-constexpr double kGeoGridBytesPerNode = 56.0;
+// its height (8) and its lower-envelope height (8, counted whether asked for or not). Its
+// footprint box is computed when needed, not stored.
+constexpr double kGeoGridBytesPerNode = 32.0;
 // Bytes a source cell read takes while it is read and filled: heights (8), void labels (4), the
 // valid mask and its copy (2), the no-data fill's queue or stack (8) and GDAL's decoded block of
 // it (8, a Float64 band at most). The rows are read a chunk at a time (SourceCells' bounding box
