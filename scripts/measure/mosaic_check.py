@@ -52,6 +52,10 @@ r = json.loads(result.read_text())
 figures = (f"{route.name} {' '.join(options) or '(default)'}: exit {plan.returncode}, "
            f"{r.get('status')}, wall {float(wall):.2f} s, cpu {float(user) + float(system):.2f} s, "
            f"peak {int(peak_kib) / 1024:.0f} MiB")
+raster = r.get("geo", {}).get("raster", {})
+if "source_cells_read" in raster:
+    figures += (f", source cells read {raster['source_cells_read']} of their box's "
+                f"{raster['source_box_cells']}")
 if plan.returncode != 0:
     print(figures + f": {r.get('message', '')}")
     sys.exit(1)

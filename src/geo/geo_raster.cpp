@@ -777,14 +777,16 @@ SourceCells cells_of_boxes(const FootprintBoxes& boxes, const Window& w) {
   return out;
 }
 
+[[noreturn]] void cell_not_read(long col, long row) {
+  throw std::logic_error("source cell (column " + std::to_string(col) + ", row " +
+                         std::to_string(row) + ") is needed but was not read");
+}
+
 // The index of a cell the construction guarantees was read (a footprint box's, or a neighbour
 // in the band); a miss is a defect of this file, never a height to guess.
-std::size_t read_index(const SourceCells& cells, long col, long row) {
+inline std::size_t read_index(const SourceCells& cells, long col, long row) {
   const std::size_t k = cells.index(col, row);
-  if (k == SourceCells::npos) {
-    throw std::logic_error("source cell (column " + std::to_string(col) + ", row " +
-                           std::to_string(row) + ") is needed but was not read");
-  }
+  if (k == SourceCells::npos) cell_not_read(col, row);
   return k;
 }
 
@@ -1015,12 +1017,16 @@ BoxExtremes box_extremes(const SourceWindow& src, const Box& b) {
   for (long j = r0; j <= r1; ++j) {
     const double ty0 = std::max(b.fy0, static_cast<double>(j)) - j;
     const double ty1 = std::min(b.fy1, j + 1.0) - j;
+    // The cells' corners: columns c0 .. c1 + 1 of rows j and j + 1, all read (cells_of_boxes);
+    // a row's cells are contiguous, so its two ends were read and so was all between.
+    const std::size_t top0 = read_index(sc, c0, j), bottom0 = read_index(sc, c0, j + 1);
+    read_index(sc, c1 + 1, j);
+    read_index(sc, c1 + 1, j + 1);
     for (long k = c0; k <= c1; ++k) {
       const double tx0 = std::max(b.fx0, static_cast<double>(k)) - k;
       const double tx1 = std::min(b.fx1, k + 1.0) - k;
-      // The cell's corners: (k, j), (k + 1, j) and the two below, all read (cells_of_boxes).
-      const std::size_t q0 = read_index(sc, k, j), q1 = read_index(sc, k, j + 1);
-      read_index(sc, k + 1, j + 1);
+      const std::size_t q0 = top0 + static_cast<std::size_t>(k - c0);
+      const std::size_t q1 = bottom0 + static_cast<std::size_t>(k - c0);
       const double z00 = z[q0], z10 = z[q0 + 1], z01 = z[q1], z11 = z[q1 + 1];
       auto at = [&](double tx, double ty) {
         return z00 + (z10 - z00) * tx + (z01 - z00) * ty + (z11 - z10 - z01 + z00) * tx * ty;
