@@ -131,12 +131,12 @@ TEST(Counts, TinyGeoCellIsRefusedNotWrapped) {
   EXPECT_TRUE(contains(msg, "planning grid (")) << msg;
   EXPECT_TRUE(contains(msg, "needs about")) << msg;
   EXPECT_FALSE(contains(msg, "off the map")) << msg;
-  // Past a raised limit the index rule holds: 14174 x 3431 nodes at 0.35 m (2.5 GiB).
-  g["terrain"]["cell_m"] = 0.35;
+  // Past a raised limit the index rule holds: 99201 x 24001 nodes at 0.05 m (71 GiB).
+  g["terrain"]["cell_m"] = 0.05;
   ProblemOptions raised;
-  raised.max_memory_bytes = std::uint64_t{64} << 30;
+  raised.max_memory_bytes = std::uint64_t{1} << 40;
   const std::string cap = error_of([&] { Problem::build(scenario_from_json(g), raised); });
-  EXPECT_TRUE(contains(cap, "more than 4e7")) << cap;
+  EXPECT_TRUE(contains(cap, "more than 2147483647")) << cap;
 }
 
 // ---------------------------------------------------------------------------------------------

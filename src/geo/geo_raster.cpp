@@ -596,10 +596,12 @@ PlanningGrid planning_grid(const Extent& region, const GeoRasterOptions& options
                    " nodes at terrain.cell_m = " + format_number(info.cell_m) + " m, " +
                    format_number(kGeoGridBytesPerNode) + " B a node)",
                kGeoSizeKeys);
-  if (!(cols_d * rows_d <= 4e7)) {
+  // The nodes are traced in one PROJ batch, counted in int.
+  constexpr double kMaxNodes = std::numeric_limits<int>::max();
+  if (!(cols_d * rows_d <= kMaxNodes)) {
     fail(path, "the planning grid would have " + format_number(cols_d) + " x " +
-                   format_number(rows_d) +
-                   " cells (more than 4e7) at terrain.cell_m = " + format_number(info.cell_m) +
+                   format_number(rows_d) + " cells (more than " + format_number(kMaxNodes) +
+                   ") at terrain.cell_m = " + format_number(info.cell_m) +
                    "; choose a coarser terrain.cell_m or a smaller corridor");
   }
   return {x0, y0, cell_km, static_cast<int>(cols_d), static_cast<int>(rows_d)};
