@@ -253,34 +253,51 @@ void write_tile(const std::string& path, double lon0, bool ridge) {
                        });
 }
 
-// The two tiles side by side as one array, read with GDAL tile by tile (the reader's own join).
+// Tiles on one grid joined into one array by the reader itself, each read with GDAL on its own
+// (the reader checks that they share the cell size and lie whole cells apart); cells that no
+// tile holds are NaN, so a sample whose support reaches them is NaN.
 class JoinedTiles {
  public:
-  JoinedTiles(const std::string& west, const std::string& east) {
-    std::unique_ptr<GDALDataset> a(static_cast<GDALDataset*>(GDALOpen(west.c_str(), GA_ReadOnly)));
-    std::unique_ptr<GDALDataset> b(static_cast<GDALDataset*>(GDALOpen(east.c_str(), GA_ReadOnly)));
-    double gb[6];
-    a->GetGeoTransform(gt_);
-    b->GetGeoTransform(gb);
-    rows_ = a->GetRasterYSize();
-    const int ca = a->GetRasterXSize(), cb = b->GetRasterXSize();
-    EXPECT_EQ(b->GetRasterYSize(), rows_);
-    EXPECT_NEAR(gb[0], gt_[0] + ca * gt_[1], 1e-12);  // B starts where A ends: one grid
-    EXPECT_EQ(gb[1], gt_[1]);
-    EXPECT_EQ(gb[3], gt_[3]);
-    cols_ = ca + cb;
-    z_.resize(static_cast<std::size_t>(cols_) * rows_);
-    std::vector<double> ta(static_cast<std::size_t>(ca) * rows_),
-        tb(static_cast<std::size_t>(cb) * rows_);
-    EXPECT_EQ(a->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, ca, rows_, ta.data(), ca, rows_,
-                                            GDT_Float64, 0, 0, nullptr),
-              CE_None);
-    EXPECT_EQ(b->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, cb, rows_, tb.data(), cb, rows_,
-                                            GDT_Float64, 0, 0, nullptr),
-              CE_None);
-    for (int r = 0; r < rows_; ++r) {
-      for (int c = 0; c < ca; ++c) at(c, r) = ta[static_cast<std::size_t>(r) * ca + c];
-      for (int c = 0; c < cb; ++c) at(ca + c, r) = tb[static_cast<std::size_t>(r) * cb + c];
+  explicit JoinedTiles(const std::vector<std::string>& paths) {
+    struct Tile {
+      std::vector<double> z;
+      int cols, rows;
+      double gt[6];
+    };
+    std::vector<Tile> tiles;
+    for (const std::string& path : paths) {
+      std::unique_ptr<GDALDataset> ds(
+          static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+      Tile t;
+      ds->GetGeoTransform(t.gt);
+      t.cols = ds->GetRasterXSize(), t.rows = ds->GetRasterYSize();
+      t.z.resize(static_cast<std::size_t>(t.cols) * t.rows);
+      EXPECT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, t.cols, t.rows, t.z.data(), t.cols,
+                                               t.rows, GDT_Float64, 0, 0, nullptr),
+                CE_None);
+      tiles.push_back(std::move(t));
+    }
+    std::copy(tiles[0].gt, tiles[0].gt + 6, gt_);
+    for (const Tile& t : tiles)
+      gt_[0] = std::min(gt_[0], t.gt[0]), gt_[3] = std::max(gt_[3], t.gt[3]);
+    std::vector<std::array<int, 2>> origin;
+    for (const Tile& t : tiles) {
+      EXPECT_EQ(t.gt[1], gt_[1]);
+      EXPECT_EQ(t.gt[5], gt_[5]);
+      const double ox = (t.gt[0] - gt_[0]) / gt_[1], oy = (t.gt[3] - gt_[3]) / gt_[5];
+      EXPECT_NEAR(ox, std::round(ox), 1e-6);  // one grid
+      EXPECT_NEAR(oy, std::round(oy), 1e-6);
+      origin.push_back({static_cast<int>(std::lround(ox)), static_cast<int>(std::lround(oy))});
+      cols_ = std::max(cols_, origin.back()[0] + t.cols);
+      rows_ = std::max(rows_, origin.back()[1] + t.rows);
+    }
+    z_.assign(static_cast<std::size_t>(cols_) * rows_, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < tiles.size(); ++i) {
+      const Tile& t = tiles[i];
+      for (int r = 0; r < t.rows; ++r) {
+        for (int c = 0; c < t.cols; ++c)
+          at(origin[i][0] + c, origin[i][1] + r) = t.z[static_cast<std::size_t>(r) * t.cols + c];
+      }
     }
   }
   double ground_m(double lon, double lat) const {
@@ -300,6 +317,21 @@ class JoinedTiles {
   int cols_ = 0, rows_ = 0;
   std::vector<double> z_;
 };
+
+// f(lon, lat, altitude) every metre along each leg of the mission (lon/lat and altitude linear).
+template <class F>
+void walk_every_metre(const std::vector<LonLatAlt>& wp, F&& f) {
+  for (std::size_t i = 0; i + 1 < wp.size(); ++i) {
+    double e, n;
+    east_north_m(wp[i], wp[i + 1], e, n);
+    const int m = std::max(1, static_cast<int>(std::ceil(std::hypot(e, n))));
+    for (int k = 0; k <= m; ++k) {
+      const double t = static_cast<double>(k) / m;
+      f(wp[i].lon + (wp[i + 1].lon - wp[i].lon) * t, wp[i].lat + (wp[i + 1].lat - wp[i].lat) * t,
+        wp[i].alt + (wp[i + 1].alt - wp[i].alt) * t);
+    }
+  }
+}
 
 // The seam route planned over `path` (the VRT, or the list of the two tiles), exported and
 // checked every metre by the independent reader over the two tiles joined by hand.
@@ -323,23 +355,16 @@ SeamRoute plan_seam_route(const json& path, bool allow_remote, const std::string
   const std::vector<LonLatAlt> wp =
       read_geojson_line(export_geojson(problem, out.result, dir, "seam"));
   EXPECT_EQ(wp.size(), out.result.nodes.size());
-  const JoinedTiles ground(west, east);
-  for (std::size_t i = 0; i + 1 < wp.size(); ++i) {
-    double e, n;
-    east_north_m(wp[i], wp[i + 1], e, n);
-    const int m = std::max(1, static_cast<int>(std::ceil(std::hypot(e, n))));
-    for (int k = 0; k <= m; ++k, ++out.samples) {
-      const double t = static_cast<double>(k) / m;
-      const double lon = wp[i].lon + (wp[i + 1].lon - wp[i].lon) * t;
-      const double lat = wp[i].lat + (wp[i + 1].lat - wp[i].lat) * t;
-      const double above = wp[i].alt + (wp[i + 1].alt - wp[i].alt) * t - ground.ground_m(lon, lat);
-      out.lowest_m = std::min(out.lowest_m, above);
-      // The ridge: cells 3..8 of the east tile (centres 7.05 + (c + 0.5) * 0.05 / 300).
-      if (lon > 7.05 + 3.5 * 0.05 / 300 && lon < 7.05 + 7.5 * 0.05 / 300) {
-        out.over_ridge_m = std::min(out.over_ridge_m, above);
-      }
+  const JoinedTiles ground({west, east});
+  walk_every_metre(wp, [&](double lon, double lat, double alt) {
+    const double above = alt - ground.ground_m(lon, lat);
+    ++out.samples;
+    out.lowest_m = std::min(out.lowest_m, above);
+    // The ridge: cells 3..8 of the east tile (centres 7.05 + (c + 0.5) * 0.05 / 300).
+    if (lon > 7.05 + 3.5 * 0.05 / 300 && lon < 7.05 + 7.5 * 0.05 / 300) {
+      out.over_ridge_m = std::min(out.over_ridge_m, above);
     }
-  }
+  });
   return out;
 }
 
@@ -391,6 +416,45 @@ TEST(TileSeam, AListOfTilesIsClearOverBothTiles) {
   const SeamTiles t;
   expect_clear_across_the_seam(
       plan_seam_route(json::array({t.west, t.east}), false, t.west, t.east, t.dir));
+}
+
+// Three tiles of an L (the south-east one missing) and a route from the north-east tile to the
+// south-west one through the north-west: the bounding box of the cells under the corridor reaches
+// into the missing tile, the cells themselves do not, so the route plans (the gap rule is the
+// cells read, row by row) and stays clear over the three tiles by the independent reader, which
+// finds no sample whose support reaches the missing tile (it would read NaN there).
+TEST(TileSeam, ACorridorBesideAMissingTilePlansWhenItsCellsAreInTiles) {
+  uavplan_test::TempDir dir("ltiles");
+  GDALAllRegister();
+  auto tile = [&](const std::string& name, double lon0, double lat_top) {
+    const std::string path = dir.file(name);
+    write_geographic_tif(path, 300, {lon0, 0.05 / 300, 0.0, lat_top, 0.0, -0.05 / 300},
+                         [](int c, int r) { return 400.0 + 40.0 * std::sin(0.05 * c + 0.03 * r); });
+    return path;
+  };
+  const std::vector<std::string> tiles = {tile("nw.tif", 7.0, 46.05), tile("ne.tif", 7.05, 46.05),
+                                          tile("sw.tif", 7.0, 46.0)};
+  json j = geo_scenario("", 7.06, 46.04, 7.01, 45.99, 1500, 50);
+  j["terrain"]["path"] = tiles;
+  const Problem problem = Problem::build(scenario_from_json(j));
+  const GeoRasterInfo& info = problem.geo_raster_info();
+  EXPECT_LT(info.source_cells_read * 2, info.source_box_cells);
+  const PlanResult r = make_planner("astar")->plan(problem, PlanRequest{});
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  const JoinedTiles ground(tiles);
+  double lowest = std::numeric_limits<double>::infinity();
+  long samples = 0;
+  walk_every_metre(read_geojson_line(export_geojson(problem, r, dir, "l")),
+                   [&](double lon, double lat, double alt) {
+                     const double g = ground.ground_m(lon, lat);
+                     ASSERT_FALSE(std::isnan(g))
+                         << "a sample over the missing tile at " << lon << ", " << lat;
+                     lowest = std::min(lowest, alt - g);
+                     ++samples;
+                   });
+  EXPECT_GT(samples, 6000);  // the 6.8 km route, every metre
+  EXPECT_GE(lowest, 50.0 - 1e-3);
+  EXPECT_NEAR(lowest, r.evaluation.source_min_clearance_km * 1e3, 0.01);
 }
 
 TEST(TileSeam, TheListPlansWhatTheEquivalentVrtPlans) {
