@@ -303,6 +303,9 @@ TEST_P(FlownPath, FixedWingArcsClearTheSourceDem) {
   EXPECT_GT(f.samples, 100);
   EXPECT_EQ(f.below, 0) << c.label << ": flown min clearance " << f.min_clearance_m << " m";
   EXPECT_GE(f.min_clearance_m, clearance_m - 1e-3) << c.label;
+  // The evaluator's source check follows the same flown path (arcs included), so its lowest
+  // sample is the reader's, up to their sampling steps.
+  EXPECT_NEAR(r.evaluation.source_min_clearance_km * 1e3, f.min_clearance_m, 0.05) << c.label;
   // The mission carries each interior corner's d = R tan(turn / 2) (rounded down to the cm) as
   // waypoint param 2, and eval of it, with the model, passes.
   uavplan_test::TempDir dir("flight_fw");

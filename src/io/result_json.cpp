@@ -75,6 +75,7 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
                            {"min_clearance_m", finite_or_null(e.source_min_clearance_km * 1e3)},
                            {"worst_segment", e.source_worst_segment},
                            {"worst_t", e.source_worst_t},
+                           {"worst_corner", e.source_worst_corner},
                            // z - ground - clearance over real cells: the guarantee's price.
                            {"excess_median_m", finite_or_null(e.source_excess_median_km * 1e3)},
                            {"excess_max_m", finite_or_null(e.source_excess_max_km * 1e3)}};

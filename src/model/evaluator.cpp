@@ -93,11 +93,132 @@ void excess_figures(std::vector<double>& excess, Evaluation& ev) {
   ev.source_excess_max_km = *std::max_element(excess.begin(), excess.end());
 }
 
+// The path as flown, for the source check: with a turn radius, each leg between the tangent
+// points of its corners and each corner along its arc (FlownCorner, corner_arc); otherwise (no
+// flight model; an acceptance radius, whose path may be anywhere within its radius of the corner;
+// or a corner too sharp for its legs, a corner violation already) the legs through the waypoints.
+struct FlownLegs {
+  bool arcs = false;
+  std::vector<FlownCorner> corners;  // per node; interior nodes only
+};
+
+FlownLegs flown_legs(const FlightModel* flight, const Trajectory& nodes) {
+  FlownLegs out;
+  if (flight == nullptr || flight->corner != CornerRule::turn_radius || nodes.size() < 3) {
+    return out;
+  }
+  out.corners.resize(nodes.size());
+  for (std::size_t i = 1; i + 1 < nodes.size(); ++i) {
+    out.corners[i] = flown_corner(*flight, nodes[i - 1], nodes[i], nodes[i + 1]);
+    if (!std::isfinite(out.corners[i].d_km)) return {};
+  }
+  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+    const double d0 = i > 0 ? out.corners[i].d_km : 0.0;
+    const double d1 = i + 2 < nodes.size() ? out.corners[i + 1].d_km : 0.0;
+    if (d0 + d1 > horizontal_distance(nodes[i], nodes[i + 1])) return {};
+  }
+  out.arcs = true;
+  return out;
+}
+
+// The source check's samples so far: what the aircraft's path has met over the source DEM.
+struct SourceWitness {
+  const SourceRaster& src;
+  const Terrain* overlay;  // eq. 3's Gaussian peaks, or null
+  double clearance_km;
+  Evaluation& ev;
+  std::vector<double> xs, ys, zs, lo, hi;
+  std::vector<std::int32_t> ids;
+  std::vector<double> excess;
+  int worst_sample = -1, worst_m = 1;
+  VoidTally voids;
+  bool leg_void = false, leg_unknown = false;
+
+  void resize(int m) {
+    for (std::vector<double>* v : {&xs, &ys, &lo, &hi}) v->resize(static_cast<std::size_t>(m) + 1);
+  }
+  // The m + 1 samples in xs, ys with their altitudes for clearance (lo) and ceiling (hi), on leg
+  // i (corner: the node whose arc, ending leg i, they lie on; -1 on the leg itself).
+  void check(int m, int i, int corner) {
+    zs.resize(xs.size());
+    ids.resize(xs.size());
+    src.sample(m + 1, xs.data(), ys.data(), zs.data(), ids.data());
+    for (int k = 0; k <= m; ++k) {
+      const double ground = overlay ? std::max(zs[k], overlay->height_km(xs[k], ys[k])) : zs[k];
+      const double above = lo[k] - ground;
+      ++ev.source_samples;
+      if (ids[k] >= 0) {
+        ++ev.void_samples;
+        leg_void = true;
+        ev.void_min_clearance_km = std::min(ev.void_min_clearance_km, above);
+        if (src.void_unknown(ids[k]) && !leg_unknown) {
+          leg_unknown = true;
+          if (voids.unknown_leg < 0) voids.unknown_leg = i, voids.unknown_id = ids[k];
+        }
+        if (voids.largest < 0 || src.void_cells(ids[k]) > src.void_cells(voids.largest)) {
+          voids.largest = ids[k];
+        }
+        continue;
+      }
+      ev.source_max_agl_km = std::max(ev.source_max_agl_km, hi[k] - ground);
+      excess.push_back(above - clearance_km);
+      if (above < ev.source_min_clearance_km) {
+        ev.source_min_clearance_km = above;
+        ev.source_worst_segment = i;
+        ev.source_worst_corner = corner;
+        ev.source_worst_t = corner >= 0 ? 1.0 : static_cast<double>(k) / m;
+        worst_sample = k;
+        worst_m = m;
+      }
+    }
+  }
+  // Every leg (between its tangent points with arcs) and every arc, step_km apart at most.
+  void walk(const Trajectory& nodes, const FlightModel* flight, double step_km);
+};
+
+void SourceWitness::walk(const Trajectory& nodes, const FlightModel* flight, double step_km) {
+  const FlownLegs flown = flown_legs(flight, nodes);
+  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+    // The altitudes the aircraft may fly: the lower ends for clearance, the higher for the
+    // ceiling (the same as the segment's without an early altitude rule).
+    Vec3 a, b, ha, hb;
+    leg_for_clearance(flight, nodes[i], nodes[i + 1], a, b);
+    leg_for_ceiling(flight, nodes[i], nodes[i + 1], ha, hb);
+    // The part of the leg flown: from the tangent point of the corner at node i to that of the
+    // corner at node i + 1 (the whole leg without arcs), as fractions of the leg.
+    const double len = horizontal_distance(a, b);
+    const bool arc_in = flown.arcs && i > 0, arc_out = flown.arcs && i + 2 < nodes.size();
+    const double t0 = arc_in && len > 0.0 ? flown.corners[i].d_km / len : 0.0;
+    const double t1 = arc_out && len > 0.0 ? 1.0 - flown.corners[i + 1].d_km / len : 1.0;
+    const int m = sample_intervals(len * (t1 - t0), step_km);
+    resize(m);
+    for (int k = 0; k <= m; ++k) {
+      const double t = t0 + (t1 - t0) * static_cast<double>(k) / m;
+      xs[k] = a.x + (b.x - a.x) * t, ys[k] = a.y + (b.y - a.y) * t;
+      lo[k] = a.z + (b.z - a.z) * t, hi[k] = ha.z + (hb.z - ha.z) * t;
+    }
+    leg_void = leg_unknown = false;
+    check(m, static_cast<int>(i), -1);
+    if (arc_out && flown.corners[i + 1].d_km > 0.0) {
+      // The arc that ends this leg, at the corner's lowest (clearance) and highest altitude.
+      const FlownCorner& fc = flown.corners[i + 1];
+      const int n = sample_intervals(flight->radius_km * fc.turn_rad, step_km);
+      resize(n);
+      corner_arc(*flight, nodes[i], nodes[i + 1], nodes[i + 2], fc, n, xs.data(), ys.data());
+      std::fill(lo.begin(), lo.end(), fc.z_low_km);
+      std::fill(hi.begin(), hi.end(), fc.z_high_km);
+      check(n, static_cast<int>(i), static_cast<int>(i) + 1);
+    }
+    ev.void_legs += leg_void ? 1 : 0;
+    voids.unknown_legs += leg_unknown ? 1 : 0;
+  }
+}
+
 // The source check: every leg sampled every step against the source raster itself (the ground the
-// aircraft flies over), eq. 3's Gaussian peaks added as the model adds them. It never relies on
-// the planning grid, so it is an independent witness of the envelope's guarantee. Samples whose
-// bilinear support touches a void are counted apart: their ground is the user's statement (or
-// unknown, which makes the leg infeasible), not the DEM's.
+// aircraft flies over), eq. 3's Gaussian peaks added as the model adds them, along the path as
+// flown (FlownLegs). It never relies on the planning grid, so it is an independent witness of the
+// envelope's guarantee. Samples whose bilinear support touches a void are counted apart: their
+// ground is the user's statement (or unknown, which makes the leg infeasible), not the DEM's.
 template <typename Add>
 void source_check(const Problem& problem, const Trajectory& nodes, const EvaluateOptions& options,
                   Evaluation& ev, Add&& add) {
@@ -113,58 +234,11 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
   ev.source_step_km = step;
   ev.void_statement = void_statement(sc);
   if (sc.geo) ev.dem_error_km = sc.geo->dem_error_m * 1e-3;
-  std::vector<double> xs, ys, zs;
-  std::vector<std::int32_t> ids;
-  std::vector<double> excess;
-  int worst_sample = -1, worst_m = 1;
-  VoidTally voids;
-  const FlightModel* flight = c.flight ? &*c.flight : nullptr;
-  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-    // The altitudes the aircraft may fly: the lower ends for clearance, the higher for the
-    // ceiling (the same as the segment's without an early altitude rule).
-    Vec3 a, b, ha, hb;
-    leg_for_clearance(flight, nodes[i], nodes[i + 1], a, b);
-    leg_for_ceiling(flight, nodes[i], nodes[i + 1], ha, hb);
-    const int m = sample_intervals(horizontal_distance(a, b), step);
-    xs.resize(static_cast<std::size_t>(m) + 1);
-    ys.resize(xs.size());
-    zs.resize(xs.size());
-    ids.resize(xs.size());
-    for (int k = 0; k <= m; ++k) sample_xy(a.x, a.y, b.x, b.y, k, m, xs[k], ys[k]);
-    src.sample(m + 1, xs.data(), ys.data(), zs.data(), ids.data());
-    bool leg_void = false, leg_unknown = false;
-    for (int k = 0; k <= m; ++k) {
-      const double ground = overlay ? std::max(zs[k], overlay->height_km(xs[k], ys[k])) : zs[k];
-      const double above = sample_altitude(a.z, b.z, k, m) - ground;
-      ++ev.source_samples;
-      if (ids[k] >= 0) {
-        ++ev.void_samples;
-        leg_void = true;
-        ev.void_min_clearance_km = std::min(ev.void_min_clearance_km, above);
-        if (src.void_unknown(ids[k]) && !leg_unknown) {
-          leg_unknown = true;
-          if (voids.unknown_leg < 0)
-            voids.unknown_leg = static_cast<int>(i), voids.unknown_id = ids[k];
-        }
-        if (voids.largest < 0 || src.void_cells(ids[k]) > src.void_cells(voids.largest)) {
-          voids.largest = ids[k];
-        }
-        continue;
-      }
-      ev.source_max_agl_km =
-          std::max(ev.source_max_agl_km, sample_altitude(ha.z, hb.z, k, m) - ground);
-      excess.push_back(above - c.clearance_km);
-      if (above < ev.source_min_clearance_km) {
-        ev.source_min_clearance_km = above;
-        ev.source_worst_segment = static_cast<int>(i);
-        ev.source_worst_t = static_cast<double>(k) / m;
-        worst_sample = k;
-        worst_m = m;
-      }
-    }
-    ev.void_legs += leg_void ? 1 : 0;
-    voids.unknown_legs += leg_unknown ? 1 : 0;
-  }
+  SourceWitness w{src, overlay.get(), c.clearance_km, ev, {}, {}, {}, {}, {}, {}, {}};
+  w.walk(nodes, c.flight ? &*c.flight : nullptr, step);
+  std::vector<double>& excess = w.excess;
+  const VoidTally& voids = w.voids;
+  const int worst_sample = w.worst_sample, worst_m = w.worst_m;
   excess_figures(excess, ev);
   if (voids.largest >= 0) {
     ev.largest_void_cells = src.void_cells(voids.largest);
@@ -173,7 +247,10 @@ void source_check(const Problem& problem, const Trajectory& nodes, const Evaluat
   if (ev.source_min_clearance_km < c.clearance_km - kClearanceRoundingKm) {
     add({ConstraintKind::source_clearance, ev.source_worst_segment, worst_sample,
          ev.source_min_clearance_km, c.clearance_km,
-         "segment " + std::to_string(ev.source_worst_segment) + " sample " +
+         (ev.source_worst_corner >= 0
+              ? "the arc at node " + std::to_string(ev.source_worst_corner) + " (after segment " +
+                    std::to_string(ev.source_worst_segment) + ") sample "
+              : "segment " + std::to_string(ev.source_worst_segment) + " sample ") +
              std::to_string(worst_sample) + "/" + std::to_string(worst_m) + " is " +
              fmt(ev.source_min_clearance_km * 1e3) + " m above the source DEM (" + src.source() +
              "), clearance " + fmt(c.clearance_km * 1e3) + " m required"});

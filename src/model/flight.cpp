@@ -78,6 +78,24 @@ FlownCorner flown_corner(const FlightModel& flight, const Vec3& prev, const Vec3
   return c;
 }
 
+void corner_arc(const FlightModel& flight, const Vec3& prev, const Vec3& cur, const Vec3& next,
+                const FlownCorner& c, int n, double* x_km, double* y_km) {
+  const double in_x = cur.x - prev.x, in_y = cur.y - prev.y;
+  const double out_x = next.x - cur.x, out_y = next.y - cur.y;
+  const double len = std::hypot(in_x, in_y);
+  // +1 for a left turn (counter-clockwise), -1 for a right turn.
+  const double side = in_x * out_y - in_y * out_x >= 0.0 ? 1.0 : -1.0;
+  const double r = flight.radius_km;
+  // The centre lies R from p_in, square to the incoming leg, inside the turn.
+  const double cx = c.p_in.x - side * r * in_y / len, cy = c.p_in.y + side * r * in_x / len;
+  const double a0 = std::atan2(c.p_in.y - cy, c.p_in.x - cx);
+  for (int k = 0; k <= n; ++k) {
+    const double a = a0 + side * c.turn_rad * static_cast<double>(k) / n;
+    x_km[k] = cx + r * std::cos(a);
+    y_km[k] = cy + r * std::sin(a);
+  }
+}
+
 void leg_band_near_end(const FlightModel& flight, const Vec3& a, const Vec3& b, double d_km,
                        double& z_low_km, double& z_high_km) {
   if (flight.altitude == FlightAltitude::early) {

@@ -90,7 +90,8 @@ struct Evaluation {
   // proven clear over the whole of its length, not only at the samples.
   bool certified_rule = false;
   // Source check (geo scenarios): every leg sampled every source_step_km against the source
-  // raster itself (geo/geo_raster.hpp SourceRaster), Gaussian peaks added as in eq. 3.
+  // raster itself (geo/geo_raster.hpp SourceRaster), Gaussian peaks added as in eq. 3; with a
+  // fixed wing's turn radius, the path as flown (the legs between tangent points, the arcs).
   bool source_checked = false;
   double source_step_km = 0.0;
   long source_samples = 0;
@@ -99,6 +100,9 @@ struct Evaluation {
   double source_min_clearance_km = std::numeric_limits<double>::infinity();
   int source_worst_segment = -1;
   double source_worst_t = 0.0;
+  // With a fixed wing's turn radius the check follows the path as flown (each corner's arc); the
+  // node whose arc holds the lowest sample, -1 when it lies on a leg (then at source_worst_t).
+  int source_worst_corner = -1;
   // The excess clearance over real cells: z - ground - clearance at the source check's samples,
   // their median and largest (NaN without a sample). What the guarantee costs in altitude.
   double source_excess_median_km = std::numeric_limits<double>::quiet_NaN();

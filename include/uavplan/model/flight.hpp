@@ -52,6 +52,13 @@ struct FlownCorner {
 FlownCorner flown_corner(const FlightModel& flight, const Vec3& prev, const Vec3& cur,
                          const Vec3& next);
 
+// The horizontal path a fixed wing flies through the corner c at `cur` (a turn-radius model): the
+// circular arc of radius R tangent to the incoming leg at c.p_in and to the outgoing leg at
+// c.p_out, turning by c.turn_rad towards the side the legs turn. Writes n + 1 points (n >= 1)
+// equally spaced along it from p_in to p_out into x_km, y_km.
+void corner_arc(const FlightModel& flight, const Vec3& prev, const Vec3& cur, const Vec3& next,
+                const FlownCorner& c, int n, double* x_km, double* y_km);
+
 // The altitude range the aircraft may fly at within horizontal distance d_km of end b of the leg
 // a -> b (the part a corner at b replaces): linear, between b.z and the line's altitude d_km
 // before b; early, between the two end altitudes. The lattice's conservative corner rule.
