@@ -601,23 +601,24 @@ TEST_F(LimitsCli, GeoPlanningGridIsRefusedBeforeItIsAllocated) {
   UAVPLAN_REQUIRE_DATA();
   json g = geo_test::geo_scenario(geo_test::data_file("srtmgl3_boulder_co.asc"), -105.53, 40.12,
                                   -105.49, 40.15, 3800);
-  g["terrain"]["cell_m"] = 1.0;
+  // Fine enough that the grid dwarfs the process itself (about 90 MiB under ASan).
+  g["terrain"]["cell_m"] = 0.5;
   const std::string fine = dir_.file("fine.json");
   uavplan_test::write_text(fine, g.dump());
   const PeakRun refused =
       run_cli_peak(dir_, {"plan", "--quiet", "--scenario", fine, "--max-memory", "8M"});
   EXPECT_EQ(refused.code, 2) << refused.err;
   EXPECT_TRUE(contains(refused.err, "planning grid (")) << refused.err;
-  EXPECT_TRUE(contains(refused.err, "terrain.cell_m = 1 m")) << refused.err;
+  EXPECT_TRUE(contains(refused.err, "terrain.cell_m = 0.5 m")) << refused.err;
   EXPECT_TRUE(contains(refused.err, "8.0 MiB")) << refused.err;
   EXPECT_TRUE(contains(refused.err, "terrain.cell_m (coarser)")) << refused.err;
   const double grid_mib = needed_mib(refused.err);
-  // About 5 km x 1.2 km of nodes 1 m apart, 32 B each.
-  EXPECT_GT(grid_mib, 150.0) << refused.err;
+  // About 5 km x 1.2 km of nodes 0.5 m apart, 32 B each.
+  EXPECT_GT(grid_mib, 600.0) << refused.err;
   EXPECT_LT(refused.peak_mib, grid_mib / 3.0) << "refused after allocating: " << refused.err;
 
   // A grid that fits plans, and really takes about what was estimated.
-  g["terrain"]["cell_m"] = 2.0;
+  g["terrain"]["cell_m"] = 1.0;
   const std::string coarser = dir_.file("coarser.json");
   uavplan_test::write_text(coarser, g.dump());
   const PeakRun estimate =
