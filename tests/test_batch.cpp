@@ -520,6 +520,48 @@ TEST_F(BatchCli, MpiKilledExperimentResumesWithoutRedoingFinishedRuns) {
   ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
   EXPECT_EQ(differing(files_of(out), out, files_of(whole), whole), "");
 }
+
+// SIGTERM to mpirun (what a batch system sends at the end of a job's time): Open MPI passes it on
+// to the ranks, which stop between runs as one process does; rank 0 writes complete files marked
+// interrupted, no temporary is left, and a resume with another rank count plans only the runs
+// still missing and gives the files of a run never interrupted.
+TEST_F(BatchCli, MpiExperimentStoppedBySigtermToMpirunResumes) {
+  // 120 runs of some 20 ms (30 runs of the 4 planners at n = 20).
+  const std::string args = "experiment table4 --n 20 --runs 30 --no-plots --no-timings --resume";
+  const fs::path out = dir_.path() / "out";
+  std::vector<std::string> argv = {
+      UAVPLAN_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", "2", UAVPLAN_MPI_CLI};
+  std::istringstream words(args);
+  for (std::string w; words >> w;) argv.push_back(w);
+  argv.insert(argv.end(), {"--out", out.string()});
+  const pid_t pid = spawn(argv, dir_.file("stopped.log"));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (result_files(out) < 4 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGTERM);  // mpirun alone, not its process group
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string log = read_text(dir_.file("stopped.log"));
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << log;
+  const std::size_t left = result_files(out);
+  ASSERT_LT(left, 120u) << "the run finished before the signal reached it; make the runs slower";
+  ASSERT_TRUE(fs::exists(out / "summary.json")) << log;
+  EXPECT_EQ(read_json_file((out / "summary.json").string())["interrupted_by_signal"], 15) << log;
+  EXPECT_TRUE(contains(read_text((out / "report.md").string()), "nterrupted")) << log;
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    EXPECT_FALSE(hidden(e.path())) << "a temporary was left: " << e.path();
+  }
+  const CliRun resumed = run_shell(dir_, mpirun(3, args + " --out " + quote(out.string())));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_TRUE(contains(resumed.out, "planned    " + std::to_string(120 - left) + " runs now, " +
+                                        std::to_string(left) + " already done"))
+      << resumed.out;
+  const fs::path whole = dir_.path() / "whole";
+  const CliRun uninterrupted = run_cli(dir_, args + " --out " + quote(whole.string()));
+  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
+  EXPECT_EQ(differing(files_of(out), out, files_of(whole), whole), "");
+}
 #endif
 
 }  // namespace
