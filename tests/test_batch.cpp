@@ -101,6 +101,9 @@ class BatchCli : public ::testing::Test {
     write_text(path, text);
     return path;
   }
+  // With MPI (below).
+  void expect_mpi_resume_completes(const std::string& args, const fs::path& out, std::size_t total,
+                                   std::size_t left);
 };
 
 TEST_F(BatchCli, EachJobIsWhatPlanWrites) {
@@ -332,6 +335,16 @@ std::string mpirun(int ranks, const std::string& args) {
          std::to_string(ranks) + " " + quote(UAVPLAN_MPI_CLI) + " " + args;
 }
 
+// The same as an argv for spawn: mpirun, the ranks, uavplan-mpi, the words of args, --out out.
+std::vector<std::string> mpirun_argv(int ranks, const std::string& args, const fs::path& out) {
+  std::vector<std::string> argv = {UAVPLAN_MPIEXEC, "--allow-run-as-root", "--oversubscribe",
+                                   "-np",           std::to_string(ranks), UAVPLAN_MPI_CLI};
+  std::istringstream words(args);
+  for (std::string w; words >> w;) argv.push_back(w);
+  argv.insert(argv.end(), {"--out", out.string()});
+  return argv;
+}
+
 CliRun run_shell(const TempDir& dir, const std::string& cmd) {
   const std::string out = dir.file("sh_stdout.txt"), err = dir.file("sh_stderr.txt");
   const int status =
@@ -497,28 +510,31 @@ TEST_F(BatchCli, MpiExperimentWriteFailureOnRankZeroEndsTheJob) {
   EXPECT_TRUE(contains(r.err, "stages_summary.json")) << r.err;
 }
 
-TEST_F(BatchCli, MpiKilledExperimentResumesWithoutRedoingFinishedRuns) {
-  // 24 runs of some 50 ms (6 runs of the 4 planners): killed after 2, a few more may finish.
-  const std::string args = "experiment table4 --n 12 --runs 6 --no-plots --no-timings --resume";
-  const fs::path out = dir_.path() / "out";
-  std::vector<std::string> argv = {
-      UAVPLAN_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", "2", UAVPLAN_MPI_CLI};
-  std::istringstream words(args);
-  for (std::string w; words >> w;) argv.push_back(w);
-  argv.insert(argv.end(), {"--out", out.string()});
-  const std::size_t left = kill_after(spawn(argv, dir_.file("killed.log")), out, 2);
-  ASSERT_GE(left, 2u);
-  ASSERT_LT(left, 24u) << "the run finished before it was killed; make the runs slower";
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
+// A 3-rank resume of the experiment `args` into out, of which `left` of `total` runs are done:
+// it plans exactly the others and writes the files of one process never interrupted.
+void BatchCli::expect_mpi_resume_completes(const std::string& args, const fs::path& out,
+                                           std::size_t total, std::size_t left) {
   const CliRun resumed = run_shell(dir_, mpirun(3, args + " --out " + quote(out.string())));
   ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_TRUE(contains(resumed.out, "planned    " + std::to_string(24 - left) + " runs now, " +
+  EXPECT_TRUE(contains(resumed.out, "planned    " + std::to_string(total - left) + " runs now, " +
                                         std::to_string(left) + " already done"))
       << resumed.out;
   const fs::path whole = dir_.path() / "whole";
   const CliRun uninterrupted = run_cli(dir_, args + " --out " + quote(whole.string()));
   ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
   EXPECT_EQ(differing(files_of(out), out, files_of(whole), whole), "");
+}
+
+TEST_F(BatchCli, MpiKilledExperimentResumesWithoutRedoingFinishedRuns) {
+  // 24 runs of some 50 ms (6 runs of the 4 planners): killed after 2, a few more may finish.
+  const std::string args = "experiment table4 --n 12 --runs 6 --no-plots --no-timings --resume";
+  const fs::path out = dir_.path() / "out";
+  const std::size_t left =
+      kill_after(spawn(mpirun_argv(2, args, out), dir_.file("killed.log")), out, 2);
+  ASSERT_GE(left, 2u);
+  ASSERT_LT(left, 24u) << "the run finished before it was killed; make the runs slower";
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  expect_mpi_resume_completes(args, out, 24, left);
 }
 
 // SIGTERM to mpirun (what a batch system sends at the end of a job's time): Open MPI passes it on
@@ -529,12 +545,7 @@ TEST_F(BatchCli, MpiExperimentStoppedBySigtermToMpirunResumes) {
   // 120 runs of some 20 ms (30 runs of the 4 planners at n = 20).
   const std::string args = "experiment table4 --n 20 --runs 30 --no-plots --no-timings --resume";
   const fs::path out = dir_.path() / "out";
-  std::vector<std::string> argv = {
-      UAVPLAN_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", "2", UAVPLAN_MPI_CLI};
-  std::istringstream words(args);
-  for (std::string w; words >> w;) argv.push_back(w);
-  argv.insert(argv.end(), {"--out", out.string()});
-  const pid_t pid = spawn(argv, dir_.file("stopped.log"));
+  const pid_t pid = spawn(mpirun_argv(2, args, out), dir_.file("stopped.log"));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
   while (result_files(out) < 4 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -552,15 +563,7 @@ TEST_F(BatchCli, MpiExperimentStoppedBySigtermToMpirunResumes) {
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     EXPECT_FALSE(hidden(e.path())) << "a temporary was left: " << e.path();
   }
-  const CliRun resumed = run_shell(dir_, mpirun(3, args + " --out " + quote(out.string())));
-  ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_TRUE(contains(resumed.out, "planned    " + std::to_string(120 - left) + " runs now, " +
-                                        std::to_string(left) + " already done"))
-      << resumed.out;
-  const fs::path whole = dir_.path() / "whole";
-  const CliRun uninterrupted = run_cli(dir_, args + " --out " + quote(whole.string()));
-  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.err;
-  EXPECT_EQ(differing(files_of(out), out, files_of(whole), whole), "");
+  expect_mpi_resume_completes(args, out, 120, left);
 }
 #endif
 

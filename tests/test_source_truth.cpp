@@ -1352,17 +1352,9 @@ TEST(Voids, CrestVoidIsInfeasibleUntilABoundIsStatedAndThenClearOfTheRealCrest) 
 // The largest height above the independent reader's ground over every 1 m of the mission.
 double max_agl_m(const std::vector<LonLatAlt>& wp, const IndependentDem& dem) {
   double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < wp.size(); ++i) {
-    double e, n;
-    east_north_m(wp[i], wp[i + 1], e, n);
-    const int m = std::max(1, static_cast<int>(std::ceil(std::hypot(e, n))));
-    for (int k = 0; k <= m; ++k) {
-      const double t = static_cast<double>(k) / m;
-      const double g = dem.ground_m(wp[i].lon + (wp[i + 1].lon - wp[i].lon) * t,
-                                    wp[i].lat + (wp[i + 1].lat - wp[i].lat) * t);
-      top = std::max(top, wp[i].alt + (wp[i + 1].alt - wp[i].alt) * t - g);
-    }
-  }
+  walk_every_metre(wp, [&](double lon, double lat, double alt) {
+    top = std::max(top, alt - dem.ground_m(lon, lat));
+  });
   return top;
 }
 
