@@ -464,6 +464,15 @@ SourceRaster::SourceRaster(const GeoFrame& frame, std::unique_ptr<detail::GdalTr
   if (cells_.rows() < 2 || z_km_.size() != cells_.count() || void_id_.size() != cells_.count()) {
     throw std::logic_error("SourceRaster: the heights and labels do not match the cells read");
   }
+  // sample() takes a bilinear support from any two rows in a row (cells_of_boxes makes them so).
+  for (std::size_t r = 0; r + 1 < cells_.col_lo.size(); ++r) {
+    if (std::min(cells_.col_hi[r], cells_.col_hi[r + 1]) -
+            std::max(cells_.col_lo[r], cells_.col_lo[r + 1]) <
+        2) {
+      throw std::logic_error("SourceRaster: source rows " + std::to_string(cells_.y0 + r) +
+                             " and the next share fewer than two columns read");
+    }
+  }
   std::copy(inv_geotransform, inv_geotransform + 6, inv_);
   VoidInfo unread;
   unread.unread = true;
@@ -513,7 +522,7 @@ void SourceRaster::sample(int n, const double* x_km, const double* y_km, double*
     const int hi = std::min(sc.col_hi[ur], sc.col_hi[ur + 1]);
     const double fx = std::clamp(gx, static_cast<double>(lo), hi - 1.0);
     const int c = std::min(static_cast<int>(std::floor(fx)), hi - 2);
-    const bool unread = fy != gy || fx != gx || hi - lo < 2;
+    const bool unread = fy != gy || fx != gx;
     const double tx = fx - c, ty = fy - r;
     const std::size_t k = sc.index(c, r), k1 = sc.index(c, r + 1);
     const double* z0 = &z_km_[k];
@@ -933,22 +942,22 @@ std::vector<Chunk> read_chunks(const SourceCells& cells) {
   return out;
 }
 
-// The largest chunk buffer a read of these cells holds (cells), for the memory estimate.
-std::size_t largest_chunk(const SourceCells& cells) {
+// The largest chunk buffer a read holds (cells), for the memory estimate.
+std::size_t largest_chunk(const std::vector<Chunk>& chunks) {
   std::size_t most = 0;
-  for (const Chunk& ch : read_chunks(cells)) most = std::max(most, ch.cells());
+  for (const Chunk& ch : chunks) most = std::max(most, ch.cells());
   return most;
 }
 
-SourceWindow read_window(const GdalRaster& ds, SourceCells cells, const GeoRasterOptions& options,
-                         const detail::GdalErrorScope& errors, const std::string& path,
-                         GeoRasterInfo& info) {
+SourceWindow read_window(const GdalRaster& ds, SourceCells cells, const std::vector<Chunk>& chunks,
+                         const GeoRasterOptions& options, const detail::GdalErrorScope& errors,
+                         const std::string& path, GeoRasterInfo& info) {
   SourceWindow out{std::move(cells), {}, {}};
   const SourceCells& sc = out.cells;
   out.z.resize(sc.count());
   std::vector<std::uint8_t> valid(sc.count());
   long invalid = 0, first_bad_col = -1, first_bad_row = -1;
-  for (const Chunk& ch : read_chunks(sc)) {
+  for (const Chunk& ch : chunks) {
     const detail::BandWindow band = detail::read_band_window(
         ds, ch.c0, sc.y0 + ch.r0, ch.c1 - ch.c0, ch.r1 - ch.r0, errors, path);
     for (int r = ch.r0; r < ch.r1; ++r) {
@@ -969,7 +978,6 @@ SourceWindow read_window(const GdalRaster& ds, SourceCells cells, const GeoRaste
     }
   }
   info.nodata_filled = invalid;
-  info.source_cells_read = static_cast<long long>(sc.count());
   if (invalid == static_cast<long>(out.z.size())) {
     fail(path, "every cell of the planning region is no-data");
   }
@@ -1134,12 +1142,14 @@ GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame&
   SourceCells cells = cells_of_boxes(boxes, window);
   check_cells_in_tiles(r, cells);
   info.source_box_cells = static_cast<long long>(window.w) * window.h;
+  info.source_cells_read = static_cast<long long>(cells.count());
   const double read_cells = static_cast<double>(cells.count());
+  const std::vector<Chunk> chunks = read_chunks(cells);
   // Known only now that the nodes are traced; counted with the grid, which is still held.
   check_memory(MemoryEstimate{}
                    .add(static_cast<double>(grid.nodes()), kGeoGridBytesPerNode)
                    .add(read_cells, kGeoWindowBytesPerCell)
-                   .add(static_cast<double>(largest_chunk(cells)), kGeoChunkBytesPerCell)
+                   .add(static_cast<double>(largest_chunk(chunks)), kGeoChunkBytesPerCell)
                    .add(static_cast<double>(cells.rows()), 2 * sizeof(int) + sizeof(std::size_t)),
                options.max_memory_bytes,
                "source cells of " +
@@ -1151,7 +1161,7 @@ GeoRaster load_geo_raster(const std::vector<std::string>& paths, const GeoFrame&
                    " B a cell) with the planning grid (" + std::to_string(grid.cols) + " x " +
                    std::to_string(grid.rows) + " nodes)",
                kGeoSizeKeys);
-  SourceWindow src = read_window(*r.ds, std::move(cells), options, *r.errors, path, info);
+  SourceWindow src = read_window(*r.ds, std::move(cells), chunks, options, *r.errors, path, info);
   std::vector<double> floor;
   std::vector<double> z =
       upper_envelope(boxes, P, L, src, options, info, options.lower_envelope ? &floor : nullptr);

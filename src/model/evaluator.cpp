@@ -107,15 +107,9 @@ FlownLegs flown_legs(const FlightModel* flight, const Trajectory& nodes) {
   if (flight == nullptr || flight->corner != CornerRule::turn_radius || nodes.size() < 3) {
     return out;
   }
-  out.corners.resize(nodes.size());
+  out.corners = flown_corners(*flight, nodes);
   for (std::size_t i = 1; i + 1 < nodes.size(); ++i) {
-    out.corners[i] = flown_corner(*flight, nodes[i - 1], nodes[i], nodes[i + 1]);
-    if (!std::isfinite(out.corners[i].d_km)) return {};
-  }
-  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-    const double d0 = i > 0 ? out.corners[i].d_km : 0.0;
-    const double d1 = i + 2 < nodes.size() ? out.corners[i + 1].d_km : 0.0;
-    if (d0 + d1 > horizontal_distance(nodes[i], nodes[i + 1])) return {};
+    if (!corner_fits(out.corners, i)) return {};
   }
   out.arcs = true;
   return out;
@@ -475,18 +469,15 @@ void check_corners(EvaluationRun& run, const FlightModel& f) {
   ev.flight_checked = true;
   ev.flight_assumption = flight_assumption(f);
   const int n = run.count();
-  std::vector<FlownCorner> corners(static_cast<std::size_t>(std::max(0, n)));
-  for (int i = 1; i + 1 < n; ++i) {
-    corners[i] = flown_corner(f, run.nodes[i - 1], run.nodes[i], run.nodes[i + 1]);
-  }
+  const std::vector<FlownCorner> corners = flown_corners(f, run.nodes);
   for (int i = 1; i + 1 < n; ++i) {
     const FlownCorner& cn = corners[i];
     ++ev.corners_checked;
     ev.corner_max_distance_km = std::max(ev.corner_max_distance_km, cn.d_km);
-    const double before = i > 1 ? corners[i - 1].d_km : 0.0;
-    const double after = i + 2 < n ? corners[i + 1].d_km : 0.0;
-    if (!(cn.d_km + before <= cn.in_km) || !(cn.d_km + after <= cn.out_km)) {
-      const bool in = !(cn.d_km + before <= cn.in_km);
+    bool in = false;
+    if (!corner_fits(corners, static_cast<std::size_t>(i), &in)) {
+      const double before = i > 1 ? corners[i - 1].d_km : 0.0;
+      const double after = i + 2 < n ? corners[i + 1].d_km : 0.0;
       run.add({ConstraintKind::corner, i, -1, cn.d_km * 1e3, (in ? cn.in_km : cn.out_km) * 1e3,
                "corner at node " + std::to_string(i) + " (turn " + fmt(rad_to_deg(cn.turn_rad)) +
                    " deg) needs d = " + fmt(cn.d_km * 1e3) + " m with radius " +

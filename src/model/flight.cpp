@@ -78,6 +78,23 @@ FlownCorner flown_corner(const FlightModel& flight, const Vec3& prev, const Vec3
   return c;
 }
 
+std::vector<FlownCorner> flown_corners(const FlightModel& flight, const Trajectory& nodes) {
+  std::vector<FlownCorner> out(nodes.size());
+  for (std::size_t i = 1; i + 1 < nodes.size(); ++i) {
+    out[i] = flown_corner(flight, nodes[i - 1], nodes[i], nodes[i + 1]);
+  }
+  return out;
+}
+
+bool corner_fits(const std::vector<FlownCorner>& corners, std::size_t i, bool* incoming_short) {
+  const FlownCorner& c = corners[i];
+  const double before = i > 1 ? corners[i - 1].d_km : 0.0;
+  const double after = i + 2 < corners.size() ? corners[i + 1].d_km : 0.0;
+  const bool in_ok = c.d_km + before <= c.in_km, out_ok = c.d_km + after <= c.out_km;
+  if (incoming_short != nullptr) *incoming_short = !in_ok;
+  return in_ok && out_ok;
+}
+
 void corner_arc(const FlightModel& flight, const Vec3& prev, const Vec3& cur, const Vec3& next,
                 const FlownCorner& c, int n, double* x_km, double* y_km) {
   const double in_x = cur.x - prev.x, in_y = cur.y - prev.y;

@@ -8,6 +8,8 @@
 // what the evaluator judges and what the lattice enforces (conservatively) on its edges and turns.
 #pragma once
 
+#include <vector>
+
 #include "uavplan/core/vec3.hpp"
 #include "uavplan/terrain/terrain.hpp"
 
@@ -51,6 +53,15 @@ struct FlownCorner {
 
 FlownCorner flown_corner(const FlightModel& flight, const Vec3& prev, const Vec3& cur,
                          const Vec3& next);
+
+// The corner of every interior node of a trajectory (index = node; the two ends stay default).
+std::vector<FlownCorner> flown_corners(const FlightModel& flight, const Trajectory& nodes);
+
+// Whether the corner at interior node i fits its legs with its neighbours': d_{i-1} + d_i at most
+// the incoming leg and d_i + d_{i+1} at most the outgoing (an infinite d never fits). When it
+// does not, *incoming_short (if given) says whether the incoming leg is the one too short.
+bool corner_fits(const std::vector<FlownCorner>& corners, std::size_t i,
+                 bool* incoming_short = nullptr);
 
 // The horizontal path a fixed wing flies through the corner c at `cur` (a turn-radius model): the
 // circular arc of radius R tangent to the incoming leg at c.p_in and to the outgoing leg at
